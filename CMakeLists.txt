@@ -1,0 +1,46 @@
+cmake_minimum_required(VERSION 3.25)
+project(airsusp VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Simulation and control of active pneumatic vehicle suspensions")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(AIRSUSP_BUILD_TESTS "Build the unit and integration tests" ON)
+option(AIRSUSP_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(AIRSUSP_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+option(AIRSUSP_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+find_package(SUNDIALS 6 REQUIRED COMPONENTS cvode nvecserial sunlinsoldense sunmatrixdense)
+find_package(fmt REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+
+add_library(airsusp_warnings INTERFACE)
+target_compile_options(airsusp_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+                       -Wno-sign-conversion $<$<BOOL:${AIRSUSP_WARNINGS_AS_ERRORS}>:-Werror>)
+if(AIRSUSP_SANITIZE)
+  target_compile_options(airsusp_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)
+  target_link_options(airsusp_warnings INTERFACE -fsanitize=address,undefined)
+endif()
+
+# Where the reproduction looks for the independent reference traces (tests only).
+set(AIRSUSP_SHARED_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared" CACHE PATH
+    "Folder holding the reference traces (reference/) of the specification")
+
+add_subdirectory(src)
+add_subdirectory(apps)
+
+if(AIRSUSP_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(AIRSUSP_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

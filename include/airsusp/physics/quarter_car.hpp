@@ -1,0 +1,101 @@
+#pragma once
+/// Quarter-car models: the active air-spring suspension and the passive reference.
+///
+/// States are deviations from static equilibrium in SI, z up (SPEC §1). Travel
+/// ζ = x1 − x3 is positive in extension. The road height r and a vertical force F_d on the
+/// body are the inputs besides the valve command.
+
+#include <array>
+
+#include "airsusp/physics/air_spring.hpp"
+#include "airsusp/physics/gas.hpp"
+#include "airsusp/physics/valve.hpp"
+
+namespace airsusp::physics {
+
+inline constexpr double kGravity_m_s2 = 9.81;
+
+/// Masses, damper and tyre of a quarter car (Table A.1).
+struct QuarterCarParams {
+  double sprung_mass_kg = 290.0;         ///< Mb
+  double unsprung_mass_kg = 59.0;        ///< Mus
+  double damping_N_s_m = 1000.0;         ///< Ca (the table's unit "Nm" is a typo)
+  double tyre_stiffness_N_m = 190000.0;  ///< Kt
+  double gravity_m_s2 = kGravity_m_s2;   ///< g, sets the static pressure
+};
+
+/// Everything the active plant needs.
+struct ActivePlantParams {
+  QuarterCarParams car;
+  AirSpringParams spring;
+  ValveParams valve;
+  GasParams gas;
+};
+
+/// The passive reference: linear spring and damper with the same masses and tyre [2.1, 2.2].
+struct PassivePlantParams {
+  QuarterCarParams car;
+  double spring_stiffness_N_m = 16812.0;  ///< K_pas
+};
+
+/// Named indices of the plant state vectors.
+enum StateIndex : int {
+  kBodyPosition = 0,  ///< x1 [m]
+  kBodyVelocity = 1,  ///< x2 [m/s]
+  kWheelPosition = 2, ///< x3 [m]
+  kWheelVelocity = 3, ///< x4 [m/s]
+  kPressure = 4,      ///< P, absolute air-spring pressure [Pa] (active plant only)
+};
+
+using ActiveState = std::array<double, 5>;
+using PassiveState = std::array<double, 4>;
+
+/// Inputs from the environment at one instant.
+struct PlantInputs {
+  double road_m = 0.0;        ///< road height r under the tyre [m]
+  double body_force_N = 0.0;  ///< external vertical force F_d on the body, positive up [N]
+};
+
+/// Static pressure that carries the body weight: P0 = Patm + Mb g / A [Pa, absolute].
+inline double static_pressure_Pa(const ActivePlantParams& p) {
+  return p.gas.atmospheric_pressure_Pa +
+         p.car.sprung_mass_kg * p.car.gravity_m_s2 / p.spring.effective_area_m2;
+}
+
+/// The active plant, equations [4.9] with the errata of SPEC §1 fixed.
+class ActivePlant {
+ public:
+  explicit ActivePlant(const ActivePlantParams& params);
+
+  const ActivePlantParams& params() const { return params_; }
+  double static_pressure() const { return static_pressure_Pa_; }
+
+  /// Time derivative of the state for valve command u [V] and the inputs:
+  /// Mb x2' = −Ka ζ − Ca ζ' + A (P − P0) + F_d; Mus x4' = Ka ζ + Ca ζ' − Kt (x3 − r) − A (P − P0);
+  /// P' = (k R T / V) ṁ(u, P) − (k P / V) A ζ'.
+  ActiveState derivatives(const ActiveState& x, double command_V, const PlantInputs& in) const;
+
+  /// Suspension force on the body [N] (spring, damper and pressure, without F_d).
+  double suspension_force_N(const ActiveState& x) const;
+
+ private:
+  ActivePlantParams params_;
+  double static_pressure_Pa_;
+};
+
+/// The passive reference plant [2.1, 2.2].
+class PassivePlant {
+ public:
+  explicit PassivePlant(const PassivePlantParams& params) : params_(params) {}
+  const PassivePlantParams& params() const { return params_; }
+
+  PassiveState derivatives(const PassiveState& x, const PlantInputs& in) const;
+
+  /// Mechanical energy of the deviation from equilibrium [J]: kinetic plus spring and tyre.
+  double energy_J(const PassiveState& x, double road_m) const;
+
+ private:
+  PassivePlantParams params_;
+};
+
+}  // namespace airsusp::physics

@@ -1,0 +1,93 @@
+#pragma once
+/// One simulated run of a quarter car, active or passive: what goes in and what comes out.
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "airsusp/control/backstepping.hpp"
+#include "airsusp/control/road_adaptation.hpp"
+#include "airsusp/physics/body_force.hpp"
+#include "airsusp/physics/quarter_car.hpp"
+#include "airsusp/physics/road.hpp"
+#include "airsusp/sim/cvode_integrator.hpp"
+#include "airsusp/sim/trace.hpp"
+
+namespace airsusp::sim {
+
+enum class SuspensionSystem { kActive, kPassive };
+const char* to_string(SuspensionSystem system);
+
+/// Integration settings and the run's budget (SPEC §5).
+struct SolverOptions {
+  double rel_tol = 1.0e-8;
+  double abs_tol_position_m = 1.0e-10;
+  double abs_tol_velocity_m_s = 1.0e-9;
+  double abs_tol_pressure_Pa = 1.0e-4;
+  int max_order = 5;
+  long max_steps = 2'000'000;      ///< over the whole run
+  double max_wall_time_s = 60.0;   ///< backstop on the whole run
+};
+
+/// Everything one run needs.
+struct RunSetup {
+  std::string name;
+  SuspensionSystem system = SuspensionSystem::kActive;
+  physics::ActivePlantParams active;
+  physics::PassivePlantParams passive;
+  control::BacksteppingGains gains;
+  control::RoadAdaptationParams adaptation;
+  std::shared_ptr<const physics::Road> road = std::make_shared<physics::FlatRoad>();
+  physics::BodyForce body_force;
+  double duration_s = 3.0;
+  double sample_rate_Hz = 1000.0;
+  double track_width_m = 1.5;  ///< T_track of the roll angle [5.1]
+  /// |u| at which the valve inversion is taken as singular: the flow it needs has no
+  /// pressure difference to drive it (SPEC §5). Ends the run as an actuator limit.
+  double inversion_limit_V = 1000.0;
+  /// The air spring counts as collapsed (a non-physical state that ends the run) when its
+  /// volume falls below this fraction of V0: V = 0 itself is never reached, the pressure
+  /// and the solver's step size run away before it.
+  double min_volume_fraction = 0.01;
+  SolverOptions solver;
+};
+
+enum class RunStatus { kOk, kActuatorLimit, kNonPhysicalState, kSolverFailure };
+const char* to_string(RunStatus status);
+
+struct ModeSwitch {
+  double t_s;
+  int mode;  ///< RoadMode entered, 1..4
+};
+
+/// When and for how long the air-spring pressure left its working range (run goes on).
+struct PressureRangeRecord {
+  std::optional<double> first_below_s;  ///< first time P < min
+  std::optional<double> first_above_s;  ///< first time P > max
+  double time_below_s = 0.0;
+  double time_above_s = 0.0;
+};
+
+struct RunResult {
+  std::string name;
+  SuspensionSystem system = SuspensionSystem::kActive;
+  RunStatus status = RunStatus::kOk;
+  std::string reason;             ///< empty when ok
+  double t_end_s = 0.0;           ///< time reached
+  std::vector<double> final_state;  ///< x1, x2, x3, x4 [, P, x̄3] at t_end
+  Trace trace;                    ///< samples on the fixed grid up to t_end
+  std::vector<ModeSwitch> mode_switches;
+  PressureRangeRecord pressure_range;
+  IntegratorStats solver_stats;
+  double wall_time_s = 0.0;
+};
+
+/// Column names of the trace, with units.
+std::vector<std::string> trace_columns(SuspensionSystem system);
+
+/// Runs one simulation. Never throws on a physical limit or a numerical failure: the
+/// result's status, reason and t_end say what happened.
+RunResult simulate(const RunSetup& setup);
+
+}  // namespace airsusp::sim

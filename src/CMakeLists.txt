@@ -1,0 +1,24 @@
+add_library(airsusp_core
+  physics/gas.cpp
+  physics/valve.cpp
+  physics/quarter_car.cpp
+  physics/road.cpp
+  physics/body_force.cpp
+  control/backstepping.cpp
+  control/road_adaptation.cpp
+  sim/cvode_integrator.cpp
+  sim/simulation.cpp
+  metrics/run_metrics.cpp
+  experiments/thesis_tests.cpp
+  io/atomic_file.cpp
+)
+add_library(airsusp::core ALIAS airsusp_core)
+target_include_directories(airsusp_core PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
+target_compile_features(airsusp_core PUBLIC cxx_std_20)
+target_link_libraries(airsusp_core
+  PUBLIC SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared
+         SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared
+         fmt::fmt nlohmann_json::nlohmann_json
+  PRIVATE airsusp_warnings)
+set_target_properties(airsusp_core PROPERTIES POSITION_INDEPENDENT_CODE ON)

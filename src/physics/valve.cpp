@@ -1,0 +1,32 @@
+#include "airsusp/physics/valve.hpp"
+
+#include <cmath>
+
+namespace airsusp::physics {
+
+ValvePath valve_path(const ValveParams& valve, const GasParams& gas, double command_V,
+                     double spring_pressure_Pa) {
+  const double other_Pa = command_V >= 0.0 ? valve.supply_pressure_Pa : gas.atmospheric_pressure_Pa;
+  if (other_Pa > spring_pressure_Pa) return {other_Pa, spring_pressure_Pa, +1.0};
+  if (other_Pa < spring_pressure_Pa) return {spring_pressure_Pa, other_Pa, -1.0};
+  return {spring_pressure_Pa, other_Pa, 0.0};
+}
+
+double valve_flow_gain_kg_sV(const ValveParams& valve, const GasParams& gas, double command_sign,
+                             double spring_pressure_Pa) {
+  const ValvePath path = valve_path(valve, gas, command_sign, spring_pressure_Pa);
+  if (path.direction == 0.0) return 0.0;
+  const double sigma = path.downstream_Pa / path.upstream_Pa;
+  // ṁ = direction · (Amax |u| / umax) P_up C0 φ; as a gain on u of sign s, |u| = s u.
+  const double sign = command_sign >= 0.0 ? 1.0 : -1.0;
+  return path.direction * sign * valve.max_area_m2 / valve.max_command_V * path.upstream_Pa *
+         orifice_constant(gas) * flow_function(sigma, gas.polytropic_exponent);
+}
+
+double valve_mass_flow_kg_s(const ValveParams& valve, const GasParams& gas, double command_V,
+                            double spring_pressure_Pa) {
+  if (command_V == 0.0) return 0.0;
+  return valve_flow_gain_kg_sV(valve, gas, command_V, spring_pressure_Pa) * command_V;
+}
+
+}  // namespace airsusp::physics

@@ -1,0 +1,185 @@
+#include "airsusp/sim/cvode_integrator.hpp"
+
+#include <cvode/cvode.h>
+#include <nvector/nvector_serial.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
+#include <cstdlib>
+#include <stdexcept>
+#include <string>
+
+namespace airsusp::sim {
+
+namespace {
+
+int rhs_callback(sunrealtype t, N_Vector y, N_Vector ydot, void* user_data) {
+  const auto* system = static_cast<const OdeSystem*>(user_data);
+  return system->rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
+}
+
+int root_callback(sunrealtype t, N_Vector y, sunrealtype* g, void* user_data) {
+  const auto* system = static_cast<const OdeSystem*>(user_data);
+  return system->roots(t, N_VGetArrayPointer(y), g);
+}
+
+void error_callback(int /*code*/, const char* module, const char* function, char* msg,
+                    void* data) {
+  auto* message = static_cast<std::string*>(data);
+  *message = std::string(module) + "/" + function + ": " + msg;
+}
+
+void check(int flag, const char* what) {
+  if (flag < 0) throw std::runtime_error(std::string("CVODE set-up failed in ") + what);
+}
+
+}  // namespace
+
+struct CvodeIntegrator::Impl {
+  const OdeSystem& system;
+  IntegratorOptions options;
+  SUNContext context = nullptr;
+  void* memory = nullptr;
+  N_Vector y = nullptr;
+  N_Vector abs_tol = nullptr;
+  SUNMatrix matrix = nullptr;
+  SUNLinearSolver solver = nullptr;
+  bool initialised = false;
+  std::vector<int> roots_found;
+  std::string message;
+  IntegratorStats accumulated;  // counters of finished segments
+
+  Impl(const OdeSystem& s, IntegratorOptions o) : system(s), options(std::move(o)) {}
+
+  IntegratorStats segment_stats() const {
+    IntegratorStats s;
+    if (!initialised) return s;
+    long value = 0;
+    CVodeGetNumSteps(memory, &value);
+    s.steps = value;
+    CVodeGetNumRhsEvals(memory, &value);
+    s.rhs_evaluations = value;
+    CVodeGetNumJacEvals(memory, &value);
+    s.jacobian_evaluations = value;
+    CVodeGetNumErrTestFails(memory, &value);
+    s.error_test_failures = value;
+    CVodeGetNumNonlinSolvConvFails(memory, &value);
+    s.nonlinear_failures = value;
+    sunrealtype h = 0.0;
+    CVodeGetLastStep(memory, &h);
+    s.last_step_s = h;
+    return s;
+  }
+};
+
+CvodeIntegrator::CvodeIntegrator(const OdeSystem& system, IntegratorOptions options)
+    : impl_(std::make_unique<Impl>(system, std::move(options))) {
+  Impl& m = *impl_;
+  const auto n = static_cast<sunindextype>(system.size());
+  if (static_cast<int>(m.options.abs_tol.size()) != system.size()) {
+    throw std::invalid_argument("IntegratorOptions.abs_tol needs one tolerance per state");
+  }
+  check(SUNContext_Create(nullptr, &m.context), "SUNContext_Create");
+  m.y = N_VNew_Serial(n, m.context);
+  m.abs_tol = N_VNew_Serial(n, m.context);
+  for (sunindextype i = 0; i < n; ++i) {
+    NV_Ith_S(m.y, i) = 0.0;
+    NV_Ith_S(m.abs_tol, i) = m.options.abs_tol[static_cast<std::size_t>(i)];
+  }
+  m.memory = CVodeCreate(CV_BDF, m.context);
+  if (m.memory == nullptr) throw std::runtime_error("CVodeCreate failed");
+  check(CVodeSetErrHandlerFn(m.memory, error_callback, &m.message), "CVodeSetErrHandlerFn");
+  m.matrix = SUNDenseMatrix(n, n, m.context);
+  m.solver = SUNLinSol_Dense(m.y, m.matrix, m.context);
+  m.roots_found.assign(static_cast<std::size_t>(system.root_count()), 0);
+}
+
+CvodeIntegrator::~CvodeIntegrator() {
+  Impl& m = *impl_;
+  if (m.memory != nullptr) CVodeFree(&m.memory);
+  if (m.solver != nullptr) SUNLinSolFree(m.solver);
+  if (m.matrix != nullptr) SUNMatDestroy(m.matrix);
+  if (m.abs_tol != nullptr) N_VDestroy(m.abs_tol);
+  if (m.y != nullptr) N_VDestroy(m.y);
+  if (m.context != nullptr) SUNContext_Free(&m.context);
+}
+
+void CvodeIntegrator::start(double t0, std::span<const double> y0,
+                            std::span<const int> root_directions) {
+  Impl& m = *impl_;
+  for (std::size_t i = 0; i < y0.size(); ++i) NV_Ith_S(m.y, static_cast<sunindextype>(i)) = y0[i];
+  if (!m.initialised) {
+    check(CVodeInit(m.memory, rhs_callback, t0, m.y), "CVodeInit");
+    check(CVodeSVtolerances(m.memory, m.options.rel_tol, m.abs_tol), "CVodeSVtolerances");
+    check(CVodeSetUserData(m.memory, const_cast<OdeSystem*>(&m.system)), "CVodeSetUserData");
+    check(CVodeSetLinearSolver(m.memory, m.solver, m.matrix), "CVodeSetLinearSolver");
+    check(CVodeSetMaxNumSteps(m.memory, m.options.max_steps_per_advance), "CVodeSetMaxNumSteps");
+    check(CVodeSetMaxOrd(m.memory, m.options.max_order), "CVodeSetMaxOrd");
+    if (m.options.max_step_s > 0.0) check(CVodeSetMaxStep(m.memory, m.options.max_step_s), "max step");
+    if (m.system.root_count() > 0) {
+      check(CVodeRootInit(m.memory, m.system.root_count(), root_callback), "CVodeRootInit");
+      check(CVodeSetNoInactiveRootWarn(m.memory), "CVodeSetNoInactiveRootWarn");
+    }
+    m.initialised = true;
+  } else {
+    const IntegratorStats s = m.segment_stats();
+    m.accumulated.steps += s.steps;
+    m.accumulated.rhs_evaluations += s.rhs_evaluations;
+    m.accumulated.jacobian_evaluations += s.jacobian_evaluations;
+    m.accumulated.error_test_failures += s.error_test_failures;
+    m.accumulated.nonlinear_failures += s.nonlinear_failures;
+    m.accumulated.restarts += 1;
+    check(CVodeReInit(m.memory, t0, m.y), "CVodeReInit");
+  }
+  if (m.system.root_count() > 0) {
+    std::vector<int> directions(root_directions.begin(), root_directions.end());
+    directions.resize(static_cast<std::size_t>(m.system.root_count()), 0);
+    check(CVodeSetRootDirection(m.memory, directions.data()), "CVodeSetRootDirection");
+  }
+}
+
+AdvanceResult CvodeIntegrator::advance(double t_out, double t_stop) {
+  Impl& m = *impl_;
+  AdvanceResult result;
+  CVodeSetStopTime(m.memory, t_stop);
+  sunrealtype t_reached = 0.0;
+  const int flag = CVode(m.memory, t_out, m.y, &t_reached, CV_NORMAL);
+  result.t = t_reached;
+  result.flag = flag;
+  if (flag == CV_ROOT_RETURN) {
+    result.outcome = AdvanceOutcome::kRoot;
+    CVodeGetRootInfo(m.memory, m.roots_found.data());
+  } else if (flag < 0) {
+    result.outcome = AdvanceOutcome::kFailure;
+    if (m.message.empty()) {
+      char* name = CVodeGetReturnFlagName(flag);  // allocated by CVODE
+      result.message = name;
+      std::free(name);
+    } else {
+      result.message = m.message;
+    }
+  } else {
+    result.outcome = AdvanceOutcome::kReached;
+  }
+  return result;
+}
+
+std::span<const double> CvodeIntegrator::state() const {
+  return {N_VGetArrayPointer(impl_->y), static_cast<std::size_t>(impl_->system.size())};
+}
+
+std::span<const int> CvodeIntegrator::root_info() { return impl_->roots_found; }
+
+IntegratorStats CvodeIntegrator::stats() const {
+  IntegratorStats s = impl_->segment_stats();
+  const IntegratorStats& a = impl_->accumulated;
+  s.steps += a.steps;
+  s.rhs_evaluations += a.rhs_evaluations;
+  s.jacobian_evaluations += a.jacobian_evaluations;
+  s.error_test_failures += a.error_test_failures;
+  s.nonlinear_failures += a.nonlinear_failures;
+  s.restarts = a.restarts;
+  return s;
+}
+
+}  // namespace airsusp::sim

@@ -1,0 +1,495 @@
+#include "airsusp/sim/simulation.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "airsusp/physics/air_spring.hpp"
+
+namespace airsusp::sim {
+
+using physics::ActiveState;
+using physics::kBodyPosition;
+using physics::kBodyVelocity;
+using physics::kPressure;
+using physics::kWheelPosition;
+using physics::kWheelVelocity;
+
+const char* to_string(SuspensionSystem system) {
+  return system == SuspensionSystem::kActive ? "active" : "passive";
+}
+
+const char* to_string(RunStatus status) {
+  switch (status) {
+    case RunStatus::kOk: return "ok";
+    case RunStatus::kActuatorLimit: return "actuator_limit";
+    case RunStatus::kNonPhysicalState: return "non_physical_state";
+    case RunStatus::kSolverFailure: return "solver_failure";
+  }
+  return "unknown";
+}
+
+std::vector<std::string> trace_columns(SuspensionSystem system) {
+  std::vector<std::string> names = {"t_s",        "road_m",        "body_m",
+                                    "body_vel_m_s", "wheel_m",     "wheel_vel_m_s",
+                                    "travel_m",   "body_accel_m_s2", "tyre_force_N",
+                                    "body_force_N", "roll_deg"};
+  if (system == SuspensionSystem::kActive) {
+    for (const char* n : {"pressure_Pa_abs", "u_V", "mass_flow_kg_s", "filter_m", "road_mode",
+                          "m1_m", "m2_m"}) {
+      names.emplace_back(n);
+    }
+  }
+  return names;
+}
+
+namespace {
+
+constexpr int kActiveStates = 6;  // x1..x4, P, x̄3
+constexpr int kFilter = 5;
+
+enum ActiveRoot : int {
+  kRootAdaptation = 0,
+  kRootPressureLow = 1,
+  kRootPressureHigh = 2,
+  kRootInversion = 3,
+  kRootVolume = 4,
+  kRootPressureZero = 5,
+  kActiveRootCount = 6,
+};
+
+bool all_finite(const double* y, int n) {
+  for (int i = 0; i < n; ++i) {
+    if (!std::isfinite(y[i])) return false;
+  }
+  return true;
+}
+
+/// Inputs held by a system within one integration segment.
+struct SegmentInputs {
+  const physics::Road* road = nullptr;
+  const physics::BodyForce* force = nullptr;
+  double segment_start_s = 0.0;
+
+  physics::PlantInputs at(double t) const {
+    return {road->height_m(t), force->force_in_segment_N(segment_start_s)};
+  }
+};
+
+/// Plant, law and filter in closed loop: y = (x1, x2, x3, x4, P, x̄3).
+class ActiveClosedLoop final : public OdeSystem {
+ public:
+  ActiveClosedLoop(const RunSetup& setup, const control::RoadAdaptation& adaptation)
+      : plant_(setup.active),
+        law_(setup.active, setup.gains),
+        adaptation_(adaptation),
+        inversion_limit_V_(setup.inversion_limit_V),
+        min_volume_m3_(setup.min_volume_fraction * setup.active.spring.static_volume_m3) {
+    inputs.road = setup.road.get();
+    inputs.force = &setup.body_force;
+  }
+
+  int size() const override { return kActiveStates; }
+  int root_count() const override { return kActiveRootCount; }
+
+  int rhs(double t, const double* y, double* ydot) const override {
+    if (!all_finite(y, kActiveStates)) return 1;
+    const ActiveState x = plant_state(y);
+    const double travel = x[kBodyPosition] - x[kWheelPosition];
+    if (x[kPressure] <= 0.0 ||
+        physics::air_spring_volume_m3(plant_.params().spring, travel) <= 0.0) {
+      return 1;
+    }
+    const control::BacksteppingOutput law = law_.evaluate(x, y[kFilter], adaptation_.band());
+    if (!law.feasible || !std::isfinite(law.command_V)) return 1;
+    const ActiveState dx = plant_.derivatives(x, law.command_V, inputs.at(t));
+    for (int i = 0; i < 5; ++i) ydot[i] = dx[static_cast<std::size_t>(i)];
+    ydot[kFilter] = law.filter_rate_m_s;
+    return all_finite(ydot, kActiveStates) ? 0 : 1;
+  }
+
+  int roots(double, const double* y, double* g) const override {
+    const ActiveState x = plant_state(y);
+    const double travel = x[kBodyPosition] - x[kWheelPosition];
+    const auto& spring = plant_.params().spring;
+    g[kRootAdaptation] = adaptation_.threshold_function(travel);
+    g[kRootPressureLow] = x[kPressure] - spring.min_pressure_Pa;
+    g[kRootPressureHigh] = x[kPressure] - spring.max_pressure_Pa;
+    const control::BacksteppingOutput law = law_.evaluate(x, y[kFilter], adaptation_.band());
+    const double command = law.feasible ? std::fabs(law.command_V) : HUGE_VAL;
+    g[kRootInversion] = inversion_limit_V_ - command;
+    g[kRootVolume] = physics::air_spring_volume_m3(spring, travel) - min_volume_m3_;
+    g[kRootPressureZero] = x[kPressure];
+    return 0;
+  }
+
+  static ActiveState plant_state(const double* y) { return {y[0], y[1], y[2], y[3], y[4]}; }
+
+  const physics::ActivePlant& plant() const { return plant_; }
+  const control::BacksteppingController& law() const { return law_; }
+
+  SegmentInputs inputs;
+
+ private:
+  physics::ActivePlant plant_;
+  control::BacksteppingController law_;
+  const control::RoadAdaptation& adaptation_;
+  double inversion_limit_V_;
+  double min_volume_m3_;
+};
+
+/// The passive reference: y = (x1, x2, x3, x4).
+class PassiveLoop final : public OdeSystem {
+ public:
+  explicit PassiveLoop(const RunSetup& setup) : plant_(setup.passive) {
+    inputs.road = setup.road.get();
+    inputs.force = &setup.body_force;
+  }
+  int size() const override { return 4; }
+  int rhs(double t, const double* y, double* ydot) const override {
+    const physics::PassiveState x{y[0], y[1], y[2], y[3]};
+    const physics::PassiveState dx = plant_.derivatives(x, inputs.at(t));
+    for (int i = 0; i < 4; ++i) ydot[i] = dx[static_cast<std::size_t>(i)];
+    return all_finite(ydot, 4) ? 0 : 1;
+  }
+  const physics::PassivePlant& plant() const { return plant_; }
+  SegmentInputs inputs;
+
+ private:
+  physics::PassivePlant plant_;
+};
+
+double roll_deg(double body_m, double track_m) {
+  return std::atan(2.0 * body_m / track_m) * 180.0 / std::numbers::pi;
+}
+
+/// Times in (0, duration) at which the inputs are not smooth, ascending, unique.
+std::vector<double> input_breakpoints(const RunSetup& setup) {
+  std::vector<double> times = setup.road->breakpoints_s();
+  for (double t : setup.body_force.breakpoints_s()) times.push_back(t);
+  std::sort(times.begin(), times.end());
+  times.erase(std::unique(times.begin(), times.end()), times.end());
+  std::erase_if(times, [&](double t) { return t <= 0.0 || t >= setup.duration_s; });
+  return times;
+}
+
+IntegratorOptions integrator_options(const SolverOptions& s, SuspensionSystem system) {
+  IntegratorOptions o;
+  o.rel_tol = s.rel_tol;
+  o.max_order = s.max_order;
+  o.abs_tol = {s.abs_tol_position_m, s.abs_tol_velocity_m_s, s.abs_tol_position_m,
+               s.abs_tol_velocity_m_s};
+  if (system == SuspensionSystem::kActive) {
+    o.abs_tol.push_back(s.abs_tol_pressure_Pa);
+    o.abs_tol.push_back(s.abs_tol_position_m);
+  }
+  return o;
+}
+
+/// The driver shared by both systems: segments between known discontinuities, a fixed
+/// output grid, events, budget.
+class Runner {
+ public:
+  explicit Runner(const RunSetup& setup)
+      : setup_(setup), adaptation_(setup.adaptation), started_(std::chrono::steady_clock::now()) {
+    result_.name = setup.name;
+    result_.system = setup.system;
+    result_.trace = Trace(trace_columns(setup.system));
+    if (setup.system == SuspensionSystem::kActive) {
+      active_ = std::make_unique<ActiveClosedLoop>(setup, adaptation_);
+      system_ = active_.get();
+    } else {
+      passive_ = std::make_unique<PassiveLoop>(setup);
+      system_ = passive_.get();
+    }
+    integrator_ = std::make_unique<CvodeIntegrator>(*system_,
+                                                    integrator_options(setup.solver, setup.system));
+  }
+
+  RunResult run() {
+    const double duration = setup_.duration_s;
+    const double rate = setup_.sample_rate_Hz;
+    const auto samples = static_cast<long>(std::floor(duration * rate + 1e-9)) + 1;
+    result_.trace.reserve(static_cast<std::size_t>(samples) + 1);
+    const std::vector<double> breakpoints = input_breakpoints(setup_);
+
+    std::vector<double> y(static_cast<std::size_t>(system_->size()), 0.0);
+    if (active_) y[kPressure] = active_->plant().static_pressure();
+    if (active_) {
+      const double p = y[kPressure];
+      const auto& spring = setup_.active.spring;
+      if (p < spring.min_pressure_Pa) enter_low(0.0);
+      if (p > spring.max_pressure_Pa) enter_high(0.0);
+    }
+
+    double t = 0.0;
+    restart(t, y);
+    if (!record_sample(t, y)) return finish(t);
+    long next_sample = 1;
+    std::size_t next_break = 0;
+
+    while (t < duration) {
+      const double deadline = active_ ? adaptation_.deadline_s() : HUGE_VAL;
+      double t_stop = next_break < breakpoints.size() ? breakpoints[next_break] : duration;
+      t_stop = std::min({t_stop, duration, std::max(deadline, t)});
+      const double t_sample =
+          next_sample < samples ? static_cast<double>(next_sample) / rate : HUGE_VAL;
+      const double t_out = std::min(t_sample, t_stop);
+
+      const AdvanceResult step = integrator_->advance(t_out, t_stop);
+      t = step.t;
+      const auto state = integrator_->state();
+      y.assign(state.begin(), state.end());
+
+      if (step.outcome == AdvanceOutcome::kFailure) {
+        const IntegratorStats s = integrator_->stats();
+        return fail(RunStatus::kSolverFailure, t,
+                    fmt::format("integrator failed at t = {:.6f} s (last step {:.3g} s) {}: {}",
+                                t, s.last_step_s, describe_state(y), step.message));
+      }
+      if (!within_budget(t)) return finish(t);
+
+      if (step.outcome == AdvanceOutcome::kRoot) {
+        if (!handle_roots(t, y)) return finish(t);
+        continue;
+      }
+      if (t == t_sample) {
+        if (!record_sample(t, y)) return finish(t);
+        ++next_sample;
+      }
+      if (t == t_stop && t < duration) {
+        if (next_break < breakpoints.size() && t == breakpoints[next_break]) ++next_break;
+        if (t == deadline) {
+          const double travel = y[kBodyPosition] - y[kWheelPosition];
+          if (adaptation_.on_deadline(travel, t)) log_mode(t);
+        }
+        restart(t, y);
+      }
+    }
+    return finish(t);
+  }
+
+ private:
+  void restart(double t, const std::vector<double>& y) {
+    if (active_) active_->inputs.segment_start_s = t;
+    if (passive_) passive_->inputs.segment_start_s = t;
+    std::array<int, kActiveRootCount> directions{};
+    if (active_) {
+      directions[kRootAdaptation] = adaptation_.threshold_direction();
+      directions[kRootInversion] = -1;
+      directions[kRootVolume] = -1;
+      directions[kRootPressureZero] = -1;
+    }
+    integrator_->start(t, y, directions);
+  }
+
+  bool within_budget(double t) {
+    const IntegratorStats s = integrator_->stats();
+    if (s.steps > setup_.solver.max_steps) {
+      fail(RunStatus::kSolverFailure, t,
+           fmt::format("step budget of {} steps exhausted at t = {:.6f} s (step {:.3g} s)",
+                       setup_.solver.max_steps, t, s.last_step_s));
+      return false;
+    }
+    const double elapsed = seconds_since_start();
+    if (elapsed > setup_.solver.max_wall_time_s) {
+      fail(RunStatus::kSolverFailure, t,
+           fmt::format("wall-time budget of {:.3g} s exhausted at t = {:.6f} s (step {:.3g} s)",
+                       setup_.solver.max_wall_time_s, t, s.last_step_s));
+      return false;
+    }
+    return true;
+  }
+
+  /// Returns false when the run ends here.
+  bool handle_roots(double t, std::vector<double>& y) {
+    const auto info = integrator_->root_info();
+    const ActiveState x = ActiveClosedLoop::plant_state(y.data());
+    const double travel = x[kBodyPosition] - x[kWheelPosition];
+    const auto& spring = setup_.active.spring;
+    if (info[kRootVolume] != 0) {
+      fail(RunStatus::kNonPhysicalState, t,
+           fmt::format("air spring collapsed at t = {:.6f} s: travel {:.4f} m leaves {:.3g} % "
+                       "of V0 = {:.4g} m3 with A = {:.4g} m2 (V = 0 at travel {:.4f} m)",
+                       t, travel, 100.0 * setup_.min_volume_fraction, spring.static_volume_m3,
+                       spring.effective_area_m2,
+                       -spring.static_volume_m3 / spring.effective_area_m2));
+      return false;
+    }
+    if (info[kRootPressureZero] != 0) {
+      fail(RunStatus::kNonPhysicalState, t,
+           fmt::format("air-spring pressure reached zero at t = {:.6f} s", t));
+      return false;
+    }
+    if (info[kRootInversion] != 0) {
+      fail(RunStatus::kActuatorLimit, t, inversion_reason(t, y));
+      return false;
+    }
+    if (info[kRootPressureLow] < 0) enter_low(t);
+    if (info[kRootPressureLow] > 0) leave_low(t);
+    if (info[kRootPressureHigh] > 0) enter_high(t);
+    if (info[kRootPressureHigh] < 0) leave_high(t);
+    if (info[kRootAdaptation] != 0) {
+      if (adaptation_.on_threshold_crossed(travel, t)) {
+        log_mode(t);
+        restart(t, y);
+      }
+    }
+    return true;
+  }
+
+  std::string inversion_reason(double t, const std::vector<double>& y) const {
+    const ActiveState x = ActiveClosedLoop::plant_state(y.data());
+    const auto law = active_->law().evaluate(x, y[kFilter], adaptation_.band());
+    const bool charging = law.mass_flow_demand_kg_s > 0.0;
+    const double p_bar = x[kPressure] / 1e5;
+    const double other_bar = charging ? setup_.active.valve.supply_pressure_Pa / 1e5
+                                      : setup_.active.gas.atmospheric_pressure_Pa / 1e5;
+    return fmt::format(
+        "valve inversion singular at t = {:.6f} s: {} needs {:.4g} g/s but the spring is at "
+        "{:.4f} bar against {} {:.4g} bar, so |u| reached the limit of {:.4g} V",
+        t, charging ? "charging" : "venting", law.mass_flow_demand_kg_s * 1e3, p_bar,
+        charging ? "a supply of" : "an atmosphere of", other_bar, setup_.inversion_limit_V);
+  }
+
+  std::string describe_state(const std::vector<double>& y) const {
+    const double travel = y[kBodyPosition] - y[kWheelPosition];
+    if (!active_) return fmt::format("with travel {:.4f} m", travel);
+    const auto& spring = setup_.active.spring;
+    return fmt::format("with travel {:.4f} m, P = {:.4f} bar, V = {:.3g} % of V0", travel,
+                       y[kPressure] / 1e5,
+                       100.0 * physics::air_spring_volume_m3(spring, travel) /
+                           spring.static_volume_m3);
+  }
+
+  void enter_low(double t) {
+    auto& r = result_.pressure_range;
+    if (!r.first_below_s) r.first_below_s = t;
+    below_since_ = t;
+  }
+  void leave_low(double t) {
+    if (below_since_) result_.pressure_range.time_below_s += t - *below_since_;
+    below_since_.reset();
+  }
+  void enter_high(double t) {
+    auto& r = result_.pressure_range;
+    if (!r.first_above_s) r.first_above_s = t;
+    above_since_ = t;
+  }
+  void leave_high(double t) {
+    if (above_since_) result_.pressure_range.time_above_s += t - *above_since_;
+    above_since_.reset();
+  }
+
+  void log_mode(double t) {
+    result_.mode_switches.push_back({t, static_cast<int>(adaptation_.mode())});
+  }
+
+  /// Appends the signals at (t, y). Returns false (and ends the run) when the law has no
+  /// finite command there.
+  bool record_sample(double t, const std::vector<double>& y) {
+    const double road = setup_.road->height_m(t);
+    const double force = setup_.body_force.force_N(t);
+    std::array<double, 18> row{};
+    row[0] = t;
+    row[1] = road;
+    for (int i = 0; i < 4; ++i) row[2 + static_cast<std::size_t>(i)] = y[static_cast<std::size_t>(i)];
+    row[6] = y[kBodyPosition] - y[kWheelPosition];
+    const double tyre_stiffness = setup_.system == SuspensionSystem::kActive
+                                      ? setup_.active.car.tyre_stiffness_N_m
+                                      : setup_.passive.car.tyre_stiffness_N_m;
+    row[8] = tyre_stiffness * (road - y[kWheelPosition]);
+    row[9] = force;
+    row[10] = roll_deg(y[kBodyPosition], setup_.track_width_m);
+    std::size_t width = 11;
+    const physics::PlantInputs inputs{road, force};
+    if (active_) {
+      const ActiveState x = ActiveClosedLoop::plant_state(y.data());
+      const auto law = active_->law().evaluate(x, y[kFilter], adaptation_.band());
+      if (!law.feasible || !std::isfinite(law.command_V)) {
+        fail(RunStatus::kActuatorLimit, t, inversion_reason(t, y));
+        return false;
+      }
+      const ActiveState dx = active_->plant().derivatives(x, law.command_V, inputs);
+      row[7] = dx[kBodyVelocity];
+      row[11] = x[kPressure];
+      row[12] = law.command_V;
+      row[13] = physics::valve_mass_flow_kg_s(setup_.active.valve, setup_.active.gas,
+                                              law.command_V, x[kPressure]);
+      row[14] = y[kFilter];
+      row[15] = static_cast<double>(adaptation_.mode());
+      row[16] = adaptation_.band().m1_m;
+      row[17] = adaptation_.band().m2_m;
+      width = 18;
+    } else {
+      const physics::PassiveState x{y[0], y[1], y[2], y[3]};
+      row[7] = passive_->plant().derivatives(x, inputs)[kBodyVelocity];
+    }
+    if (!all_finite(row.data(), static_cast<int>(width))) {
+      fail(RunStatus::kSolverFailure, t,
+           fmt::format("a signal is not finite at t = {:.6f} s", t));
+      return false;
+    }
+    result_.trace.append(std::span<const double>(row.data(), width));
+    return true;
+  }
+
+  RunResult fail(RunStatus status, double t, std::string reason) {
+    result_.status = status;
+    result_.reason = std::move(reason);
+    return finish(t);
+  }
+
+  RunResult finish(double t) {
+    if (finished_) return result_;
+    finished_ = true;
+    leave_low(t);
+    leave_high(t);
+    result_.t_end_s = t;
+    const auto state = integrator_->state();
+    result_.final_state.assign(state.begin(), state.end());
+    // A run that ends between samples closes its trace with the state where it ended.
+    const auto& times = result_.trace.column(0);
+    if (result_.status != RunStatus::kOk && !times.empty() && times.back() < t) {
+      std::vector<double> y(state.begin(), state.end());
+      const RunStatus status = result_.status;
+      const std::string reason = result_.reason;
+      record_sample(t, y);
+      result_.status = status;
+      result_.reason = reason;
+    }
+    result_.solver_stats = integrator_->stats();
+    result_.wall_time_s = seconds_since_start();
+    return result_;
+  }
+
+  double seconds_since_start() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
+  }
+
+  const RunSetup& setup_;
+  control::RoadAdaptation adaptation_;
+  std::chrono::steady_clock::time_point started_;
+  std::unique_ptr<ActiveClosedLoop> active_;
+  std::unique_ptr<PassiveLoop> passive_;
+  const OdeSystem* system_ = nullptr;
+  std::unique_ptr<CvodeIntegrator> integrator_;
+  RunResult result_;
+  std::optional<double> below_since_;
+  std::optional<double> above_since_;
+  bool finished_ = false;
+};
+
+}  // namespace
+
+RunResult simulate(const RunSetup& setup) {
+  Runner runner(setup);
+  return runner.run();
+}
+
+}  // namespace airsusp::sim

@@ -1,0 +1,17 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# airsusp_add_test(<name> <source>...): one GoogleTest program, its tests registered in CTest.
+function(airsusp_add_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE airsusp::core GTest::gtest GTest::gtest_main airsusp_warnings)
+  target_compile_definitions(${name} PRIVATE
+    AIRSUSP_SHARED_DIR="${AIRSUSP_SHARED_DIR}"
+    AIRSUSP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+add_subdirectory(physics)
+add_subdirectory(control)
+add_subdirectory(sim)
+add_subdirectory(experiments)
