@@ -11,6 +11,10 @@ add_library(airsusp_core
   metrics/run_metrics.cpp
   experiments/thesis_tests.cpp
   io/atomic_file.cpp
+  io/csv_writer.cpp
+  io/summary.cpp
+  io/figures.cpp
+  experiments/reproduce.cpp
 )
 add_library(airsusp::core ALIAS airsusp_core)
 target_include_directories(airsusp_core PUBLIC

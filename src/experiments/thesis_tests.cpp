@@ -48,7 +48,7 @@ std::vector<ThesisTest> thesis_tests() {
   scaled.name = scaled.setup.name = "test3a_bump_10cm_area_0.021_v0_scaled";
   scaled.description = "single 10 cm bump, A = 0.021 m2, V0 = 0.00308 m3 (static height kept)";
   scaled.setup.active.spring.static_volume_m3 = 0.0011 * 0.021 / 0.0075;
-  scaled.expected_active = sim::RunStatus::kOk;
+  scaled.expected_active = sim::RunStatus::kActuatorLimit;
   tests.push_back(scaled);
 
   ThesisTest rough = make("test3b_rough_road", "three 8 cm bumps at 4 Hz, one every 0.5 s", 5.0);

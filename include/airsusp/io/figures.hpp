@@ -1,0 +1,37 @@
+#pragma once
+/// Figures as SVG, drawn by gnuplot from the CSV files of the runs.
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace airsusp::io {
+
+/// One curve: column `y_column` (1-based) of a CSV against column `x_column`, times `scale`.
+struct Series {
+  std::string label;
+  std::filesystem::path csv;  ///< relative to the figure folder's parent or absolute
+  int x_column = 1;
+  int y_column = 2;
+  double scale = 1.0;
+  bool dashed = false;
+};
+
+struct Figure {
+  std::string file_name;  ///< e.g. "fig5_8_travel_5cm.svg"
+  std::string title;
+  std::string x_label;    ///< with unit, e.g. "time [s]"
+  std::string y_label;    ///< with unit
+  std::vector<Series> series;
+};
+
+/// Draws every figure into `folder` with one gnuplot process. Each SVG is written under a
+/// temporary name and renamed when gnuplot has finished. Throws std::runtime_error with
+/// gnuplot's message when gnuplot is missing or fails; no partial figure is left then.
+void render_figures(const std::vector<Figure>& figures, const std::filesystem::path& folder);
+
+/// The gnuplot script for the figures, with the output names given (for tests).
+std::string gnuplot_script(const std::vector<Figure>& figures,
+                           const std::vector<std::filesystem::path>& outputs);
+
+}  // namespace airsusp::io

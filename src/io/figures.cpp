@@ -1,0 +1,109 @@
+#include "airsusp/io/figures.hpp"
+
+#include <fmt/format.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <iterator>
+#include <sstream>
+#include <stdexcept>
+
+#include "airsusp/io/atomic_file.hpp"
+
+namespace airsusp::io {
+
+namespace {
+
+/// A gnuplot single-quoted string: inside it only the quote itself needs doubling.
+std::string quoted(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) {
+    out += c;
+    if (c == '\'') out += '\'';
+  }
+  return out + "'";
+}
+
+std::string shell_quoted(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) {
+    if (c == '\'') {
+      out += "'\\''";
+    } else {
+      out += c;
+    }
+  }
+  return out + "'";
+}
+
+constexpr const char* kColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd",
+                                    "#ff7f0e", "#8c564b", "#17becf", "#7f7f7f"};
+
+}  // namespace
+
+std::string gnuplot_script(const std::vector<Figure>& figures,
+                           const std::vector<std::filesystem::path>& outputs) {
+  fmt::memory_buffer out;
+  auto add = [&](const std::string& s) { fmt::format_to(std::back_inserter(out), "{}\n", s); };
+  add("set terminal svg size 900,520 dynamic enhanced font 'sans,13' linewidth 1.5");
+  add("set datafile separator ','");
+  add("set datafile columnheaders");
+  add("set grid lc rgb '#dddddd'");
+  add("set key top right box opaque");
+  add("set border lw 1");
+  for (std::size_t f = 0; f < figures.size(); ++f) {
+    const Figure& fig = figures[f];
+    add("set output " + quoted(outputs[f].string()));
+    add("set title " + quoted(fig.title) + " noenhanced");
+    add("set xlabel " + quoted(fig.x_label));
+    add("set ylabel " + quoted(fig.y_label));
+    std::string plot = "plot ";
+    for (std::size_t i = 0; i < fig.series.size(); ++i) {
+      const Series& s = fig.series[i];
+      plot += fmt::format(
+          "{}{} using {}:(${}*{:.10g}) with lines lw {} dt {} lc rgb '{}' title {} noenhanced",
+          i == 0 ? "" : ", ", quoted(s.csv.string()), s.x_column, s.y_column, s.scale,
+          s.dashed ? 1.5 : 2.0, s.dashed ? 2 : 1, kColours[i % std::size(kColours)],
+          quoted(s.label));
+    }
+    add(plot);
+    add("unset output");
+  }
+  return fmt::to_string(out);
+}
+
+void render_figures(const std::vector<Figure>& figures, const std::filesystem::path& folder) {
+  std::filesystem::create_directories(folder);
+  std::vector<std::filesystem::path> temporaries;
+  for (const Figure& fig : figures) temporaries.push_back(temporary_sibling(folder / fig.file_name));
+  const std::filesystem::path script = temporary_sibling(folder / "figures.gp");
+  const std::filesystem::path errors = temporary_sibling(folder / "gnuplot.err");
+  auto clean = [&] {
+    std::error_code ec;
+    for (const auto& t : temporaries) std::filesystem::remove(t, ec);
+    std::filesystem::remove(script, ec);
+    std::filesystem::remove(errors, ec);
+  };
+  {
+    std::ofstream s(script);
+    s << gnuplot_script(figures, temporaries);
+  }
+  const std::string command = "gnuplot " + shell_quoted(script.string()) + " 2>" +
+                              shell_quoted(errors.string());
+  const int status = std::system(command.c_str());
+  if (status != 0) {
+    std::ifstream e(errors);
+    std::stringstream message;
+    message << e.rdbuf();
+    clean();
+    throw std::runtime_error("gnuplot failed drawing the figures in " + folder.string() +
+                             (message.str().empty() ? std::string(" (is gnuplot installed?)")
+                                                    : ": " + message.str()));
+  }
+  for (std::size_t f = 0; f < figures.size(); ++f) {
+    std::filesystem::rename(temporaries[f], folder / figures[f].file_name);
+  }
+  clean();
+}
+
+}  // namespace airsusp::io
