@@ -74,7 +74,7 @@ std::string summary_markdown(const std::vector<SummaryEntry>& entries) {
   line("# airsusp reproduction of the thesis' tests");
   line("");
   line("Maxima over each run; travel is positive in extension. Improvement = 1 − |active| / "
-       "|passive|.");
+       "|passive|, given only where both runs reached the same end time.");
   for (const std::string& test : order) {
     const auto& runs = by_test[test];
     const SummaryEntry* p = runs.count("passive") ? runs.at("passive") : nullptr;
@@ -92,24 +92,24 @@ std::string summary_markdown(const std::vector<SummaryEntry>& entries) {
       double metrics::RunMetrics::*field;
       const char* unit;
       int digits;
-      bool improvement;
     };
     const Row rows[] = {
-        {"max \\|body acceleration\\|", &metrics::RunMetrics::max_abs_body_accel_m_s2, "m/s²", 3,
-         true},
-        {"RMS body acceleration", &metrics::RunMetrics::rms_body_accel_m_s2, "m/s²", 3, true},
-        {"max suspension travel (extension)", &metrics::RunMetrics::max_travel_m, "m", 4, true},
-        {"min suspension travel (compression)", &metrics::RunMetrics::min_travel_m, "m", 4, true},
-        {"max \\|roll angle\\|", &metrics::RunMetrics::max_abs_roll_deg, "°", 2, true},
-        {"max \\|dynamic tyre load\\|", &metrics::RunMetrics::max_abs_tyre_force_N, "N", 0, true},
+        {"max \\|body acceleration\\|", &metrics::RunMetrics::max_abs_body_accel_m_s2, "m/s²", 3},
+        {"RMS body acceleration", &metrics::RunMetrics::rms_body_accel_m_s2, "m/s²", 3},
+        {"max suspension travel (extension)", &metrics::RunMetrics::max_travel_m, "m", 4},
+        {"min suspension travel (compression)", &metrics::RunMetrics::min_travel_m, "m", 4},
+        {"max \\|roll angle\\|", &metrics::RunMetrics::max_abs_roll_deg, "°", 2},
+        {"max \\|dynamic tyre load\\|", &metrics::RunMetrics::max_abs_tyre_force_N, "N", 0},
     };
     for (const Row& r : rows) {
       const std::string pv = p ? number(p->metrics.*(r.field), r.unit, r.digits) : "–";
       const std::string av = a ? number(a->metrics.*(r.field), r.unit, r.digits) : "–";
+      // Runs that ended at different times are not compared: the shorter saw less road.
+      const bool comparable = p && a && p->metrics.t_end_s == a->metrics.t_end_s;
       const std::string imp =
-          (p && a) ? fmt::format("{:.1f} %", metrics::improvement_percent(p->metrics.*(r.field),
+          comparable ? fmt::format("{:.1f} %", metrics::improvement_percent(p->metrics.*(r.field),
                                                                            a->metrics.*(r.field)))
-                   : "–";
+                   : "n/a";
       line(fmt::format("| {} | {} | {} | {} |", r.name, pv, av, imp));
     }
     if (a && a->metrics.u_min_V) {

@@ -1,1 +1,2 @@
 # Tests of include/airsusp/control
+airsusp_add_test(control_backstepping_test backstepping_test.cpp)

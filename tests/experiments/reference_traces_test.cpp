@@ -87,8 +87,8 @@ TEST_F(ReferenceTraces, PassiveTest2MatchesAtEverySample) {
   EXPECT_LT(accel.max_abs, 0.05) << "at t = " << accel.at_t;
   EXPECT_LT(travel.max_abs, 0.5e-3) << "at t = " << travel.at_t;
   // Two accurate solutions of a linear system agree far better than the SPEC's tolerance.
-  EXPECT_LT(accel.max_abs, 1e-3) << "at t = " << accel.at_t;
-  EXPECT_LT(travel.max_abs, 1e-6) << "at t = " << travel.at_t;
+  EXPECT_LT(accel.max_abs, 1e-4) << "at t = " << accel.at_t;
+  EXPECT_LT(travel.max_abs, 1e-7) << "at t = " << travel.at_t;
 }
 
 TEST_F(ReferenceTraces, ActiveTest2MatchesAtEverySample) {
