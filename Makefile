@@ -1,5 +1,6 @@
 # The two commands a user types: `make reproduce` and `make test`.
 # Both install missing Debian packages, configure and build first.
+MAKEFLAGS += --no-print-directory
 PRESET ?= ci
 BUILD  := build/$(PRESET)
 OUT    ?= results
