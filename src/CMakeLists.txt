@@ -4,16 +4,22 @@ add_library(airsusp_core
   physics/quarter_car.cpp
   physics/road.cpp
   physics/body_force.cpp
+  physics/road_profiles.cpp
+  physics/iso8608.cpp
   control/backstepping.cpp
   control/road_adaptation.cpp
   sim/cvode_integrator.cpp
   sim/simulation.cpp
   metrics/run_metrics.cpp
+  metrics/iso2631.cpp
   experiments/thesis_tests.cpp
   io/atomic_file.cpp
   io/csv_writer.cpp
   io/summary.cpp
   io/figures.cpp
+  io/profile_csv.cpp
+  io/run_figures.cpp
+  io/report_html.cpp
   experiments/reproduce.cpp
 )
 add_library(airsusp::core ALIAS airsusp_core)

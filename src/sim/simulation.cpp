@@ -77,7 +77,7 @@ struct SegmentInputs {
   double segment_start_s = 0.0;
 
   physics::PlantInputs at(double t) const {
-    return {road->height_m(t), force->force_in_segment_N(segment_start_s)};
+    return {road->height_m(t), force->force_in_segment_N(t, segment_start_s)};
   }
 };
 

@@ -19,10 +19,12 @@ class BodyForce {
   explicit BodyForce(std::vector<ForcePulse> pulses) : pulses_(std::move(pulses)) {}
   /// Force at time t [s], in N. A pulse holds on [start, end).
   double force_N(double t_s) const;
-  /// Force inside an integration segment that starts at `segment_start_s` and crosses no
-  /// breakpoint: the right limit at the segment start, so the end point of a segment never
-  /// sees the jump that opens the next one.
-  double force_in_segment_N(double segment_start_s) const { return force_N(segment_start_s); }
+  /// Force at time t inside an integration segment that starts at `segment_start_s` and
+  /// crosses no breakpoint: jumps take their right limit at the segment start, so the end
+  /// point of a segment never sees the jump that opens the next one.
+  double force_in_segment_N(double /*t_s*/, double segment_start_s) const {
+    return force_N(segment_start_s);
+  }
   /// Instants [s] where the force jumps, ascending.
   std::vector<double> breakpoints_s() const;
   bool empty() const { return pulses_.empty(); }
