@@ -5,7 +5,7 @@ PRESET ?= ci
 BUILD  := build/$(PRESET)
 OUT    ?= results
 
-.PHONY: all deps configure build reproduce test bench clean
+.PHONY: all deps configure build reproduce test fuzz bench clean
 
 all: build
 
@@ -21,8 +21,15 @@ build: configure
 reproduce: build
 	@$(BUILD)/apps/airsusp reproduce --out $(OUT)
 
-test: build
+test: build fuzz
 	@ctest --preset $(PRESET)
+
+# The libFuzzer target of the scenario loader, built with Clang and run for a bounded
+# number of inputs (its own build tree).
+fuzz: deps
+	@cmake --preset fuzz >/dev/null
+	@cmake --build --preset fuzz
+	@ctest --preset fuzz
 
 bench: build
 	@./bench/reproduce_time $(BUILD)

@@ -5,36 +5,61 @@
 
 #include <cstdio>
 #include <exception>
+#include <set>
 #include <string>
+#include <vector>
 
 #include "airsusp/experiments/reproduce.hpp"
+#include "airsusp/experiments/run_scenarios.hpp"
+#include "airsusp/io/scenario_file.hpp"
+#include "progress_bar.hpp"
 
 namespace {
 
 constexpr int kExitUnexpected = 1;  // a run ended other than expected, or output failed
-constexpr int kExitUsage = 2;       // bad command line or input
+constexpr int kExitBadInput = 2;    // bad command line or scenario
 
-int run_reproduce(const std::string& out_dir, bool figures, bool quiet) {
-  airsusp::experiments::ReproduceOptions options;
-  options.out_dir = out_dir;
-  options.figures = figures;
-  const auto report = airsusp::experiments::reproduce(options);
-  if (!quiet) {
-    std::fputs(report.summary_markdown.c_str(), stdout);
-    std::fputs("\n", stdout);
-    for (const auto& run : report.runs) {
-      if (run.result.status != run.expected) {
-        fmt::print("UNEXPECTED: {}/{} ended {} (expected {}): {}\n", run.test,
-                   airsusp::sim::to_string(run.result.system),
-                   airsusp::sim::to_string(run.result.status),
-                   airsusp::sim::to_string(run.expected), run.result.reason);
-      }
+using airsusp::experiments::RunReport;
+
+/// The summary, the unexpected ends and the timing, as `run` and `reproduce` print them.
+void print_report(const RunReport& report, const std::string& out_dir, bool figures) {
+  std::fputs(report.summary_markdown.c_str(), stdout);
+  std::fputs("\n", stdout);
+  for (const auto& run : report.runs) {
+    if (run.result.status != run.expected) {
+      fmt::print("UNEXPECTED: {}/{} ended {} (expected {}): {}\n", run.scenario,
+                 airsusp::sim::to_string(run.result.system),
+                 airsusp::sim::to_string(run.result.status), airsusp::sim::to_string(run.expected),
+                 run.result.reason);
     }
-    fmt::print("{} runs simulated in {:.3f} s; outputs{} written to {} in {:.3f} s\n",
-               report.runs.size(), report.simulation_seconds, figures ? " and figures" : "",
-               out_dir, report.output_seconds);
   }
-  return report.all_as_expected ? 0 : kExitUnexpected;
+  fmt::print("{} runs simulated in {:.3f} s; outputs{} written to {} in {:.3f} s\n",
+             report.runs.size(), report.simulation_seconds, figures ? " and figures" : "",
+             out_dir, report.output_seconds);
+}
+
+std::vector<airsusp::io::Override> parse_overrides(const std::vector<std::string>& sets) {
+  std::vector<airsusp::io::Override> overrides;
+  for (const auto& s : sets) overrides.push_back(airsusp::io::parse_override(s));
+  return overrides;
+}
+
+/// Loads every file; all must be valid before anything runs.
+std::vector<airsusp::sim::Scenario> load_all(const std::vector<std::string>& files,
+                                             const std::vector<std::string>& sets) {
+  const auto overrides = parse_overrides(sets);
+  std::vector<airsusp::sim::Scenario> scenarios;
+  std::set<std::string> names;
+  for (const auto& file : files) {
+    scenarios.push_back(airsusp::io::load_scenario_file(file, overrides));
+    if (!names.insert(scenarios.back().name).second) {
+      throw airsusp::io::ScenarioError(
+          fmt::format("{}: name: value '{}' is already the name of another scenario given; "
+                      "outputs would overwrite each other",
+                      file, scenarios.back().name));
+    }
+  }
+  return scenarios;
 }
 
 }  // namespace
@@ -43,29 +68,101 @@ int main(int argc, char** argv) {
   CLI::App app{"airsusp - simulation and control of active pneumatic (air-spring) suspensions"};
   app.set_version_flag("--version", std::string("airsusp ") + AIRSUSP_VERSION);
   app.require_subcommand(1);
-  app.footer("Examples:\n  airsusp reproduce\n  airsusp reproduce --out /tmp/thesis --no-figures");
+  app.footer(
+      "Examples:\n"
+      "  airsusp reproduce                          # the thesis' tests into results/\n"
+      "  airsusp defaults > my.yaml                 # every key, default and unit\n"
+      "  airsusp run my.yaml --out out              # run a scenario\n"
+      "  airsusp run my.yaml --set road.type=iso8608 --set road.speed_m_s=25\n"
+      "  airsusp check scenarios/*.yaml             # validate only");
+
+  bool quiet = false;
+  bool no_figures = false;
+  std::string out_dir = "results";
+  std::vector<std::string> files;
+  std::vector<std::string> sets;
 
   auto* reproduce = app.add_subcommand(
       "reproduce", "Run the thesis' tests 1, 2, 3a and 3b, active and passive; write CSV, "
-                   "summary.json, summary.md and figures");
-  std::string out_dir = "results";
-  bool no_figures = false;
-  bool quiet = false;
+                   "summary.json, summary.md, figures and index.html");
   reproduce->add_option("--out", out_dir, "Output folder (created when missing)")
       ->capture_default_str();
   reproduce->add_flag("--no-figures", no_figures, "Skip the gnuplot figures");
   reproduce->add_flag("-q,--quiet", quiet, "Print nothing but errors");
   reproduce->footer("Example:\n  airsusp reproduce --out results");
 
+  auto* run = app.add_subcommand("run", "Run scenario files and write their results");
+  run->add_option("files", files, "Scenario files (YAML)")->required();
+  run->add_option("--out", out_dir, "Output folder (created when missing)")->capture_default_str();
+  run->add_option("--set", sets, "Override a key: key.path=value (repeatable)");
+  run->add_flag("--no-figures", no_figures, "Skip the gnuplot figures");
+  run->add_flag("-q,--quiet", quiet, "Print nothing but errors; no progress bar");
+  run->footer(
+      "Examples:\n"
+      "  airsusp run my.yaml\n"
+      "  airsusp run scenarios/test2_bump_5cm.yaml --set vehicle.sprung_mass_kg=320 --out heavy\n"
+      "  airsusp run a.yaml b.yaml --out both --no-figures");
+
+  auto* check = app.add_subcommand("check", "Validate scenario files without running them");
+  check->add_option("files", files, "Scenario files (YAML)")->required();
+  check->add_option("--set", sets, "Override a key: key.path=value (repeatable)");
+  check->footer("Example:\n  airsusp check my.yaml --set solver.rel_tol=1e-6");
+
+  auto* defaults = app.add_subcommand(
+      "defaults", "Print a complete, commented scenario with every key, default and unit");
+  defaults->footer("Example:\n  airsusp defaults > my.yaml && airsusp run my.yaml");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
-    return code == 0 ? 0 : kExitUsage;
+    return code == 0 ? 0 : kExitBadInput;
   }
 
   try {
-    if (reproduce->parsed()) return run_reproduce(out_dir, !no_figures, quiet);
+    if (defaults->parsed()) {
+      std::fputs(airsusp::io::default_scenario_yaml().c_str(), stdout);
+      return 0;
+    }
+    if (check->parsed()) {
+      int status = 0;
+      const auto overrides = parse_overrides(sets);
+      for (const auto& file : files) {
+        try {
+          const auto s = airsusp::io::load_scenario_file(file, overrides);
+          fmt::print("{}: ok ({}, {} system{}, {} s)\n", file, s.name, s.systems.size(),
+                     s.systems.size() == 1 ? "" : "s", s.setup.duration_s);
+        } catch (const airsusp::io::ScenarioError& e) {
+          fmt::print(stderr, "airsusp: error: {}\n", e.what());
+          status = kExitBadInput;
+        }
+      }
+      return status;
+    }
+    if (run->parsed()) {
+      const auto scenarios = load_all(files, sets);
+      airsusp::app::ProgressBar bar(!quiet);
+      RunReport report = airsusp::experiments::run_scenarios(
+          scenarios, [&](double fraction) { bar.update(fraction); });
+      bar.finish();
+      airsusp::experiments::OutputOptions output;
+      output.out_dir = out_dir;
+      output.figures = !no_figures;
+      airsusp::experiments::write_outputs(report, scenarios, output);
+      if (!quiet) print_report(report, out_dir, !no_figures);
+      return report.all_as_expected ? 0 : kExitUnexpected;
+    }
+    if (reproduce->parsed()) {
+      airsusp::app::ProgressBar bar(!quiet);
+      const auto report = airsusp::experiments::reproduce(
+          {out_dir, !no_figures}, [&](double fraction) { bar.update(fraction); });
+      bar.finish();
+      if (!quiet) print_report(report, out_dir, !no_figures);
+      return report.all_as_expected ? 0 : kExitUnexpected;
+    }
+  } catch (const airsusp::io::ScenarioError& e) {
+    fmt::print(stderr, "airsusp: error: {}\n", e.what());
+    return kExitBadInput;
   } catch (const std::exception& e) {
     fmt::print(stderr, "airsusp: error: {}\n", e.what());
     return kExitUnexpected;

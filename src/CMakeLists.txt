@@ -1,3 +1,20 @@
+# The thesis' scenarios, in the order `reproduce` runs them.
+set(AIRSUSP_THESIS_SCENARIOS
+  ${PROJECT_SOURCE_DIR}/scenarios/test1_roll.yaml
+  ${PROJECT_SOURCE_DIR}/scenarios/test2_bump_5cm.yaml
+  ${PROJECT_SOURCE_DIR}/scenarios/test3a_bump_10cm.yaml
+  ${PROJECT_SOURCE_DIR}/scenarios/test3a_bump_10cm_area_0.021.yaml
+  ${PROJECT_SOURCE_DIR}/scenarios/test3a_bump_10cm_area_0.021_v0_scaled.yaml
+  ${PROJECT_SOURCE_DIR}/scenarios/test3b_rough_road.yaml)
+set(AIRSUSP_EMBEDDED ${CMAKE_CURRENT_BINARY_DIR}/generated/thesis_scenarios.cpp)
+add_custom_command(
+  OUTPUT ${AIRSUSP_EMBEDDED}
+  COMMAND ${CMAKE_COMMAND} -DOUTPUT=${AIRSUSP_EMBEDDED} "-DFILES=${AIRSUSP_THESIS_SCENARIOS}"
+          -P ${PROJECT_SOURCE_DIR}/cmake/embed_scenarios.cmake
+  DEPENDS ${AIRSUSP_THESIS_SCENARIOS} ${PROJECT_SOURCE_DIR}/cmake/embed_scenarios.cmake
+  COMMENT "Embedding the thesis scenarios"
+  VERBATIM)
+
 add_library(airsusp_core
   physics/gas.cpp
   physics/valve.cpp
@@ -20,7 +37,10 @@ add_library(airsusp_core
   io/profile_csv.cpp
   io/run_figures.cpp
   io/report_html.cpp
+  io/scenario_file.cpp
+  experiments/run_scenarios.cpp
   experiments/reproduce.cpp
+  ${AIRSUSP_EMBEDDED}
 )
 add_library(airsusp::core ALIAS airsusp_core)
 target_include_directories(airsusp_core PUBLIC
@@ -29,6 +49,6 @@ target_compile_features(airsusp_core PUBLIC cxx_std_20)
 target_link_libraries(airsusp_core
   PUBLIC SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared
          SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared
-         fmt::fmt nlohmann_json::nlohmann_json
+         fmt::fmt nlohmann_json::nlohmann_json yaml-cpp
   PRIVATE airsusp_warnings)
 set_target_properties(airsusp_core PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -8,7 +8,7 @@ function(airsusp_add_test name)
   target_compile_definitions(${name} PRIVATE
     AIRSUSP_SHARED_DIR="${AIRSUSP_SHARED_DIR}"
     AIRSUSP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(${name} TEST_PREFIX "${name}." DISCOVERY_TIMEOUT 60)
 endfunction()
 
 add_subdirectory(physics)
@@ -17,3 +17,4 @@ add_subdirectory(sim)
 add_subdirectory(metrics)
 add_subdirectory(io)
 add_subdirectory(experiments)
+add_subdirectory(apps)

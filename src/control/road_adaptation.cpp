@@ -70,6 +70,11 @@ bool RoadAdaptation::on_threshold_crossed(double travel_m, double t_s) noexcept 
   if (mode_ == RoadMode::kLeavingSmooth && std::fabs(travel_m) < params_.smooth.m1_m) {
     enter(RoadMode::kRough, t_s);
   }
+  // Entering 3 already below t_RS (t_RS above m1): the calm has begun at once.
+  if (mode_ == RoadMode::kRough && before != RoadMode::kCalming &&
+      std::fabs(travel_m) < params_.rough_to_smooth_travel_m) {
+    enter(RoadMode::kCalming, t_s);
+  }
   return mode_ != before;
 }
 

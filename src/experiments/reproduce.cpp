@@ -2,20 +2,10 @@
 
 #include <fmt/format.h>
 
-#include <chrono>
-
-#include "airsusp/io/atomic_file.hpp"
-#include "airsusp/io/csv_writer.hpp"
-#include "airsusp/io/figures.hpp"
-#include "airsusp/metrics/run_metrics.hpp"
 
 namespace airsusp::experiments {
 
 namespace {
-
-double seconds_since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
 
 int column_of(sim::SuspensionSystem system, const std::string& name) {
   const auto names = sim::trace_columns(system);
@@ -27,53 +17,19 @@ int column_of(sim::SuspensionSystem system, const std::string& name) {
 
 }  // namespace
 
-std::string run_csv_name(const std::string& test, sim::SuspensionSystem system) {
-  return test + "_" + sim::to_string(system) + ".csv";
+RunReport run_thesis_tests(const ProgressFn& progress) {
+  return run_scenarios(thesis_tests(), progress);
 }
 
-ReproduceReport run_thesis_tests() {
-  ReproduceReport report;
-  const auto start = std::chrono::steady_clock::now();
-  for (const ThesisTest& test : thesis_tests()) {
-    for (const auto system : {sim::SuspensionSystem::kPassive, sim::SuspensionSystem::kActive}) {
-      ReproducedRun run;
-      run.test = test.name;
-      run.expected =
-          system == sim::SuspensionSystem::kActive ? test.expected_active : test.expected_passive;
-      run.result = sim::simulate(setup_for(test, system));
-      if (run.result.status != run.expected) report.all_as_expected = false;
-      io::SummaryEntry entry;
-      entry.test = test.name;
-      entry.description = test.description;
-      entry.system = sim::to_string(system);
-      entry.expected_status = sim::to_string(run.expected);
-      entry.metrics = metrics::compute_metrics(run.result);
-      report.summary.push_back(std::move(entry));
-      report.runs.push_back(std::move(run));
-    }
-  }
-  report.simulation_seconds = seconds_since(start);
-  report.summary_markdown = io::summary_markdown(report.summary);
-  return report;
-}
-
-ReproduceReport reproduce(const ReproduceOptions& options) {
-  ReproduceReport report = run_thesis_tests();
-  const auto start = std::chrono::steady_clock::now();
-  std::filesystem::create_directories(options.out_dir);
-  for (const ReproducedRun& run : report.runs) {
-    const std::string comment =
-        fmt::format("airsusp {} run of {}: status {}, t_end {:.6f} s; SI units, pressure absolute",
-                    sim::to_string(run.result.system), run.test,
-                    sim::to_string(run.result.status), run.result.t_end_s);
-    io::write_trace_csv(options.out_dir / run_csv_name(run.test, run.result.system),
-                        run.result.trace, comment);
-  }
-  io::write_file_atomically(options.out_dir / "summary.json",
-                            io::summary_json(report.summary).dump(2) + "\n");
-  io::write_file_atomically(options.out_dir / "summary.md", report.summary_markdown);
-  if (options.figures) io::render_figures(thesis_figures(options.out_dir), options.out_dir / "figures");
-  report.output_seconds = seconds_since(start);
+RunReport reproduce(const ReproduceOptions& options, const ProgressFn& progress) {
+  const std::vector<sim::Scenario> tests = thesis_tests();
+  RunReport report = run_scenarios(tests, progress);
+  OutputOptions output;
+  output.out_dir = options.out_dir;
+  output.figures = options.figures;
+  output.extra_figures = thesis_figures(options.out_dir);
+  output.title = "airsusp: the thesis' tests reproduced";
+  write_outputs(report, tests, output);
   return report;
 }
 

@@ -1,2 +1,99 @@
-// Placeholder; implemented in its own change.
-namespace airsusp {}
+#include "airsusp/io/run_figures.hpp"
+
+#include <stdexcept>
+
+namespace airsusp::io {
+
+namespace {
+
+constexpr double kBarPerPa = 1.0e-5;
+
+/// 1-based column of `name` in the CSV of a run of `system` (gnuplot counts from 1).
+int column_of(sim::SuspensionSystem system, const std::string& name) {
+  const std::vector<std::string> names = sim::trace_columns(system);
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    if (names[i] == name) return static_cast<int>(i) + 1;
+  }
+  throw std::logic_error("scenario_figures: no column " + name + " in the trace of a " +
+                         sim::to_string(system) + " run");
+}
+
+Series series_of(const RunCsv& run, const std::string& column, double scale) {
+  Series s;
+  s.label = run.label;
+  s.csv = run.csv;
+  s.x_column = column_of(run.system, "t_s");
+  s.y_column = column_of(run.system, column);
+  s.scale = scale;
+  return s;
+}
+
+/// One quantity of the runs: where it is in the CSV and how it is shown.
+struct Quantity {
+  const char* suffix;   ///< of the file name
+  const char* title;    ///< after the scenario's name
+  const char* y_label;  ///< with unit
+  const char* column;   ///< in sim::trace_columns
+  double scale;         ///< CSV (SI) to the unit of `y_label`
+};
+
+}  // namespace
+
+std::vector<Figure> scenario_figures(const std::string& scenario_name,
+                                     const std::vector<RunCsv>& runs, bool has_body_force) {
+  std::vector<Figure> figures;
+  if (runs.empty()) return figures;
+  const std::string time_label = "time [s]";
+  auto figure = [&](const Quantity& q, std::vector<Series> series) {
+    Figure f;
+    f.file_name = scenario_name + "_" + q.suffix + ".svg";
+    f.title = scenario_name + " - " + q.title;
+    f.x_label = time_label;
+    f.y_label = q.y_label;
+    f.series = std::move(series);
+    figures.push_back(std::move(f));
+  };
+  // Every run.
+  for (const Quantity& q : {
+           Quantity{"body_accel", "body acceleration", "body acceleration [m/s^2]",
+                    "body_accel_m_s2", 1.0},
+           Quantity{"travel", "suspension travel", "suspension travel [m]", "travel_m", 1.0},
+           Quantity{"tyre_load", "dynamic tyre load", "dynamic tyre load [N]", "tyre_force_N", 1.0},
+       }) {
+    std::vector<Series> series;
+    series.reserve(runs.size());
+    for (const RunCsv& run : runs) series.push_back(series_of(run, q.column, q.scale));
+    figure(q, std::move(series));
+  }
+  // The road is the same under every run: drawn once.
+  {
+    const Quantity road{"road", "road height", "road height [m]", "road_m", 1.0};
+    Series s = series_of(runs.front(), road.column, road.scale);
+    s.label = "road";
+    figure(road, {s});
+  }
+  // Active runs only: the air spring and its valve.
+  for (const Quantity& q : {
+           Quantity{"pressure", "air-spring pressure (absolute)",
+                    "air-spring pressure, absolute [bar]", "pressure_Pa_abs", kBarPerPa},
+           Quantity{"command", "valve command", "valve command u [V]", "u_V", 1.0},
+       }) {
+    std::vector<Series> series;
+    for (const RunCsv& run : runs) {
+      if (run.system == sim::SuspensionSystem::kActive) {
+        series.push_back(series_of(run, q.column, q.scale));
+      }
+    }
+    if (!series.empty()) figure(q, std::move(series));
+  }
+  if (has_body_force) {
+    const Quantity roll{"roll", "roll angle", "roll angle [deg]", "roll_deg", 1.0};
+    std::vector<Series> series;
+    series.reserve(runs.size());
+    for (const RunCsv& run : runs) series.push_back(series_of(run, roll.column, roll.scale));
+    figure(roll, std::move(series));
+  }
+  return figures;
+}
+
+}  // namespace airsusp::io

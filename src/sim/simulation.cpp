@@ -71,13 +71,17 @@ bool all_finite(const double* y, int n) {
 }
 
 /// Inputs held by a system within one integration segment.
+/// A road or force that jumps at a breakpoint takes, inside the segment that ends there,
+/// its value from just before the jump, and from the jump on in the next segment.
 struct SegmentInputs {
   const physics::Road* road = nullptr;
   const physics::BodyForce* force = nullptr;
   double segment_start_s = 0.0;
+  double segment_end_s = HUGE_VAL;
 
   physics::PlantInputs at(double t) const {
-    return {road->height_m(t), force->force_in_segment_N(t, segment_start_s)};
+    const double t_road = t < segment_end_s ? t : std::nextafter(segment_end_s, -HUGE_VAL);
+    return {road->height_m(t_road), force->force_in_segment_N(t, segment_start_s)};
   }
 };
 
@@ -195,8 +199,11 @@ IntegratorOptions integrator_options(const SolverOptions& s, SuspensionSystem sy
 /// output grid, events, budget.
 class Runner {
  public:
-  explicit Runner(const RunSetup& setup)
-      : setup_(setup), adaptation_(setup.adaptation), started_(std::chrono::steady_clock::now()) {
+  Runner(const RunSetup& setup, const SampleFn& on_sample)
+      : setup_(setup),
+        on_sample_(on_sample),
+        adaptation_(setup.adaptation),
+        started_(std::chrono::steady_clock::now()) {
     result_.name = setup.name;
     result_.system = setup.system;
     result_.trace = Trace(trace_columns(setup.system));
@@ -241,6 +248,8 @@ class Runner {
           next_sample < samples ? static_cast<double>(next_sample) / rate : HUGE_VAL;
       const double t_out = std::min(t_sample, t_stop);
 
+      if (active_) active_->inputs.segment_end_s = t_stop;
+      if (passive_) passive_->inputs.segment_end_s = t_stop;
       const AdvanceResult step = integrator_->advance(t_out, t_stop);
       t = step.t;
       const auto state = integrator_->state();
@@ -260,6 +269,7 @@ class Runner {
       }
       if (t == t_sample) {
         if (!record_sample(t, y)) return finish(t);
+        if (on_sample_ && next_sample % 100 == 0) on_sample_(t);
         ++next_sample;
       }
       if (t == t_stop && t < duration) {
@@ -473,6 +483,7 @@ class Runner {
   }
 
   const RunSetup& setup_;
+  const SampleFn& on_sample_;
   control::RoadAdaptation adaptation_;
   std::chrono::steady_clock::time_point started_;
   std::unique_ptr<ActiveClosedLoop> active_;
@@ -487,8 +498,8 @@ class Runner {
 
 }  // namespace
 
-RunResult simulate(const RunSetup& setup) {
-  Runner runner(setup);
+RunResult simulate(const RunSetup& setup, const SampleFn& on_sample) {
+  Runner runner(setup, on_sample);
   return runner.run();
 }
 

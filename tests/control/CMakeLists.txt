@@ -1,2 +1,3 @@
 # Tests of include/airsusp/control
 airsusp_add_test(control_backstepping_test backstepping_test.cpp)
+airsusp_add_test(control_road_adaptation_test road_adaptation_test.cpp)

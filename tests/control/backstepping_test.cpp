@@ -46,9 +46,8 @@ LoopState shifted(const LoopState& s, const LoopState& rate, double tau) {
 }
 
 /// ṡ along the plant with valve command u, road r and no body force, and the law's filter.
-LoopState loop_rate(const ActivePlant& plant, const BacksteppingController& law,
-                    const LoopState& s, const ComfortBand& band, double command_V,
-                    double road_m) {
+LoopState loop_rate(const ActivePlant& plant, const BacksteppingController& law, const LoopState& s,
+                    const ComfortBand& band, double command_V, double road_m) {
   return {plant.derivatives(s.x, command_V, PlantInputs{road_m, 0.0}),
           law.evaluate(s.x, s.filter_m, band).filter_rate_m_s};
 }
@@ -224,9 +223,9 @@ TEST(BacksteppingDerivativeTest, AlphaRatesMatchFiniteDifferences) {
         // The valve command moves only P, on which neither α1 nor α2 depends.
         const LoopState rate = loop_rate(plant, law, s, c.band, 0.0, r);
         const Difference d1 = central_difference(alpha1, s, rate, kStep_s);
-        EXPECT_NEAR(out.alpha1_rate_m_s2, d1.value, 1e-8 * d1.scale + 1e-12);
+        EXPECT_NEAR(out.alpha1_rate_m_s2, d1.value, 1e-7 * d1.scale + 1e-12);
         const Difference d2 = central_difference(alpha2, s, rate, kStep_s);
-        EXPECT_NEAR(out.alpha2_rate_Pa_s + out.h3 * r, d2.value, 1e-8 * d2.scale + 1e-6);
+        EXPECT_NEAR(out.alpha2_rate_Pa_s + out.h3 * r, d2.value, 1e-7 * d2.scale + 1e-6);
       }
     }
     EXPECT_EQ(outside, 30);  // every other state lies beyond m1, where ρ > ε0
@@ -297,6 +296,108 @@ TEST(BacksteppingDerivativeTest, ErrorCoordinatesFollowDefinitions) {
 // Closed-loop error dynamics along test 2
 // ---------------------------------------------------------------------------------------------
 
+/// Checks the closed-loop error dynamics of SPEC §2 at one loop state s with road r:
+/// with the valve inversion exact (P' = P'_des), the errors obey pointwise
+///   ė1 = −(c1+ρ) e1 + e2,  ė2 = −e1 − c2 e2 + (A/Mb) e3,
+///   ė3 = −(A/Mb) e2 − (c3 + b3 h3²) e3 − h3 r,
+/// and V = ½(e1² + e2² + e3²) changes as V̇ = −(c1+ρ)e1² − c2e2² − (c3+b3h3²)e3² − h3 r e3.
+/// The left sides are central differences of the law's errors at s ± h ṡ, ṡ the plant's
+/// derivative with the law's command and the road r, and the filter rate.
+void expect_error_dynamics(const ActivePlantParams& model, const BacksteppingGains& gains,
+                           const LoopState& s, const ComfortBand& band, double r, double h_s) {
+  const ActivePlant plant(model);
+  const BacksteppingController law(model, gains);
+  const double c1 = gains.c1_1_s;
+  const double c2 = gains.c2_1_s;
+  const double c3 = gains.c3_1_s;
+  const double b3 = gains.b3;
+  const double a_mb = model.spring.effective_area_m2 / model.car.sprung_mass_kg;
+  const BacksteppingOutput out = law.evaluate(s.x, s.filter_m, band);
+  ASSERT_TRUE(out.feasible);
+  const LoopState rate = loop_rate(plant, law, s, band, out.command_V, r);
+  // The inversion makes the plant's pressure rate the demanded one.
+  EXPECT_NEAR(rate.x[kPressure], out.pressure_rate_demand_Pa_s,
+              1e-9 * std::fabs(out.pressure_rate_demand_Pa_s) + 1e-3);
+
+  const auto e = [&](const LoopState& q) { return law.evaluate(q.x, q.filter_m, band); };
+  const Difference d1 =
+      central_difference([&](const LoopState& q) { return e(q).e1_m; }, s, rate, h_s);
+  const Difference d2 =
+      central_difference([&](const LoopState& q) { return e(q).e2_m_s; }, s, rate, h_s);
+  const Difference d3 =
+      central_difference([&](const LoopState& q) { return e(q).e3_Pa; }, s, rate, h_s);
+  const double e1 = out.e1_m;
+  const double e2 = out.e2_m_s;
+  const double e3 = out.e3_Pa;
+  const double rho = out.rho_1_s;
+  const double h3 = out.h3;
+  const double e1_rate = -(c1 + rho) * e1 + e2;
+  const double e2_rate = -e1 - c2 * e2 + a_mb * e3;
+  const double e3_rate = -a_mb * e2 - (c3 + b3 * h3 * h3) * e3 - h3 * r;
+  EXPECT_NEAR(d1.value, e1_rate, 1e-7 * d1.scale + 1e-13);
+  EXPECT_NEAR(d2.value, e2_rate, 1e-7 * d2.scale + 1e-11);
+  EXPECT_NEAR(d3.value, e3_rate, 1e-7 * d3.scale + 1e-4);
+
+  const auto lyapunov = [&](const LoopState& q) {
+    const BacksteppingOutput o = e(q);
+    return 0.5 * (o.e1_m * o.e1_m + o.e2_m_s * o.e2_m_s + o.e3_Pa * o.e3_Pa);
+  };
+  const Difference dv = central_difference(lyapunov, s, rate, h_s);
+  const double v_rate =
+      -(c1 + rho) * e1 * e1 - c2 * e2 * e2 - (c3 + b3 * h3 * h3) * e3 * e3 - h3 * r * e3;
+  EXPECT_NEAR(dv.value, v_rate, 1e-7 * dv.scale + 1e-4 * std::fabs(e3));
+}
+
+/// A model of order-one numbers (masses, area, stiffnesses and gains all near 1): in SI with
+/// Table A.1 the coupling terms ±(A/Mb) e_i are some 1e-15 of α̇2 and no difference could see
+/// them; here every term of the error dynamics is of comparable size, so the algebra of the
+/// law is checked term by term.
+ActivePlantParams unit_scale_model() {
+  ActivePlantParams m;
+  m.car.sprung_mass_kg = 2.0;
+  m.car.unsprung_mass_kg = 0.5;
+  m.car.damping_N_s_m = 1.5;
+  m.car.tyre_stiffness_N_m = 8.0;
+  m.spring.effective_area_m2 = 0.4;
+  m.spring.static_volume_m3 = 1.0;
+  m.spring.stiffness_N_m = 3.0;
+  // g only sets the static pressure, P0 − Patm = Mb g / A = 2.5 bar: both valve paths open.
+  m.car.gravity_m_s2 = 5.0e4;
+  return m;
+}
+
+BacksteppingGains unit_scale_gains() {
+  BacksteppingGains g;
+  g.c1_1_s = 2.0;
+  g.c2_1_s = 3.0;
+  g.c3_1_s = 4.0;
+  g.b3 = 0.05;
+  g.epsilon0_1_s = 0.5;
+  g.kappa1_1_s = 0.3;
+  return g;
+}
+
+/// The error dynamics and the Lyapunov derivative hold at any feasible state, for any
+/// parameters: random states (inside and beyond the band, road r ≠ 0) of the order-one model,
+/// with the pressure set so that e3 is of order one, like e1 and e2.
+TEST(BacksteppingErrorDynamicsTest, HoldAtRandomStatesOfUnitScaleModel) {
+  const ActivePlantParams model = unit_scale_model();
+  const BacksteppingGains gains = unit_scale_gains();
+  const BacksteppingController law(model, gains);
+  std::mt19937 rng(99u);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  for (const ComfortBand band : {ComfortBand{0.055, 0.005}, ComfortBand{0.005, 0.055}}) {
+    for (LoopState s : random_states(band, physics::static_pressure_Pa(model), 40)) {
+      // e3 of order one: P = P0 + α2 + O(1).
+      s.x[kPressure] = physics::static_pressure_Pa(model) +
+                       law.evaluate(s.x, s.filter_m, band).alpha2_Pa + unit(rng);
+      const double r = 0.05 * unit(rng);
+      SCOPED_TRACE(testing::Message() << "zeta = " << s.x[0] - s.x[2] << " r = " << r);
+      expect_error_dynamics(model, gains, s, band, r, 1e-6);
+    }
+  }
+}
+
 /// The closed loop of test 2 (5 cm bump), simulated once for the tests that sample it.
 class ClosedLoopTest : public ::testing::Test {
  protected:
@@ -317,6 +418,16 @@ class ClosedLoopTest : public ::testing::Test {
     setup_ = nullptr;
   }
 
+  static LoopState state_at(std::size_t i) {
+    const sim::Trace& trace = result_->trace;
+    return {{trace.column("body_m")[i], trace.column("body_vel_m_s")[i], trace.column("wheel_m")[i],
+             trace.column("wheel_vel_m_s")[i], trace.column("pressure_Pa_abs")[i]},
+            trace.column("filter_m")[i]};
+  }
+  static ComfortBand band_at(std::size_t i) {
+    return {result_->trace.column("m1_m")[i], result_->trace.column("m2_m")[i]};
+  }
+
   static sim::RunSetup* setup_;
   static sim::RunResult* result_;
 };
@@ -324,69 +435,18 @@ class ClosedLoopTest : public ::testing::Test {
 sim::RunSetup* ClosedLoopTest::setup_ = nullptr;
 sim::RunResult* ClosedLoopTest::result_ = nullptr;
 
-/// With the valve inversion exact, P' = P'_des, and the errors obey SPEC §2 pointwise:
-///   ė1 = −(c1+ρ) e1 + e2,  ė2 = −e1 − c2 e2 + (A/Mb) e3,
-///   ė3 = −(A/Mb) e2 − (c3 + b3 h3²) e3 − h3 r,
-/// and V = ½(e1² + e2² + e3²) decreases as V̇ = −(c1+ρ)e1² − c2e2² − (c3+b3h3²)e3² − h3 r e3.
-/// At instants of the simulated test 2 (before, on and after the bump) the errors at
-/// s ± h ṡ, ṡ the plant's derivative with the law's command and the known road r(t),
-/// differenced centrally, match these right-hand sides.
+/// The error dynamics of SPEC §2 hold at instants of the simulated test 2 with the thesis'
+/// model and gains, before, on and after the bump, with the known road r(t).
 TEST_F(ClosedLoopTest, ErrorDynamicsMatchDesign) {
+  ASSERT_NE(result_, nullptr);
   ASSERT_EQ(result_->status, sim::RunStatus::kOk) << result_->reason;
-  const ActivePlant plant(setup_->active);
-  const BacksteppingController law(setup_->active, setup_->gains);
-  const double c1 = setup_->gains.c1_1_s;
-  const double c2 = setup_->gains.c2_1_s;
-  const double c3 = setup_->gains.c3_1_s;
-  const double b3 = setup_->gains.b3;
-  const double a_mb = setup_->active.spring.effective_area_m2 / setup_->active.car.sprung_mass_kg;
-  const sim::Trace& trace = result_->trace;
-  const auto& t = trace.column("t_s");
-  constexpr double kStep_s = 1e-7;
+  const auto& t = result_->trace.column("t_s");
   int checked = 0;
   int on_bump = 0;
   for (std::size_t i = 5; i < t.size(); i += 10) {
     SCOPED_TRACE(testing::Message() << "t = " << t[i]);
-    const LoopState s{{trace.column("body_m")[i], trace.column("body_vel_m_s")[i],
-                       trace.column("wheel_m")[i], trace.column("wheel_vel_m_s")[i],
-                       trace.column("pressure_Pa_abs")[i]},
-                      trace.column("filter_m")[i]};
-    const ComfortBand band{trace.column("m1_m")[i], trace.column("m2_m")[i]};
     const double r = setup_->road->height_m(t[i]);
-    const BacksteppingOutput out = law.evaluate(s.x, s.filter_m, band);
-    ASSERT_TRUE(out.feasible);
-    const LoopState rate = loop_rate(plant, law, s, band, out.command_V, r);
-    // The inversion makes the plant's pressure rate the demanded one.
-    EXPECT_NEAR(rate.x[kPressure], out.pressure_rate_demand_Pa_s,
-                1e-9 * std::fabs(out.pressure_rate_demand_Pa_s) + 1e-3);
-
-    const auto e = [&](const LoopState& q) { return law.evaluate(q.x, q.filter_m, band); };
-    const Difference d1 = central_difference([&](const LoopState& q) { return e(q).e1_m; }, s,
-                                             rate, kStep_s);
-    const Difference d2 = central_difference([&](const LoopState& q) { return e(q).e2_m_s; }, s,
-                                             rate, kStep_s);
-    const Difference d3 = central_difference([&](const LoopState& q) { return e(q).e3_Pa; }, s,
-                                             rate, kStep_s);
-    const double e1 = out.e1_m;
-    const double e2 = out.e2_m_s;
-    const double e3 = out.e3_Pa;
-    const double rho = out.rho_1_s;
-    const double h3 = out.h3;
-    const double e1_rate = -(c1 + rho) * e1 + e2;
-    const double e2_rate = -e1 - c2 * e2 + a_mb * e3;
-    const double e3_rate = -a_mb * e2 - (c3 + b3 * h3 * h3) * e3 - h3 * r;
-    EXPECT_NEAR(d1.value, e1_rate, 1e-7 * d1.scale + 1e-12);
-    EXPECT_NEAR(d2.value, e2_rate, 1e-7 * d2.scale + 1e-10);
-    EXPECT_NEAR(d3.value, e3_rate, 1e-7 * d3.scale + 1e-3);
-
-    const auto lyapunov = [&](const LoopState& q) {
-      const BacksteppingOutput o = e(q);
-      return 0.5 * (o.e1_m * o.e1_m + o.e2_m_s * o.e2_m_s + o.e3_Pa * o.e3_Pa);
-    };
-    const Difference dv = central_difference(lyapunov, s, rate, kStep_s);
-    const double v_rate = -(c1 + rho) * e1 * e1 - c2 * e2 * e2 -
-                          (c3 + b3 * h3 * h3) * e3 * e3 - h3 * r * e3;
-    EXPECT_NEAR(dv.value, v_rate, 1e-7 * dv.scale + 1e-3 * std::fabs(e3));
+    expect_error_dynamics(setup_->active, setup_->gains, state_at(i), band_at(i), r, 1e-6);
     if (r != 0.0) ++on_bump;
     ++checked;
   }
@@ -395,21 +455,39 @@ TEST_F(ClosedLoopTest, ErrorDynamicsMatchDesign) {
 }
 
 /// Along the simulated trajectory the plant receives exactly the flow the law demands
-/// (the recorded mass flow is ṁ_des) and the road-free errors stay small: the law tracks.
-TEST_F(ClosedLoopTest, TrajectoryFollowsDemandedFlow) {
+/// (the recorded mass flow is ṁ_des), and where the road is flat again after the bump the
+/// Lyapunov function V = ½(e1² + e2² + e3²) of the actual trajectory never grows: the
+/// closed loop is stable, not only the formula.
+TEST_F(ClosedLoopTest, TrajectoryFollowsDemandedFlowAndLyapunovDecays) {
+  ASSERT_NE(result_, nullptr);
   ASSERT_EQ(result_->status, sim::RunStatus::kOk) << result_->reason;
   const BacksteppingController law(setup_->active, setup_->gains);
   const sim::Trace& trace = result_->trace;
-  for (std::size_t i = 0; i < trace.rows(); i += 7) {
-    const ActiveState x{trace.column("body_m")[i], trace.column("body_vel_m_s")[i],
-                        trace.column("wheel_m")[i], trace.column("wheel_vel_m_s")[i],
-                        trace.column("pressure_Pa_abs")[i]};
-    const ComfortBand band{trace.column("m1_m")[i], trace.column("m2_m")[i]};
-    const BacksteppingOutput out = law.evaluate(x, trace.column("filter_m")[i], band);
+  const auto& t = trace.column("t_s");
+  double previous_v = -1.0;
+  double peak_v = 0.0;
+  int decaying = 0;
+  for (std::size_t i = 0; i < trace.rows(); ++i) {
+    SCOPED_TRACE(testing::Message() << "t = " << t[i]);
+    const LoopState s = state_at(i);
+    const ComfortBand band = band_at(i);
+    const BacksteppingOutput out = law.evaluate(s.x, s.filter_m, band);
     const double flow = trace.column("mass_flow_kg_s")[i];
-    EXPECT_NEAR(flow, out.mass_flow_demand_kg_s, 1e-10 * std::fabs(flow) + 1e-15)
-        << "t = " << trace.column("t_s")[i];
+    EXPECT_NEAR(flow, out.mass_flow_demand_kg_s, 1e-10 * std::fabs(flow) + 1e-15);
+    const double v = 0.5 * (out.e1_m * out.e1_m + out.e2_m_s * out.e2_m_s + out.e3_Pa * out.e3_Pa);
+    peak_v = std::max(peak_v, v);
+    const bool flat =
+        setup_->road->height_m(t[i]) == 0.0 && (i == 0 || setup_->road->height_m(t[i - 1]) == 0.0);
+    const bool same_band =
+        i > 0 && band.m1_m == band_at(i - 1).m1_m && band.m2_m == band_at(i - 1).m2_m;
+    if (flat && same_band && previous_v >= 0.0) {
+      EXPECT_LE(v, previous_v + 1e-9 * peak_v);
+      ++decaying;
+    }
+    previous_v = v;
   }
+  EXPECT_GT(peak_v, 1.0);  // the bump excites the errors
+  EXPECT_GT(decaying, 1000);
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -36,16 +36,26 @@ TEST(Reproduce, TwoRunsWriteIdenticalBytes) {
   const fs::path b = fresh_dir("repro_b");
   experiments::reproduce({a, figures});
   experiments::reproduce({b, figures});
-  std::size_t compared = 0;
+  std::size_t compared = 0, csv = 0, svg = 0;
   for (const auto& entry : fs::recursive_directory_iterator(a)) {
     if (!entry.is_regular_file()) continue;
     const fs::path rel = fs::relative(entry.path(), a);
     ASSERT_TRUE(fs::exists(b / rel)) << rel;
     EXPECT_EQ(slurp(entry.path()), slurp(b / rel)) << rel << " differs between two runs";
+    EXPECT_EQ(rel.string().find(".tmp-"), std::string::npos) << "temporary file left: " << rel;
     ++compared;
+    csv += rel.extension() == ".csv";
+    svg += rel.extension() == ".svg";
   }
-  // 12 CSV files, summary.json, summary.md and (with gnuplot) 11 figures.
-  EXPECT_EQ(compared, figures ? 25u : 14u);
+  std::size_t in_b = 0;
+  for (const auto& entry : fs::recursive_directory_iterator(b)) in_b += entry.is_regular_file();
+  EXPECT_EQ(in_b, compared);
+  // 12 CSV files, summary.json, summary.md, index.html and the figures: 11 of the thesis,
+  // and per test its own (7 with a body force, 6 without; 4 for a passive-only run).
+  EXPECT_EQ(csv, 12u);
+  EXPECT_TRUE(fs::exists(a / "index.html"));
+  EXPECT_EQ(svg, figures ? 11u + 7u + 5u * 6u : 0u);
+  EXPECT_EQ(compared, csv + svg + 3u);
 }
 
 TEST(Reproduce, SummaryJsonHoldsEveryRunWithItsStatusAndFigures) {

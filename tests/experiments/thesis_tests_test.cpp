@@ -109,8 +109,7 @@ TEST_F(ThesisTests, EveryRunEndsAsExpectedWithFiniteSignals) {
     for (auto system : {SuspensionSystem::kPassive, SuspensionSystem::kActive}) {
       const std::string key = test.name + "/" + sim::to_string(system);
       const auto& r = run(key);
-      const RunStatus expected =
-          system == SuspensionSystem::kActive ? test.expected_active : test.expected_passive;
+      const RunStatus expected = test.expected_status(system);
       EXPECT_EQ(r.status, expected) << key << ": " << r.reason;
       EXPECT_EQ(r.reason.empty(), r.status == RunStatus::kOk) << key;
       for (std::size_t c = 0; c < r.trace.column_count(); ++c) {

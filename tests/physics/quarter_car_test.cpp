@@ -34,7 +34,9 @@ std::array<double, N> rk4_step(const std::array<double, N>& y, double h, F&& f) 
   const auto k3 = f(axpy(y, 0.5 * h, k2));
   const auto k4 = f(axpy(y, h, k3));
   std::array<double, N> next{};
-  for (std::size_t i = 0; i < N; ++i) next[i] = y[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+  for (std::size_t i = 0; i < N; ++i) {
+    next[i] = y[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+  }
   return next;
 }
 
@@ -90,7 +92,8 @@ TEST(QuarterCarTest, ActiveDerivativesMatchEquationsOfMotion) {
   EXPECT_NEAR(dx[3], (-suspension - 190000.0 * (x[2] - in.road_m)) / 59.0, 1e-11);
   const double volume = 0.0011 + 0.0075 * zeta;
   const double flow = valve_mass_flow_kg_s(p.valve, p.gas, u, x[4]);
-  const double expected_rate = (1.4 * 287.0 * 290.0 * flow - 1.4 * x[4] * 0.0075 * zeta_rate) / volume;
+  const double expected_rate =
+      (1.4 * 287.0 * 290.0 * flow - 1.4 * x[4] * 0.0075 * zeta_rate) / volume;
   EXPECT_NEAR(dx[4], expected_rate, 1e-9 * std::fabs(expected_rate));
 }
 

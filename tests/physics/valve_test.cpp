@@ -89,8 +89,7 @@ TEST(FlowFunctionTest, MonotoneNonIncreasingAboveCriticalRatio) {
 /// The subsonic branch matches the formula of SPEC §1 at interior points.
 TEST(FlowFunctionTest, SubsonicBranchMatchesFormula) {
   for (double sigma : {0.55, 0.6, 0.7, 0.8, 0.9, 0.99}) {
-    const double expected =
-        std::sqrt(std::pow(sigma, 2.0 / kK) - std::pow(sigma, (kK + 1.0) / kK));
+    const double expected = std::sqrt(std::pow(sigma, 2.0 / kK) - std::pow(sigma, (kK + 1.0) / kK));
     EXPECT_NEAR(flow_function(sigma, kK), expected, 1e-15) << "sigma = " << sigma;
   }
 }
@@ -196,13 +195,12 @@ TEST_F(ValveTest, FlowMagnitudeMatchesOrificeFormula) {
     double pressure_Pa;
   };
   for (const Case c : {Case{5.0, 1.0e5}, Case{5.0, 4.79e5}, Case{1.0, 5.3e5}, Case{2.0, 8.0e5},
-                       Case{0.3, 9.9e5}, Case{-5.0, 4.79e5}, Case{-1.0, 1.8e5},
-                       Case{-2.0, 1.2e5}, Case{-0.5, 1.001e5}, Case{-4.0, 8.0e5}}) {
+                       Case{0.3, 9.9e5}, Case{-5.0, 4.79e5}, Case{-1.0, 1.8e5}, Case{-2.0, 1.2e5},
+                       Case{-0.5, 1.001e5}, Case{-4.0, 8.0e5}}) {
     const bool charging = c.command_V > 0.0;
     const double upstream = charging ? supply() : c.pressure_Pa;
     const double downstream = charging ? c.pressure_Pa : atmosphere();
-    const double expected =
-        reference_flow_magnitude(valve, gas, c.command_V, upstream, downstream);
+    const double expected = reference_flow_magnitude(valve, gas, c.command_V, upstream, downstream);
     const double flow = valve_mass_flow_kg_s(valve, gas, c.command_V, c.pressure_Pa);
     EXPECT_NEAR(std::fabs(flow), expected, 1e-12 * expected)
         << "u = " << c.command_V << " P = " << c.pressure_Pa;

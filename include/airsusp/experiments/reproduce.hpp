@@ -5,10 +5,9 @@
 #include <string>
 #include <vector>
 
+#include "airsusp/experiments/run_scenarios.hpp"
 #include "airsusp/experiments/thesis_tests.hpp"
 #include "airsusp/io/figures.hpp"
-#include "airsusp/io/summary.hpp"
-#include "airsusp/sim/simulation.hpp"
 
 namespace airsusp::experiments {
 
@@ -17,33 +16,16 @@ struct ReproduceOptions {
   bool figures = true;
 };
 
-struct ReproducedRun {
-  std::string test;
-  sim::RunResult result;
-  sim::RunStatus expected;
-};
-
-struct ReproduceReport {
-  std::vector<ReproducedRun> runs;
-  std::vector<io::SummaryEntry> summary;
-  std::string summary_markdown;
-  bool all_as_expected = true;
-  double simulation_seconds = 0.0;  ///< wall time of the simulations alone
-  double output_seconds = 0.0;      ///< wall time of writing CSV, summaries and figures
-};
-
 /// Runs all tests and returns their results without writing anything.
-ReproduceReport run_thesis_tests();
+RunReport run_thesis_tests(const ProgressFn& progress = {});
 
-/// Runs all tests and writes, into `out_dir`: one CSV per run, summary.json, summary.md and
-/// (unless disabled) the figures of the thesis in `figures/`. Every file is written whole
-/// or not at all. Throws std::runtime_error when a file cannot be written.
-ReproduceReport reproduce(const ReproduceOptions& options);
+/// Runs all tests and writes, into `out_dir`: one CSV per run, summary.json, summary.md,
+/// index.html and (unless disabled) the figures of the thesis and of each run in
+/// `figures/`. Every file is written whole or not at all. Throws std::runtime_error when a
+/// file cannot be written.
+RunReport reproduce(const ReproduceOptions& options, const ProgressFn& progress = {});
 
 /// The figures of the thesis (5.4, 5.8–5.10, 5.12–5.16) drawn from the run CSVs in `out_dir`.
 std::vector<io::Figure> thesis_figures(const std::filesystem::path& out_dir);
-
-/// File name of a run's CSV: "<test>_<system>.csv".
-std::string run_csv_name(const std::string& test, sim::SuspensionSystem system);
 
 }  // namespace airsusp::experiments

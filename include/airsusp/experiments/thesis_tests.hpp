@@ -1,27 +1,29 @@
 #pragma once
-/// The tests of the thesis' chapter 5 (SPEC §3), each run active and passive.
+/// The tests of the thesis' chapter 5 (SPEC §3), each run active and passive. They are the
+/// scenario files in scenarios/, built into the library so any binary runs them.
 
-#include <string>
 #include <vector>
 
-#include "airsusp/sim/simulation.hpp"
+#include "airsusp/sim/scenario.hpp"
 
 namespace airsusp::experiments {
 
-/// One test of the thesis: a set-up shared by the active and the passive run, and the end
-/// each run is expected to reach (a diagnosed limit is an expected end for some).
-struct ThesisTest {
-  std::string name;         ///< e.g. "test2_bump_5cm"
-  std::string description;  ///< one line for tables
-  sim::RunSetup setup;      ///< `system` is set per run
-  sim::RunStatus expected_active = sim::RunStatus::kOk;
-  sim::RunStatus expected_passive = sim::RunStatus::kOk;
+/// The text of one scenario file of scenarios/.
+struct ScenarioText {
+  const char* file_name;
+  const char* text;
 };
 
-/// Tests 1, 2, 3a (A = 0.0075 m², A = 0.021 m², A = 0.021 m² with V0 scaled) and 3b.
-std::vector<ThesisTest> thesis_tests();
+/// The thesis' scenario files as built in, in the order `reproduce` runs them.
+const std::vector<ScenarioText>& thesis_scenario_texts();
+
+/// Tests 1, 2, 3a (A = 0.0075 m², A = 0.021 m², A = 0.021 m² with V0 scaled) and 3b, read
+/// from the built-in scenario files.
+std::vector<sim::Scenario> thesis_tests();
 
 /// The set-up of one test for one system.
-sim::RunSetup setup_for(const ThesisTest& test, sim::SuspensionSystem system);
+inline sim::RunSetup setup_for(const sim::Scenario& test, sim::SuspensionSystem system) {
+  return test.setup_for(system);
+}
 
 }  // namespace airsusp::experiments

@@ -1,6 +1,10 @@
 #pragma once
 /// Figures of merit of one run, computed from its sampled trace (an observer of the
 /// trajectory; it knows nothing of how the run was integrated).
+///
+/// Integrals over the trace use the trapezoidal rule over its own time column, so a last
+/// row off the sample grid (a run that ended early) counts with its true spacing. Times
+/// spent beyond a level are measured on the trace's piecewise-linear interpolant.
 
 #include <optional>
 #include <string>
@@ -10,22 +14,72 @@
 
 namespace airsusp::metrics {
 
-struct RunMetrics {
-  std::string status;                 ///< "ok" or the limit or failure reached
-  std::string reason;                 ///< empty when ok
-  double t_end_s = 0.0;
-  double max_abs_body_accel_m_s2 = 0.0;
-  double rms_body_accel_m_s2 = 0.0;   ///< over [0, t_end]
-  double max_travel_m = 0.0;          ///< extension peak (largest ζ)
-  double min_travel_m = 0.0;          ///< compression peak (smallest ζ)
-  double max_abs_roll_deg = 0.0;
-  double max_abs_tyre_force_N = 0.0;  ///< dynamic tyre load peak
-  std::optional<double> u_min_V, u_max_V;          ///< active only
-  std::optional<double> p_min_bar, p_max_bar;      ///< absolute; active only
-  sim::PressureRangeRecord pressure_range;         ///< active only
-  std::vector<sim::ModeSwitch> mode_switches;      ///< active only
+/// What the trace alone does not say: the vehicle's static load and the limits the figures
+/// are measured against.
+struct MetricsContext {
+  /// Static wheel load (Mb + Mus) g [N], > 0: the tyre lifts off when the dynamic tyre load
+  /// falls below its negative.
+  double static_wheel_load_N = 0.0;
+  double stroke_extension_m = 0.1;    ///< available travel in extension from static, > 0 [m]
+  double stroke_compression_m = 0.1;  ///< available travel in compression from static, > 0 [m]
+  double max_command_V = 5.0;         ///< umax of the valve, > 0: full opening [V]
 };
 
+/// The context of Table A.1: static wheel load (290 + 59) · 9.81 N, strokes of 0.1 m, a
+/// valve of umax = 5 V.
+MetricsContext table_a1_metrics_context();
+
+/// The context of one run set-up: the static load from its car's masses and gravity (of the
+/// system it runs), umax from its valve, the default strokes.
+MetricsContext metrics_context_for(const sim::RunSetup& setup);
+
+struct RunMetrics {
+  std::string status;  ///< "ok" or the limit or failure reached
+  std::string reason;  ///< empty when ok
+  double t_end_s = 0.0;
+  double max_abs_body_accel_m_s2 = 0.0;
+  double rms_body_accel_m_s2 = 0.0;  ///< over [0, t_end]
+  double max_travel_m = 0.0;         ///< extension peak (largest ζ)
+  double min_travel_m = 0.0;         ///< compression peak (smallest ζ)
+  double max_abs_roll_deg = 0.0;
+  double max_abs_tyre_force_N = 0.0;           ///< dynamic tyre load peak
+  std::optional<double> u_min_V, u_max_V;      ///< active only
+  std::optional<double> p_min_bar, p_max_bar;  ///< absolute; active only
+  sim::PressureRangeRecord pressure_range;     ///< active only
+  std::vector<sim::ModeSwitch> mode_switches;  ///< active only
+
+  // Ride comfort, ISO 2631-1 (SPEC §6): body acceleration weighted by Wk on the trace's
+  // uniform sample grid (an off-grid last row left out), the filter starting from rest.
+  // Absent (null) when the trace has no uniform grid of at least two rows sampled at
+  // 250 Hz or more (kWkMinSampleRate_Hz), which the Wk filter needs.
+  std::optional<double> weighted_rms_body_accel_m_s2;  ///< a_w = [1/T ∫ a_w² dt]^½ [m/s²]
+  std::optional<double> crest_factor;                  ///< max |a_w(t)| / a_w
+  std::optional<double> vdv_m_s1_75;                   ///< VDV = [∫ a_w⁴ dt]^¼ [m/s^1.75]
+  std::optional<std::string> comfort_band;             ///< ISO 2631-1 Annex C band of a_w
+
+  // Road holding. The dynamic tyre load is F = Kt (r − x3), positive when the tyre is
+  // compressed beyond its static deflection.
+  double rms_tyre_force_N = 0.0;  ///< RMS dynamic tyre load over [0, t_end] [N]
+  /// Time with F < −static wheel load, when a tyre that cannot pull would leave the road [s].
+  double time_lost_contact_s = 0.0;
+  double max_dynamic_load_ratio = 0.0;  ///< max |F| / static wheel load
+
+  // Stroke use, as fractions of the available stroke (1 = at the limit; the model has no
+  // bump stop, so more than 1 means the travel went past it).
+  double stroke_used_extension = 0.0;    ///< max(ζ_max, 0) / stroke in extension
+  double stroke_used_compression = 0.0;  ///< max(−ζ_min, 0) / stroke in compression
+
+  // Actuator, active only.
+  std::optional<double> time_saturated_s;    ///< time with |u| > umax [s]
+  std::optional<double> air_mass_used_kg;    ///< ∫ max(ṁ, 0) dt, taken from the supply [kg]
+  std::optional<double> air_mass_vented_kg;  ///< ∫ max(−ṁ, 0) dt, let out to atmosphere [kg]
+};
+
+/// The figures of one run. Throws std::invalid_argument when the context is out of range
+/// (naming the field); a trace the Wk filter cannot weight leaves the comfort figures absent.
+RunMetrics compute_metrics(const sim::RunResult& result, const MetricsContext& context);
+
+/// The figures of one run in the context of Table A.1 (`table_a1_metrics_context`).
 RunMetrics compute_metrics(const sim::RunResult& result);
 
 /// Relative improvement of active over passive, in percent: 100 (1 − |active| / |passive|).

@@ -1,6 +1,7 @@
 #pragma once
 /// One simulated run of a quarter car, active or passive: what goes in and what comes out.
 
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -86,8 +87,11 @@ struct RunResult {
 /// Column names of the trace, with units.
 std::vector<std::string> trace_columns(SuspensionSystem system);
 
+/// Called with the simulated time now and then (every 100 output samples).
+using SampleFn = std::function<void(double t_s)>;
+
 /// Runs one simulation. Never throws on a physical limit or a numerical failure: the
 /// result's status, reason and t_end say what happened.
-RunResult simulate(const RunSetup& setup);
+RunResult simulate(const RunSetup& setup, const SampleFn& on_sample = {});
 
 }  // namespace airsusp::sim

@@ -1,0 +1,54 @@
+#pragma once
+/// Runs scenarios and writes what a vehicle engineer reads: per run a CSV time series, for
+/// all runs summary.json, summary.md, figures and an index.html that shows them.
+
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "airsusp/io/figures.hpp"
+#include "airsusp/io/summary.hpp"
+#include "airsusp/sim/scenario.hpp"
+
+namespace airsusp::experiments {
+
+struct ScenarioRun {
+  std::string scenario;  ///< its name
+  sim::RunResult result;
+  sim::RunStatus expected = sim::RunStatus::kOk;
+};
+
+struct RunReport {
+  std::vector<ScenarioRun> runs;
+  std::vector<io::SummaryEntry> summary;
+  std::string summary_markdown;
+  bool all_as_expected = true;
+  double simulation_seconds = 0.0;  ///< wall time of the simulations alone
+  double output_seconds = 0.0;      ///< wall time of writing the outputs
+};
+
+/// Called now and then with the fraction of all simulated time done, in [0, 1].
+using ProgressFn = std::function<void(double fraction)>;
+
+/// Runs every system of every scenario, in order. Writes nothing.
+RunReport run_scenarios(const std::vector<sim::Scenario>& scenarios,
+                        const ProgressFn& progress = {});
+
+struct OutputOptions {
+  std::filesystem::path out_dir = "results";
+  bool figures = true;                   ///< per-scenario figures (each scenario may opt out)
+  std::vector<io::Figure> extra_figures; ///< drawn into figures/ as well (e.g. the thesis')
+  std::string title = "airsusp results";
+};
+
+/// Writes into `out_dir`: "<scenario>_<system>.csv" per run, summary.json, summary.md,
+/// figures/*.svg and index.html. Every file is written whole or not at all. Throws
+/// std::runtime_error when a file cannot be written.
+void write_outputs(RunReport& report, const std::vector<sim::Scenario>& scenarios,
+                   const OutputOptions& options);
+
+/// File name of a run's CSV: "<scenario>_<system>.csv".
+std::string run_csv_name(const std::string& scenario, sim::SuspensionSystem system);
+
+}  // namespace airsusp::experiments

@@ -1,0 +1,35 @@
+#pragma once
+/// A report of a set of runs as one self-contained HTML page (`index.html`): per test the
+/// summary table of summary.md (quantity, passive, active, improvement) and the test's
+/// figures; no network, no external style sheet or script.
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "airsusp/io/summary.hpp"
+
+namespace airsusp::io {
+
+/// The page. Tests appear in the order of their first entry in `entries`; each figure of
+/// `figure_files` (paths relative to the page's folder, e.g.
+/// "figures/test2_bump_5cm_body_accel.svg") is shown under the test whose name is the
+/// longest prefix of its file name followed by '_', the others under "Other figures".
+/// Every string from the data is HTML-escaped and every path percent-encoded. A run whose
+/// status is not "ok" is highlighted, more strongly when it differs from the expected one.
+/// An inline script sets `data-figures-loaded="<loaded>/<total>"` on <body> once the page
+/// has loaded, counting the <img> elements that decoded (for a headless browser).
+std::string index_html(const std::string& title, const std::vector<SummaryEntry>& entries,
+                       const std::vector<std::string>& figure_files);
+
+/// Writes index_html(...) to `folder`/index.html atomically (see atomic_file.hpp),
+/// creating `folder` if needed. Throws std::runtime_error naming the path on failure.
+void write_index_html(const std::filesystem::path& folder, const std::string& title,
+                      const std::vector<SummaryEntry>& entries,
+                      const std::vector<std::string>& figure_files);
+
+/// `text` with & < > " ' replaced by their character references, safe in element content
+/// and in quoted attribute values.
+std::string html_escaped(const std::string& text);
+
+}  // namespace airsusp::io

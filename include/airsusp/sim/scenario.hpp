@@ -1,0 +1,39 @@
+#pragma once
+/// A scenario: one vehicle, road and controller set-up, run for one or both systems.
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "airsusp/sim/simulation.hpp"
+
+namespace airsusp::sim {
+
+struct Scenario {
+  std::string name;         ///< names the outputs; [A-Za-z0-9_.-]+
+  std::string description;  ///< one line for tables
+  std::string source;       ///< the file (or "<text>") it was read from
+  std::vector<SuspensionSystem> systems{SuspensionSystem::kActive,
+                                             SuspensionSystem::kPassive};
+  /// The end each run is expected to reach; a diagnosed limit can be expected.
+  std::map<SuspensionSystem, RunStatus> expected{
+      {SuspensionSystem::kActive, RunStatus::kOk},
+      {SuspensionSystem::kPassive, RunStatus::kOk}};
+  RunSetup setup;      ///< `system` is set per run
+  double stroke_extension_m = 0.1;    ///< available stroke in extension, for metrics
+  double stroke_compression_m = 0.1;  ///< available stroke in compression, for metrics
+  bool figures = true;      ///< draw per-run figures
+
+  RunSetup setup_for(SuspensionSystem system) const {
+    RunSetup s = setup;
+    s.system = system;
+    s.name = name;
+    return s;
+  }
+  RunStatus expected_status(SuspensionSystem system) const {
+    const auto it = expected.find(system);
+    return it == expected.end() ? RunStatus::kOk : it->second;
+  }
+};
+
+}  // namespace airsusp::sim

@@ -1,0 +1,117 @@
+#include "airsusp/experiments/run_scenarios.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+
+#include "airsusp/io/atomic_file.hpp"
+#include "airsusp/io/csv_writer.hpp"
+#include "airsusp/io/report_html.hpp"
+#include "airsusp/io/run_figures.hpp"
+#include "airsusp/metrics/run_metrics.hpp"
+
+namespace airsusp::experiments {
+
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+metrics::MetricsContext metrics_context(const sim::Scenario& s) {
+  metrics::MetricsContext c;
+  const auto& car = s.setup.active.car;
+  c.static_wheel_load_N = (car.sprung_mass_kg + car.unsprung_mass_kg) * car.gravity_m_s2;
+  c.stroke_extension_m = s.stroke_extension_m;
+  c.stroke_compression_m = s.stroke_compression_m;
+  c.max_command_V = s.setup.active.valve.max_command_V;
+  return c;
+}
+
+}  // namespace
+
+std::string run_csv_name(const std::string& scenario, sim::SuspensionSystem system) {
+  return scenario + "_" + sim::to_string(system) + ".csv";
+}
+
+RunReport run_scenarios(const std::vector<sim::Scenario>& scenarios, const ProgressFn& progress) {
+  RunReport report;
+  const auto start = std::chrono::steady_clock::now();
+  double total = 0.0;
+  for (const auto& s : scenarios) total += s.setup.duration_s * static_cast<double>(s.systems.size());
+  double done = 0.0;
+  for (const sim::Scenario& scenario : scenarios) {
+    // Passive first, as in the thesis' tables.
+    for (const auto system : {sim::SuspensionSystem::kPassive, sim::SuspensionSystem::kActive}) {
+      if (std::find(scenario.systems.begin(), scenario.systems.end(), system) ==
+          scenario.systems.end()) {
+        continue;
+      }
+      ScenarioRun run;
+      run.scenario = scenario.name;
+      run.expected = scenario.expected_status(system);
+      sim::SampleFn on_sample;
+      if (progress) {
+        on_sample = [&, done](double t) { progress(total > 0 ? (done + t) / total : 1.0); };
+      }
+      run.result = sim::simulate(scenario.setup_for(system), on_sample);
+      done += scenario.setup.duration_s;
+      if (progress) progress(total > 0 ? done / total : 1.0);
+      if (run.result.status != run.expected) report.all_as_expected = false;
+      io::SummaryEntry entry;
+      entry.test = scenario.name;
+      entry.description = scenario.description;
+      entry.system = sim::to_string(system);
+      entry.expected_status = sim::to_string(run.expected);
+      entry.metrics = metrics::compute_metrics(run.result, metrics_context(scenario));
+      report.summary.push_back(std::move(entry));
+      report.runs.push_back(std::move(run));
+    }
+  }
+  report.simulation_seconds = seconds_since(start);
+  report.summary_markdown = io::summary_markdown(report.summary);
+  return report;
+}
+
+void write_outputs(RunReport& report, const std::vector<sim::Scenario>& scenarios,
+                   const OutputOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  std::filesystem::create_directories(options.out_dir);
+  for (const ScenarioRun& run : report.runs) {
+    const std::string comment = fmt::format(
+        "airsusp {} run of {}: status {}, t_end {:.6f} s; SI units, pressure absolute",
+        sim::to_string(run.result.system), run.scenario, sim::to_string(run.result.status),
+        run.result.t_end_s);
+    io::write_trace_csv(options.out_dir / run_csv_name(run.scenario, run.result.system),
+                        run.result.trace, comment);
+  }
+  io::write_file_atomically(options.out_dir / "summary.json",
+                            io::summary_json(report.summary).dump(2) + "\n");
+  io::write_file_atomically(options.out_dir / "summary.md", report.summary_markdown);
+
+  std::vector<io::Figure> figures;
+  if (options.figures) {
+    figures = options.extra_figures;
+    for (const sim::Scenario& scenario : scenarios) {
+      if (!scenario.figures) continue;
+      std::vector<io::RunCsv> csvs;
+      for (const ScenarioRun& run : report.runs) {
+        if (run.scenario != scenario.name) continue;
+        csvs.push_back({sim::to_string(run.result.system), run.result.system,
+                        options.out_dir / run_csv_name(run.scenario, run.result.system)});
+      }
+      const auto list = io::scenario_figures(scenario.name, csvs, !scenario.setup.body_force.empty());
+      figures.insert(figures.end(), list.begin(), list.end());
+    }
+  }
+  std::vector<std::string> figure_files;
+  if (!figures.empty()) {
+    io::render_figures(figures, options.out_dir / "figures");
+    for (const auto& f : figures) figure_files.push_back("figures/" + f.file_name);
+  }
+  io::write_index_html(options.out_dir, options.title, report.summary, figure_files);
+  report.output_seconds = seconds_since(start);
+}
+
+}  // namespace airsusp::experiments

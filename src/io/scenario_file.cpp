@@ -1,0 +1,1160 @@
+#include "airsusp/io/scenario_file.hpp"
+
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <functional>
+#include <iterator>
+#include <limits>
+#include <map>
+#include <memory>
+#include <optional>
+#include <sstream>
+#include <type_traits>
+
+#include "airsusp/io/profile_csv.hpp"
+#include "airsusp/physics/iso8608.hpp"
+#include "airsusp/physics/road_profiles.hpp"
+
+namespace airsusp::io {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// ---------------------------------------------------------------------------------------
+// Accepted ranges and the fields of the schema.
+
+struct Range {
+  double lo = -kInf;
+  double hi = kInf;
+  bool lo_open = false;
+  bool hi_open = false;
+
+  bool contains(double v) const {
+    const bool above = lo_open ? v > lo : v >= lo;
+    const bool below = hi_open ? v < hi : v <= hi;
+    return above && below;
+  }
+};
+
+Range positive() { return {0.0, kInf, true, true}; }
+Range non_negative() { return {0.0, kInf, false, true}; }
+Range closed(double lo, double hi) { return {lo, hi, false, false}; }
+Range open_closed(double lo, double hi) { return {lo, hi, true, false}; }
+Range open(double lo, double hi) { return {lo, hi, true, true}; }
+
+std::string number_text(double v) {
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  return fmt::format("{}", v);
+}
+
+std::string range_text(const Range& r, const std::string& unit) {
+  if (std::isinf(r.lo) && std::isinf(r.hi)) return unit.empty() ? "any value" : "any value, " + unit;
+  std::string text = fmt::format("{}{}, {}{}", r.lo_open ? "(" : "[", number_text(r.lo),
+                                 number_text(r.hi), r.hi_open ? ")" : "]");
+  if (!unit.empty()) text += " " + unit;
+  return text;
+}
+
+enum class Kind { kNumber, kInteger, kBool, kText, kChoice };
+
+/// One key of the schema, bound to a place in a target object T.
+template <class T>
+struct Field {
+  std::string key;
+  Kind kind = Kind::kNumber;
+  std::string unit;  ///< unit of the value in the file
+  std::string doc;
+  Range range;
+  std::vector<std::string> choices;
+  std::function<double(const T&)> get_number;
+  std::function<void(T&, double)> set_number;
+  std::function<std::string(const T&)> get_text;
+  std::function<void(T&, const std::string&)> set_text;
+};
+
+/// A number in the file; `scale` converts it to SI (1e5 for bar).
+template <class T, class Access>
+Field<T> number(std::string key, std::string unit, std::string doc, Range range, Access access,
+                double scale = 1.0) {
+  Field<T> f;
+  f.key = std::move(key);
+  f.kind = Kind::kNumber;
+  f.unit = std::move(unit);
+  f.doc = std::move(doc);
+  f.range = range;
+  f.get_number = [access, scale](const T& t) { return access(const_cast<T&>(t)) / scale; };
+  f.set_number = [access, scale](T& t, double v) { access(t) = v * scale; };
+  return f;
+}
+
+template <class T, class Access>
+Field<T> integer(std::string key, std::string unit, std::string doc, Range range, Access access) {
+  Field<T> f;
+  f.key = std::move(key);
+  f.kind = Kind::kInteger;
+  f.unit = std::move(unit);
+  f.doc = std::move(doc);
+  f.range = range;
+  f.get_number = [access](const T& t) { return static_cast<double>(access(const_cast<T&>(t))); };
+  f.set_number = [access](T& t, double v) {
+    auto& place = access(t);
+    place = static_cast<std::remove_reference_t<decltype(place)>>(v);
+  };
+  return f;
+}
+
+template <class T, class Access>
+Field<T> flag(std::string key, std::string doc, Access access) {
+  Field<T> f;
+  f.key = std::move(key);
+  f.kind = Kind::kBool;
+  f.doc = std::move(doc);
+  f.get_text = [access](const T& t) {
+    return std::string(access(const_cast<T&>(t)) ? "true" : "false");
+  };
+  f.set_text = [access](T& t, const std::string& v) { access(t) = v == "true"; };
+  return f;
+}
+
+template <class T, class Access>
+Field<T> text(std::string key, std::string doc, Access access) {
+  Field<T> f;
+  f.key = std::move(key);
+  f.kind = Kind::kText;
+  f.doc = std::move(doc);
+  f.get_text = [access](const T& t) { return std::string(access(const_cast<T&>(t))); };
+  f.set_text = [access](T& t, const std::string& v) { access(t) = v; };
+  return f;
+}
+
+template <class T, class Get, class Set>
+Field<T> choice(std::string key, std::string doc, std::vector<std::string> choices, Get get,
+                Set set) {
+  Field<T> f;
+  f.key = std::move(key);
+  f.kind = Kind::kChoice;
+  f.doc = std::move(doc);
+  f.choices = std::move(choices);
+  f.get_text = get;
+  f.set_text = set;
+  return f;
+}
+
+/// A mapping of fields and nested sections.
+template <class T>
+struct Section {
+  std::string key;  ///< empty for the root
+  std::string doc;
+  std::vector<Field<T>> fields;
+  std::vector<Section<T>> children;
+};
+
+// ---------------------------------------------------------------------------------------
+// The parts of a scenario that are built after reading: the road and the body forces.
+
+struct RoadSpec {
+  std::string type = "bump";
+  double start_s = 0.5;
+  double height_m = 0.05;
+  double frequency_Hz = 4.0;
+  int count = 3;
+  double spacing_s = 0.5;
+  double rise_time_s = 0.0;
+  double depth_m = 0.05;
+  double duration_s = 0.1;
+  double edge_s = 0.02;
+  double amplitude_m = 0.01;
+  double end_s = kInf;
+  double f_start_Hz = 0.5;
+  double f_end_Hz = 20.0;
+  bool logarithmic = true;
+  std::string road_class = "C";
+  double speed_m_s = 20.0;
+  double seed = 1.0;
+  double n_min_cycles_m = 0.01;
+  double n_max_cycles_m = 10.0;
+  int wave_count = 200;
+  double fade_in_s = 0.5;
+  std::string file;
+  std::string time_column = "t_s";
+  std::string distance_column;
+  std::string height_column = "height_m";
+  double height_scale = 1.0;
+};
+
+struct ForceSpec {
+  std::string type = "pulse";
+  double start_s = 1.0;
+  double end_s = 4.0;
+  double force_N = -1920.0;
+  double from_N = 0.0;
+  double to_N = -1920.0;
+  bool hold = true;
+  std::string file;
+  std::string time_column = "t_s";
+  std::string force_column = "force_N";
+};
+
+const std::vector<std::string> kRoadTypes = {"flat", "bump",       "bumps",   "step",   "pothole",
+                                             "sine", "swept_sine", "iso8608", "profile"};
+const std::vector<std::string> kForceTypes = {"pulse", "ramp", "table"};
+
+/// The keys of each road type, with their defaults for that type.
+std::vector<Field<RoadSpec>> road_fields(const std::string& type) {
+  using F = Field<RoadSpec>;
+  std::vector<F> f;
+  auto start = [](std::string doc) {
+    return number<RoadSpec>("start_s", "s", std::move(doc), non_negative(),
+                            [](RoadSpec& r) -> double& { return r.start_s; });
+  };
+  if (type == "bump" || type == "bumps") {
+    f.push_back(start("time the (first) bump starts"));
+    f.push_back(number<RoadSpec>("height_m", "m", "bump height 2a of r = a (1 - cos(2 pi f t)) [5.2]",
+                                 non_negative(), [](RoadSpec& r) -> double& { return r.height_m; }));
+    f.push_back(number<RoadSpec>("frequency_Hz", "Hz", "f of [5.2]; the bump lasts 1/f",
+                                 positive(), [](RoadSpec& r) -> double& { return r.frequency_Hz; }));
+    if (type == "bumps") {
+      f.push_back(integer<RoadSpec>("count", "", "number of bumps", closed(1, 100000),
+                                    [](RoadSpec& r) -> int& { return r.count; }));
+      f.push_back(number<RoadSpec>("spacing_s", "s", "time from one bump's start to the next's",
+                                   positive(), [](RoadSpec& r) -> double& { return r.spacing_s; }));
+    }
+  } else if (type == "step") {
+    f.push_back(start("time the step starts"));
+    f.push_back(number<RoadSpec>("height_m", "m", "step height (negative: a step down)",
+                                 Range{}, [](RoadSpec& r) -> double& { return r.height_m; }));
+    f.push_back(number<RoadSpec>("rise_time_s", "s", "half-cosine rise; 0 for a sharp step",
+                                 non_negative(),
+                                 [](RoadSpec& r) -> double& { return r.rise_time_s; }));
+  } else if (type == "pothole") {
+    f.push_back(start("time the tyre enters the pothole"));
+    f.push_back(number<RoadSpec>("depth_m", "m", "depth, positive down", non_negative(),
+                                 [](RoadSpec& r) -> double& { return r.depth_m; }));
+    f.push_back(number<RoadSpec>("duration_s", "s", "time spent in the pothole", positive(),
+                                 [](RoadSpec& r) -> double& { return r.duration_s; }));
+    f.push_back(number<RoadSpec>("edge_s", "s", "half-cosine edges; 0 for sharp edges",
+                                 non_negative(), [](RoadSpec& r) -> double& { return r.edge_s; }));
+  } else if (type == "sine") {
+    f.push_back(number<RoadSpec>("amplitude_m", "m", "amplitude a of r = a sin(2 pi f (t - start))",
+                                 non_negative(),
+                                 [](RoadSpec& r) -> double& { return r.amplitude_m; }));
+    f.push_back(number<RoadSpec>("frequency_Hz", "Hz", "frequency f", positive(),
+                                 [](RoadSpec& r) -> double& { return r.frequency_Hz; }));
+    f.push_back(start("time the sine starts"));
+    f.push_back(number<RoadSpec>("end_s", "s", "time it ends (inf: never)", non_negative(),
+                                 [](RoadSpec& r) -> double& { return r.end_s; }));
+  } else if (type == "swept_sine") {
+    f.push_back(number<RoadSpec>("amplitude_m", "m", "amplitude of the chirp", non_negative(),
+                                 [](RoadSpec& r) -> double& { return r.amplitude_m; }));
+    f.push_back(number<RoadSpec>("f_start_Hz", "Hz", "frequency at the start", positive(),
+                                 [](RoadSpec& r) -> double& { return r.f_start_Hz; }));
+    f.push_back(number<RoadSpec>("f_end_Hz", "Hz", "frequency at the end", positive(),
+                                 [](RoadSpec& r) -> double& { return r.f_end_Hz; }));
+    f.push_back(start("time the sweep starts"));
+    f.push_back(number<RoadSpec>("duration_s", "s", "length of the sweep", positive(),
+                                 [](RoadSpec& r) -> double& { return r.duration_s; }));
+    f.push_back(flag<RoadSpec>("logarithmic", "logarithmic sweep (false: linear)",
+                               [](RoadSpec& r) -> bool& { return r.logarithmic; }));
+  } else if (type == "iso8608") {
+    f.push_back(choice<RoadSpec>(
+        "road_class", "ISO 8608 class, A (best) to H", {"A", "B", "C", "D", "E", "F", "G", "H"},
+        [](const RoadSpec& r) { return r.road_class; },
+        [](RoadSpec& r, const std::string& v) { r.road_class = v; }));
+    f.push_back(number<RoadSpec>("speed_m_s", "m/s", "vehicle speed v; time frequency f = n v",
+                                 positive(), [](RoadSpec& r) -> double& { return r.speed_m_s; }));
+    f.push_back(integer<RoadSpec>("seed", "", "random phases; same seed, same road",
+                                  closed(0, 9007199254740992.0),
+                                  [](RoadSpec& r) -> double& { return r.seed; }));
+    f.push_back(number<RoadSpec>("n_min_cycles_m", "cycles/m", "lowest spatial frequency",
+                                 positive(), [](RoadSpec& r) -> double& { return r.n_min_cycles_m; }));
+    f.push_back(number<RoadSpec>("n_max_cycles_m", "cycles/m", "highest spatial frequency",
+                                 positive(), [](RoadSpec& r) -> double& { return r.n_max_cycles_m; }));
+    f.push_back(integer<RoadSpec>("wave_count", "", "number of sinusoids in the sum",
+                                  closed(1, 100000), [](RoadSpec& r) -> int& { return r.wave_count; }));
+    f.push_back(start("time the road starts"));
+    f.push_back(number<RoadSpec>("fade_in_s", "s", "half-cosine fade-in from a flat road",
+                                 non_negative(), [](RoadSpec& r) -> double& { return r.fade_in_s; }));
+  } else if (type == "profile") {
+    f.push_back(text<RoadSpec>("file", "CSV file, relative to this scenario's folder",
+                               [](RoadSpec& r) -> std::string& { return r.file; }));
+    f.push_back(text<RoadSpec>("time_column", "column of time [s] (used without distance_column)",
+                               [](RoadSpec& r) -> std::string& { return r.time_column; }));
+    f.push_back(text<RoadSpec>("distance_column",
+                               "column of distance [m]; then t = start_s + x / speed_m_s",
+                               [](RoadSpec& r) -> std::string& { return r.distance_column; }));
+    f.push_back(text<RoadSpec>("height_column", "column of road height",
+                               [](RoadSpec& r) -> std::string& { return r.height_column; }));
+    f.push_back(number<RoadSpec>("height_scale", "m per unit", "factor on the height column",
+                                 Range{}, [](RoadSpec& r) -> double& { return r.height_scale; }));
+    f.push_back(number<RoadSpec>("speed_m_s", "m/s", "speed over a profile given by distance",
+                                 positive(), [](RoadSpec& r) -> double& { return r.speed_m_s; }));
+    f.push_back(start("time of the profile's first sample (with distance_column)"));
+  }
+  return f;
+}
+
+/// Defaults of each road type, so that `type: X` alone is a sensible road.
+RoadSpec road_defaults(const std::string& type) {
+  RoadSpec r;
+  r.type = type;
+  if (type == "step") {
+    r.start_s = 0.5;
+    r.height_m = 0.05;
+    r.rise_time_s = 0.0;
+  } else if (type == "sine") {
+    r.start_s = 0.0;
+    r.frequency_Hz = 1.5;
+  } else if (type == "swept_sine") {
+    r.start_s = 0.0;
+    r.duration_s = 20.0;
+  } else if (type == "iso8608") {
+    r.start_s = 0.0;
+  } else if (type == "profile") {
+    r.start_s = 0.0;
+  }
+  return r;
+}
+
+std::vector<Field<ForceSpec>> force_fields(const std::string& type) {
+  std::vector<Field<ForceSpec>> f;
+  auto at = [](std::string key, std::string doc, double ForceSpec::*m, Range r = non_negative()) {
+    return number<ForceSpec>(std::move(key), "s", std::move(doc), r,
+                             [m](ForceSpec& s) -> double& { return s.*m; });
+  };
+  if (type == "pulse") {
+    f.push_back(at("start_s", "time the force starts", &ForceSpec::start_s));
+    f.push_back(at("end_s", "time it ends", &ForceSpec::end_s));
+    f.push_back(number<ForceSpec>("force_N", "N", "force on the body, positive up", Range{},
+                                  [](ForceSpec& s) -> double& { return s.force_N; }));
+  } else if (type == "ramp") {
+    f.push_back(at("start_s", "time the ramp starts", &ForceSpec::start_s));
+    f.push_back(at("end_s", "time it reaches to_N", &ForceSpec::end_s));
+    f.push_back(number<ForceSpec>("from_N", "N", "force at start_s, positive up", Range{},
+                                  [](ForceSpec& s) -> double& { return s.from_N; }));
+    f.push_back(number<ForceSpec>("to_N", "N", "force at end_s, positive up", Range{},
+                                  [](ForceSpec& s) -> double& { return s.to_N; }));
+    f.push_back(flag<ForceSpec>("hold", "keep to_N after end_s (false: drop to 0)",
+                                [](ForceSpec& s) -> bool& { return s.hold; }));
+  } else if (type == "table") {
+    f.push_back(text<ForceSpec>("file", "CSV file, relative to this scenario's folder",
+                                [](ForceSpec& s) -> std::string& { return s.file; }));
+    f.push_back(text<ForceSpec>("time_column", "column of time [s]",
+                                [](ForceSpec& s) -> std::string& { return s.time_column; }));
+    f.push_back(text<ForceSpec>("force_column", "column of force [N], positive up",
+                                [](ForceSpec& s) -> std::string& { return s.force_column; }));
+  }
+  return f;
+}
+
+// ---------------------------------------------------------------------------------------
+// The schema of a scenario.
+
+using sim::Scenario;
+using sim::RunStatus;
+using sim::SuspensionSystem;
+
+const std::vector<std::string> kStatuses = {"ok", "actuator_limit", "non_physical_state",
+                                            "solver_failure"};
+
+RunStatus status_from(const std::string& s) {
+  if (s == "actuator_limit") return RunStatus::kActuatorLimit;
+  if (s == "non_physical_state") return RunStatus::kNonPhysicalState;
+  if (s == "solver_failure") return RunStatus::kSolverFailure;
+  return RunStatus::kOk;
+}
+
+Section<Scenario> scenario_schema() {
+  using S = Scenario;
+  Section<S> root;
+  root.fields.push_back(text<S>("name", "names the outputs: letters, digits, _ . -",
+                                [](S& s) -> std::string& { return s.name; }));
+  root.fields.push_back(text<S>("description", "one line for tables",
+                                [](S& s) -> std::string& { return s.description; }));
+  root.fields.push_back(choice<S>(
+      "systems", "which suspensions run", {"both", "active", "passive"},
+      [](const S& s) {
+        if (s.systems.size() == 2) return std::string("both");
+        return std::string(sim::to_string(s.systems.front()));
+      },
+      [](S& s, const std::string& v) {
+        if (v == "both") s.systems = {SuspensionSystem::kActive, SuspensionSystem::kPassive};
+        if (v == "active") s.systems = {SuspensionSystem::kActive};
+        if (v == "passive") s.systems = {SuspensionSystem::kPassive};
+      }));
+  root.fields.push_back(number<S>("duration_s", "s", "simulated time", open_closed(0, 1e6),
+                                  [](S& s) -> double& { return s.setup.duration_s; }));
+
+  Section<S> expected{"expected_status", "the end each run is expected to reach", {}, {}};
+  for (auto system : {SuspensionSystem::kActive, SuspensionSystem::kPassive}) {
+    expected.fields.push_back(choice<S>(
+        sim::to_string(system), std::string("of the ") + sim::to_string(system) + " run",
+        kStatuses,
+        [system](const S& s) { return std::string(sim::to_string(s.expected_status(system))); },
+        [system](S& s, const std::string& v) { s.expected[system] = status_from(v); }));
+  }
+
+  Section<S> vehicle{"vehicle", "quarter car (Table A.1); shared by both systems", {}, {}};
+  vehicle.fields = {
+      number<S>("sprung_mass_kg", "kg", "Mb, body mass on this corner", positive(),
+                [](S& s) -> double& { return s.setup.active.car.sprung_mass_kg; }),
+      number<S>("unsprung_mass_kg", "kg", "Mus, wheel, brake and part of the suspension",
+                positive(), [](S& s) -> double& { return s.setup.active.car.unsprung_mass_kg; }),
+      number<S>("damping_N_s_m", "N s/m", "Ca, damper of both systems", non_negative(),
+                [](S& s) -> double& { return s.setup.active.car.damping_N_s_m; }),
+      number<S>("tyre_stiffness_N_m", "N/m", "Kt", positive(),
+                [](S& s) -> double& { return s.setup.active.car.tyre_stiffness_N_m; }),
+      number<S>("gravity_m_s2", "m/s^2", "g; sets the static pressure", open_closed(0, 100),
+                [](S& s) -> double& { return s.setup.active.car.gravity_m_s2; }),
+      number<S>("track_width_m", "m", "T_track of the roll angle atan(2 x1 / T) [5.1]", positive(),
+                [](S& s) -> double& { return s.setup.track_width_m; }),
+      number<S>("stroke_extension_m", "m", "available travel in extension (metrics)", positive(),
+                [](S& s) -> double& { return s.stroke_extension_m; }),
+      number<S>("stroke_compression_m", "m", "available travel in compression (metrics)",
+                positive(), [](S& s) -> double& { return s.stroke_compression_m; }),
+  };
+
+  Section<S> spring{"air_spring", "constant effective area (thesis 3.3)", {}, {}};
+  spring.fields = {
+      number<S>("effective_area_m2", "m^2", "A_eff", positive(),
+                [](S& s) -> double& { return s.setup.active.spring.effective_area_m2; }),
+      number<S>("static_volume_m3", "m^3", "V0 at the static height; V = V0 + A zeta",
+                positive(), [](S& s) -> double& { return s.setup.active.spring.static_volume_m3; }),
+      number<S>("stiffness_N_m", "N/m", "Ka, elastic stiffness beside A (P - P0)", non_negative(),
+                [](S& s) -> double& { return s.setup.active.spring.stiffness_N_m; }),
+      number<S>("min_pressure_bar", "bar", "lower end of the working range, absolute", positive(),
+                [](S& s) -> double& { return s.setup.active.spring.min_pressure_Pa; }, 1e5),
+      number<S>("max_pressure_bar", "bar", "upper end of the working range, absolute", positive(),
+                [](S& s) -> double& { return s.setup.active.spring.max_pressure_Pa; }, 1e5),
+  };
+
+  Section<S> gas{"gas", "air as an ideal gas", {}, {}};
+  gas.fields = {
+      number<S>("polytropic_exponent", "", "k", open_closed(1, 2),
+                [](S& s) -> double& { return s.setup.active.gas.polytropic_exponent; }),
+      number<S>("gas_constant_J_kgK", "J/(kg K)", "R", positive(),
+                [](S& s) -> double& { return s.setup.active.gas.gas_constant_J_kgK; }),
+      number<S>("temperature_K", "K", "T", positive(),
+                [](S& s) -> double& { return s.setup.active.gas.temperature_K; }),
+      number<S>("atmospheric_pressure_bar", "bar", "Patm, absolute", positive(),
+                [](S& s) -> double& { return s.setup.active.gas.atmospheric_pressure_Pa; }, 1e5),
+  };
+
+  Section<S> valve{"valve", "3/3 proportional valve (thesis 3.4)", {}, {}};
+  valve.fields = {
+      number<S>("max_area_m2", "m^2", "Amax, orifice area at full command", positive(),
+                [](S& s) -> double& { return s.setup.active.valve.max_area_m2; }),
+      number<S>("max_command_V", "V", "umax, the command of full opening", positive(),
+                [](S& s) -> double& { return s.setup.active.valve.max_command_V; }),
+      number<S>("supply_pressure_bar", "bar", "Ps, absolute; must exceed Patm", positive(),
+                [](S& s) -> double& { return s.setup.active.valve.supply_pressure_Pa; }, 1e5),
+  };
+
+  Section<S> controller{"controller", "backstepping law (chapter 4, Table B.1), SI", {}, {}};
+  controller.fields = {
+      choice<S>(
+          "type", "control law", {"backstepping"},
+          [](const S&) { return std::string("backstepping"); }, [](S&, const std::string&) {}),
+      number<S>("c1_1_s", "1/s", "c1", positive(),
+                [](S& s) -> double& { return s.setup.gains.c1_1_s; }),
+      number<S>("c2_1_s", "1/s", "c2", positive(),
+                [](S& s) -> double& { return s.setup.gains.c2_1_s; }),
+      number<S>("c3_1_s", "1/s", "c3", positive(),
+                [](S& s) -> double& { return s.setup.gains.c3_1_s; }),
+      number<S>("b3_m2_s_Pa2", "m^2 s/Pa^2",
+                "b3 of b3 h3^2 e3; Table B.1's 0.01 is for bar, 1e-12 in Pa", non_negative(),
+                [](S& s) -> double& { return s.setup.gains.b3; }),
+      number<S>("epsilon0_1_s", "1/s", "filter rate inside the comfort band", positive(),
+                [](S& s) -> double& { return s.setup.gains.epsilon0_1_s; }),
+      number<S>("kappa1_1_s", "1/s", "gain of phi_m on the filter rate", non_negative(),
+                [](S& s) -> double& { return s.setup.gains.kappa1_1_s; }),
+      number<S>("inversion_limit_V", "V",
+                "|u| at which the valve inversion is singular: ends the run as actuator_limit",
+                positive(), [](S& s) -> double& { return s.setup.inversion_limit_V; }),
+  };
+
+  auto band = [](std::string key, bool rough) {
+    Section<S> b{std::move(key), rough ? "comfort band on rough roads" : "on smooth roads", {}, {}};
+    b.fields = {
+        number<S>("m1_m", "m", "half-width of the band", non_negative(), [rough](S& s) -> double& {
+          return rough ? s.setup.adaptation.rough.m1_m : s.setup.adaptation.smooth.m1_m;
+        }),
+        number<S>("m2_m", "m", "travel beyond m1 where phi_m = 1", positive(),
+                  [rough](S& s) -> double& {
+                    return rough ? s.setup.adaptation.rough.m2_m : s.setup.adaptation.smooth.m2_m;
+                  }),
+    };
+    return b;
+  };
+  Section<S> adaptation{"road_adaptation", "five-state road adaptation (4.2.2)", {}, {}};
+  adaptation.fields = {
+      flag<S>("enabled", "adapt the band to the road",
+              [](S& s) -> bool& { return s.setup.adaptation.enabled; }),
+      number<S>("smooth_to_rough_travel_m", "m", "t_SR", positive(),
+                [](S& s) -> double& { return s.setup.adaptation.smooth_to_rough_travel_m; }),
+      number<S>("rough_to_smooth_travel_m", "m", "t_RS", positive(),
+                [](S& s) -> double& { return s.setup.adaptation.rough_to_smooth_travel_m; }),
+      number<S>("dwell_s", "s", "T_dwell below t_RS before smooth again", non_negative(),
+                [](S& s) -> double& { return s.setup.adaptation.dwell_s; }),
+  };
+  adaptation.children = {band("smooth", false), band("rough", true)};
+
+  Section<S> passive{"passive", "the passive reference (2.1, 2.2)", {}, {}};
+  passive.fields = {
+      number<S>("spring_stiffness_N_m", "N/m", "K_pas; damper and masses from vehicle",
+                positive(), [](S& s) -> double& { return s.setup.passive.spring_stiffness_N_m; }),
+  };
+
+  Section<S> solver{"solver", "CVODE BDF and the run's budget", {}, {}};
+  solver.fields = {
+      number<S>("rel_tol", "", "relative tolerance", open(0, 1),
+                [](S& s) -> double& { return s.setup.solver.rel_tol; }),
+      number<S>("abs_tol_position_m", "m", "absolute tolerance on positions", positive(),
+                [](S& s) -> double& { return s.setup.solver.abs_tol_position_m; }),
+      number<S>("abs_tol_velocity_m_s", "m/s", "absolute tolerance on velocities", positive(),
+                [](S& s) -> double& { return s.setup.solver.abs_tol_velocity_m_s; }),
+      number<S>("abs_tol_pressure_Pa", "Pa", "absolute tolerance on the pressure", positive(),
+                [](S& s) -> double& { return s.setup.solver.abs_tol_pressure_Pa; }),
+      integer<S>("max_order", "", "BDF order limit", closed(1, 5),
+                 [](S& s) -> int& { return s.setup.solver.max_order; }),
+      integer<S>("max_steps", "", "step budget of the run", closed(1, 1e12),
+                 [](S& s) -> long& { return s.setup.solver.max_steps; }),
+      number<S>("max_wall_time_s", "s", "wall-time budget of the run", positive(),
+                [](S& s) -> double& { return s.setup.solver.max_wall_time_s; }),
+      number<S>("min_volume_fraction", "", "V / V0 below which the spring has collapsed",
+                open(0, 1), [](S& s) -> double& { return s.setup.min_volume_fraction; }),
+  };
+
+  Section<S> output{"output", "what is written", {}, {}};
+  output.fields = {
+      number<S>("sample_rate_Hz", "Hz", "rate of the output grid", closed(250, 1e6),
+                [](S& s) -> double& { return s.setup.sample_rate_Hz; }),
+      flag<S>("figures", "draw the run's figures (SVG, gnuplot)",
+              [](S& s) -> bool& { return s.figures; }),
+  };
+
+  root.children = {expected, vehicle, spring, gas, valve, controller, adaptation, passive, solver,
+                   output};
+  return root;
+}
+
+// ---------------------------------------------------------------------------------------
+// Messages.
+
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      const std::size_t cost = a[i - 1] == b[j - 1] ? 0 : 1;
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + cost});
+      diagonal = up;
+    }
+  }
+  return row[b.size()];
+}
+
+/// The closest of `options` to `word`, if it is close enough to be a likely typo.
+std::optional<std::string> closest(const std::string& word, const std::vector<std::string>& options) {
+  auto lower = [](std::string s) {
+    for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    return s;
+  };
+  for (const auto& o : options) {
+    if (lower(o) == lower(word)) return o;
+  }
+  std::optional<std::string> best;
+  std::size_t best_distance = std::numeric_limits<std::size_t>::max();
+  for (const auto& o : options) {
+    std::size_t d = edit_distance(word, o);
+    // A key that starts like an option (a missing unit suffix) counts as close.
+    if (o.rfind(word, 0) == 0 || word.rfind(o, 0) == 0) d = std::min<std::size_t>(d, 1);
+    if (d < best_distance) {
+      best_distance = d;
+      best = o;
+    }
+  }
+  const std::size_t allowed =
+      word.size() <= 1 ? 0 : word.size() < 4 ? 1 : std::max<std::size_t>(2, word.size() / 3);
+  if (best && best_distance <= allowed) return best;
+  return std::nullopt;
+}
+
+std::string join(const std::vector<std::string>& items, const std::string& sep = ", ") {
+  std::string out;
+  for (const auto& i : items) out += (out.empty() ? "" : sep) + i;
+  return out;
+}
+
+/// Reads one YAML document into targets, remembering where each key came from.
+class Reader {
+ public:
+  Reader(std::string origin, std::map<std::string, std::string> overridden)
+      : origin_(std::move(origin)), overridden_(std::move(overridden)) {}
+
+  std::string location(const std::string& path, const YAML::Node& node) const {
+    for (std::string p = path;; p = p.substr(0, p.rfind('.'))) {
+      const auto it = overridden_.find(p);
+      if (it != overridden_.end()) return "--set " + it->second;
+      if (p.find('.') == std::string::npos) break;
+    }
+    const YAML::Mark mark = node.Mark();
+    if (mark.line < 0) return origin_;
+    return fmt::format("{}:{}:{}", origin_, mark.line + 1, mark.column + 1);
+  }
+
+  [[noreturn]] void fail(const std::string& path, const YAML::Node& node,
+                         const std::string& what) const {
+    throw ScenarioError(fmt::format("{}: {}: {}", location(path, node), path, what));
+  }
+
+  /// Remembers where a key was read, for checks that involve several keys.
+  void seen(const std::string& path, const YAML::Node& node) { seen_[path] = location(path, node); }
+  std::string where(const std::string& path) const {
+    const auto it = seen_.find(path);
+    return it == seen_.end() ? origin_ : it->second;
+  }
+  [[noreturn]] void fail_at(const std::string& path, const std::string& what) const {
+    throw ScenarioError(fmt::format("{}: {}: {}", where(path), path, what));
+  }
+  bool was_set(const std::string& path) const { return seen_.count(path) != 0; }
+
+ private:
+  std::string origin_;
+  std::map<std::string, std::string> overridden_;
+  std::map<std::string, std::string> seen_;
+};
+
+std::string scalar_text(const YAML::Node& node) {
+  return node.IsScalar() ? node.Scalar() : std::string("a ") + (node.IsMap() ? "mapping" : "list");
+}
+
+/// Strict number parsing: the whole scalar must be a finite decimal number.
+std::optional<double> parse_number(const std::string& s) {
+  if (s.empty()) return std::nullopt;
+  if (s == "inf" || s == ".inf" || s == "+inf" || s == "+.inf") return kInf;
+  char* end = nullptr;
+  const double v = std::strtod(s.c_str(), &end);
+  if (end != s.c_str() + s.size() || !std::isfinite(v)) return std::nullopt;
+  // strtod takes hexadecimal and "nan"/"infinity" forms; a scenario has plain decimals.
+  if (s.find_first_of("xXnN") != std::string::npos) return std::nullopt;
+  return v;
+}
+
+std::optional<bool> parse_bool(const std::string& s) {
+  if (s == "true" || s == "True" || s == "TRUE" || s == "yes" || s == "on") return true;
+  if (s == "false" || s == "False" || s == "FALSE" || s == "no" || s == "off") return false;
+  return std::nullopt;
+}
+
+template <class T>
+void read_field(Reader& reader, const Field<T>& field, const YAML::Node& node,
+                const std::string& path, T& target) {
+  reader.seen(path, node);
+  if (!node.IsScalar()) {
+    reader.fail(path, node, fmt::format("expects a single value, not {}", scalar_text(node)));
+  }
+  const std::string value = node.Scalar();
+  switch (field.kind) {
+    case Kind::kNumber:
+    case Kind::kInteger: {
+      const std::string accepted = range_text(field.range, field.unit);
+      const auto v = parse_number(value);
+      if (!v) {
+        reader.fail(path, node,
+                    fmt::format("value '{}' is not a number; accepted {}", value, accepted));
+      }
+      if (field.kind == Kind::kInteger && (std::isinf(*v) || std::floor(*v) != *v)) {
+        reader.fail(path, node,
+                    fmt::format("value {} is not a whole number; accepted {}", value, accepted));
+      }
+      if (!field.range.contains(*v)) {
+        reader.fail(path, node, fmt::format("value {} is out of range; accepted {}", value, accepted));
+      }
+      field.set_number(target, *v);
+      break;
+    }
+    case Kind::kBool: {
+      const auto v = parse_bool(value);
+      if (!v) reader.fail(path, node, fmt::format("value '{}' is not true or false", value));
+      field.set_text(target, *v ? "true" : "false");
+      break;
+    }
+    case Kind::kChoice: {
+      if (std::find(field.choices.begin(), field.choices.end(), value) == field.choices.end()) {
+        const auto near = closest(value, field.choices);
+        reader.fail(path, node,
+                    fmt::format("value '{}' is not one of {}{}", value, join(field.choices),
+                                near ? fmt::format("; did you mean '{}'?", *near) : ""));
+      }
+      field.set_text(target, value);
+      break;
+    }
+    case Kind::kText: field.set_text(target, value); break;
+  }
+}
+
+std::string child_path(const std::string& prefix, const std::string& key) {
+  return prefix.empty() ? key : prefix + "." + key;
+}
+
+[[noreturn]] void unknown_key(Reader& reader, const std::string& path, const YAML::Node& key,
+                              const std::vector<std::string>& known) {
+  const auto near = closest(key.Scalar(), known);
+  reader.fail(path, key,
+              fmt::format("unknown key{}", near ? fmt::format("; did you mean '{}'?", *near)
+                                               : "; known keys here: " + join(known)));
+}
+
+/// Reads a mapping into fields of T; `extra` handles keys outside the schema (returns
+/// false when it does not know the key either).
+template <class T>
+void read_section(Reader& reader, const Section<T>& section, const YAML::Node& node,
+                  const std::string& prefix, T& target,
+                  const std::function<bool(const std::string&, const YAML::Node&)>& extra = {},
+                  const std::vector<std::string>& extra_keys = {}) {
+  if (!node.IsMap()) {
+    reader.fail(prefix.empty() ? "(top level)" : prefix, node,
+                fmt::format("expects a mapping of keys, not {}",
+                            node.IsScalar() ? "'" + node.Scalar() + "'" : scalar_text(node)));
+  }
+  std::vector<std::string> known;
+  for (const auto& f : section.fields) known.push_back(f.key);
+  for (const auto& c : section.children) known.push_back(c.key);
+  known.insert(known.end(), extra_keys.begin(), extra_keys.end());
+  for (const auto& item : node) {
+    if (!item.first.IsScalar()) reader.fail(prefix, item.first, "a key must be a plain name");
+    const std::string key = item.first.Scalar();
+    const std::string path = child_path(prefix, key);
+    const auto field = std::find_if(section.fields.begin(), section.fields.end(),
+                                    [&](const Field<T>& f) { return f.key == key; });
+    if (field != section.fields.end()) {
+      read_field(reader, *field, item.second, path, target);
+      continue;
+    }
+    const auto child = std::find_if(section.children.begin(), section.children.end(),
+                                    [&](const Section<T>& c) { return c.key == key; });
+    if (child != section.children.end()) {
+      read_section(reader, *child, item.second, path, target);
+      continue;
+    }
+    if (extra && extra(key, item.second)) continue;
+    unknown_key(reader, path, item.first, known);
+  }
+}
+
+// ---------------------------------------------------------------------------------------
+// Roads and forces.
+
+RoadSpec read_road(Reader& reader, const YAML::Node& node) {
+  if (!node.IsMap()) reader.fail("road", node, "expects a mapping with a 'type' key");
+  std::string type = "bump";
+  if (node["type"]) {
+    const YAML::Node t = node["type"];
+    reader.seen("road.type", t);
+    if (!t.IsScalar() ||
+        std::find(kRoadTypes.begin(), kRoadTypes.end(), t.Scalar()) == kRoadTypes.end()) {
+      const auto near = t.IsScalar() ? closest(t.Scalar(), kRoadTypes) : std::nullopt;
+      reader.fail("road.type", t,
+                  fmt::format("value '{}' is not one of {}{}", scalar_text(t), join(kRoadTypes),
+                              near ? fmt::format("; did you mean '{}'?", *near) : ""));
+    }
+    type = t.Scalar();
+  }
+  RoadSpec road = road_defaults(type);
+  Section<RoadSpec> section{"road", "", road_fields(type), {}};
+  read_section<RoadSpec>(
+      reader, section, node, "road", road,
+      [](const std::string& key, const YAML::Node&) { return key == "type"; }, {"type"});
+  return road;
+}
+
+ForceSpec read_force(Reader& reader, const YAML::Node& node, const std::string& path) {
+  if (!node.IsMap()) reader.fail(path, node, "expects a mapping with a 'type' key");
+  std::string type = "pulse";
+  if (node["type"]) {
+    const YAML::Node t = node["type"];
+    if (!t.IsScalar() ||
+        std::find(kForceTypes.begin(), kForceTypes.end(), t.Scalar()) == kForceTypes.end()) {
+      const auto near = t.IsScalar() ? closest(t.Scalar(), kForceTypes) : std::nullopt;
+      reader.fail(path + ".type", t,
+                  fmt::format("value '{}' is not one of {}{}", scalar_text(t), join(kForceTypes),
+                              near ? fmt::format("; did you mean '{}'?", *near) : ""));
+    }
+    type = t.Scalar();
+  }
+  ForceSpec force;
+  force.type = type;
+  Section<ForceSpec> section{path, "", force_fields(type), {}};
+  read_section<ForceSpec>(
+      reader, section, node, path, force,
+      [](const std::string& key, const YAML::Node&) { return key == "type"; }, {"type"});
+  if (type != "table" && force.end_s < force.start_s) {
+    reader.fail_at(path + ".end_s", fmt::format("value {} is before start_s = {}; accepted "
+                                                "[start_s, inf) s",
+                                                force.end_s, force.start_s));
+  }
+  return force;
+}
+
+std::filesystem::path resolve(const std::filesystem::path& base, const std::string& file) {
+  const std::filesystem::path p(file);
+  return p.is_absolute() ? p : base / p;
+}
+
+ProfileTable read_table(Reader& reader, const std::string& path,
+                                 const std::filesystem::path& file, const std::string& x,
+                                 const std::string& y) {
+  std::error_code ec;
+  if (std::filesystem::exists(file, ec) && !std::filesystem::is_regular_file(file, ec)) {
+    reader.fail_at(path, fmt::format("{} is not a regular file", file.string()));
+  }
+  try {
+    return read_profile_csv(file, x, y);
+  } catch (const std::exception& e) {
+    reader.fail_at(path, e.what());
+  }
+}
+
+std::shared_ptr<const physics::Road> build_road(Reader& reader, const RoadSpec& r,
+                                                const std::filesystem::path& base) {
+  const std::string& t = r.type;
+  if (t == "flat") return std::make_shared<physics::FlatRoad>();
+  if (t == "bump") {
+    return std::make_shared<physics::CosineBumpRoad>(
+        std::vector<physics::CosineBump>{{r.start_s, r.height_m / 2.0, r.frequency_Hz}});
+  }
+  if (t == "bumps") {
+    return physics::make_bump_train(r.start_s, r.height_m / 2.0, r.frequency_Hz, r.count,
+                                    r.spacing_s);
+  }
+  if (t == "step") return std::make_shared<physics::StepRoad>(r.start_s, r.height_m, r.rise_time_s);
+  if (t == "pothole") {
+    if (2.0 * r.edge_s > r.duration_s) {
+      reader.fail_at("road.edge_s", fmt::format("value {} is more than half of duration_s = {}; "
+                                                "accepted [0, duration_s / 2] s",
+                                                r.edge_s, r.duration_s));
+    }
+    return std::make_shared<physics::PotholeRoad>(r.start_s, r.depth_m, r.duration_s, r.edge_s);
+  }
+  if (t == "sine") {
+    if (r.end_s < r.start_s) {
+      reader.fail_at("road.end_s", fmt::format("value {} is before start_s = {}; accepted "
+                                               "[start_s, inf] s",
+                                               r.end_s, r.start_s));
+    }
+    return std::make_shared<physics::SineRoad>(r.amplitude_m, r.frequency_Hz, r.start_s, r.end_s);
+  }
+  if (t == "swept_sine") {
+    return std::make_shared<physics::SweptSineRoad>(r.amplitude_m, r.f_start_Hz, r.f_end_Hz,
+                                                    r.start_s, r.duration_s, r.logarithmic);
+  }
+  if (t == "iso8608") {
+    if (r.n_max_cycles_m <= r.n_min_cycles_m) {
+      reader.fail_at("road.n_max_cycles_m",
+                     fmt::format("value {} is not above n_min_cycles_m = {}; accepted "
+                                 "(n_min_cycles_m, inf) cycles/m",
+                                 r.n_max_cycles_m, r.n_min_cycles_m));
+    }
+    physics::Iso8608Params p;
+    p.road_class = r.road_class.front();
+    p.speed_m_s = r.speed_m_s;
+    p.seed = static_cast<std::uint64_t>(r.seed);
+    p.n_min_cycles_m = r.n_min_cycles_m;
+    p.n_max_cycles_m = r.n_max_cycles_m;
+    p.wave_count = r.wave_count;
+    p.start_s = r.start_s;
+    p.fade_in_s = r.fade_in_s;
+    return std::make_shared<physics::Iso8608Road>(p);
+  }
+  // profile
+  if (r.file.empty()) reader.fail_at("road", "a profile road needs 'file', a CSV of the profile");
+  const bool by_distance = !r.distance_column.empty();
+  ProfileTable table =
+      read_table(reader, "road.file", resolve(base, r.file),
+                 by_distance ? r.distance_column : r.time_column, r.height_column);
+  for (double& x : table.x) x = by_distance ? r.start_s + x / r.speed_m_s : x;
+  for (double& y : table.y) y *= r.height_scale;
+  return std::make_shared<physics::TabulatedRoad>(std::move(table.x), std::move(table.y));
+}
+
+physics::BodyForce build_forces(Reader& reader, const std::vector<ForceSpec>& specs,
+                                const std::filesystem::path& base) {
+  std::vector<physics::ForcePulse> pulses;
+  for (const ForceSpec& f : specs) {
+    if (f.type == "pulse") pulses.push_back({f.start_s, f.end_s, f.force_N});
+  }
+  physics::BodyForce force(pulses);
+  for (std::size_t i = 0; i < specs.size(); ++i) {
+    const ForceSpec& f = specs[i];
+    const std::string path = fmt::format("body_force[{}]", i);
+    if (f.type == "ramp") force.add_ramp({f.start_s, f.end_s, f.from_N, f.to_N, f.hold});
+    if (f.type == "table") {
+      if (f.file.empty()) reader.fail_at(path, "a table force needs 'file', a CSV of the force");
+      ProfileTable table =
+          read_table(reader, path + ".file", resolve(base, f.file), f.time_column, f.force_column);
+      force.set_table(std::move(table.x), std::move(table.y));
+    }
+  }
+  return force;
+}
+
+// ---------------------------------------------------------------------------------------
+// The defaults, written out.
+
+/// The thesis' test 2 as a scenario.
+Scenario default_scenario() {
+  Scenario s;
+  s.name = "test2_bump_5cm";
+  s.description = "single 5 cm cosine bump at 4 Hz from 0.5 s";
+  s.setup.duration_s = 3.0;
+  return s;
+}
+
+template <class T>
+std::string value_text(const Field<T>& f, const T& t) {
+  if (f.kind == Kind::kNumber || f.kind == Kind::kInteger) return number_text(f.get_number(t));
+  const std::string v = f.get_text(t);
+  if (f.kind == Kind::kText) {
+    const bool plain = !v.empty() && v.find_first_of(":#{}[],&*!|>'\"%@`") == std::string::npos;
+    return plain ? v : fmt::format("\"{}\"", v);
+  }
+  return v;
+}
+
+template <class T>
+std::string field_comment(const Field<T>& f) {
+  std::string c = f.doc;
+  if (f.kind == Kind::kNumber || f.kind == Kind::kInteger) {
+    c += fmt::format("; {}", range_text(f.range, f.unit));
+  } else if (f.kind == Kind::kChoice) {
+    c += fmt::format("; one of {}", join(f.choices));
+  } else if (f.kind == Kind::kBool) {
+    c += "; true or false";
+  }
+  return c;
+}
+
+template <class T>
+void write_fields(std::string& out, const std::vector<Field<T>>& fields, const T& t,
+                  const std::string& indent, const std::string& lead = "") {
+  for (const auto& f : fields) {
+    const std::string line = fmt::format("{}{}{}: {}", lead, indent, f.key, value_text(f, t));
+    out += fmt::format("{:<44} # {}\n", line, field_comment(f));
+  }
+}
+
+template <class T>
+void write_section(std::string& out, const Section<T>& s, const T& t, const std::string& indent) {
+  write_fields(out, s.fields, t, indent);
+  for (const auto& c : s.children) {
+    out += fmt::format("{:<44} # {}\n", fmt::format("{}{}:", indent, c.key), c.doc);
+    write_section(out, c, t, indent + "  ");
+  }
+}
+
+template <class T>
+void collect_paths(std::vector<std::string>& out, const Section<T>& s, const std::string& prefix) {
+  for (const auto& f : s.fields) out.push_back(child_path(prefix, f.key));
+  for (const auto& c : s.children) collect_paths(out, c, child_path(prefix, c.key));
+}
+
+Scenario read_scenario(YAML::Node root, const std::string& origin,
+                       const std::filesystem::path& base_dir,
+                       const std::vector<Override>& overrides) {
+  std::map<std::string, std::string> overridden;
+  if (!root || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
+  for (const Override& o : overrides) {
+    const std::string text = o.path + "=" + o.value;
+    overridden[o.path] = text;
+    YAML::Node value;
+    try {
+      value = YAML::Load(o.value);
+    } catch (const YAML::Exception& e) {
+      throw ScenarioError(fmt::format("--set {}: malformed value: {}", text, e.msg));
+    }
+    if (!root.IsMap()) break;
+    // Walk the key path; body_force[i] indexes the list of forces.
+    YAML::Node node = root;
+    std::stringstream segments(o.path);
+    std::string segment;
+    std::vector<std::string> parts;
+    while (std::getline(segments, segment, '.')) parts.push_back(segment);
+    for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
+      const std::string& p = parts[i];
+      const auto bracket = p.find('[');
+      if (bracket != std::string::npos) {
+        const std::string list = p.substr(0, bracket);
+        const std::size_t index = std::strtoul(p.c_str() + bracket + 1, nullptr, 10);
+        if (!node[list] || !node[list].IsSequence() || index >= node[list].size()) {
+          throw ScenarioError(fmt::format("--set {}: {} has no element {}", text, list, index));
+        }
+        node.reset(node[list][index]);
+        continue;
+      }
+      if (!node[p]) node[p] = YAML::Node(YAML::NodeType::Map);
+      if (!node[p].IsMap()) {
+        throw ScenarioError(fmt::format("--set {}: '{}' is a value, not a section", text, p));
+      }
+      node.reset(node[p]);
+    }
+    node[parts.back()] = value;
+  }
+
+  Reader reader(origin, overridden);
+  Scenario scenario = default_scenario();
+  scenario.source = origin;
+  RoadSpec road = road_defaults("bump");
+  std::vector<ForceSpec> forces;
+  const Section<Scenario> schema = scenario_schema();
+  read_section<Scenario>(
+      reader, schema, root, "", scenario,
+      [&](const std::string& key, const YAML::Node& node) {
+        if (key == "road") {
+          road = read_road(reader, node);
+          return true;
+        }
+        if (key == "body_force") {
+          if (node.IsNull()) return true;
+          if (!node.IsSequence()) {
+            reader.fail("body_force", node, "expects a list of forces, e.g. [{type: pulse, ...}]");
+          }
+          for (std::size_t i = 0; i < node.size(); ++i) {
+            forces.push_back(read_force(reader, node[i], fmt::format("body_force[{}]", i)));
+          }
+          return true;
+        }
+        return false;
+      },
+      {"road", "body_force"});
+
+  // Checks that involve several keys.
+  auto& a = scenario.setup.active;
+  if (scenario.name.empty() ||
+      scenario.name.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz"
+                                      "0123456789_.-") != std::string::npos) {
+    reader.fail_at("name", fmt::format("value '{}' is not a plain name; accepted letters, digits "
+                                       "and _ . -",
+                                       scenario.name));
+  }
+  if (a.valve.supply_pressure_Pa <= a.gas.atmospheric_pressure_Pa) {
+    reader.fail_at("valve.supply_pressure_bar",
+                   fmt::format("value {} is not above gas.atmospheric_pressure_bar = {}; "
+                               "accepted (Patm, inf) bar",
+                               a.valve.supply_pressure_Pa / 1e5, a.gas.atmospheric_pressure_Pa / 1e5));
+  }
+  if (a.spring.min_pressure_Pa >= a.spring.max_pressure_Pa) {
+    reader.fail_at("air_spring.max_pressure_bar",
+                   fmt::format("value {} is not above air_spring.min_pressure_bar = {}; accepted "
+                               "(min_pressure_bar, inf) bar",
+                               a.spring.max_pressure_Pa / 1e5, a.spring.min_pressure_Pa / 1e5));
+  }
+
+  // The passive reference shares the vehicle.
+  scenario.setup.passive.car = a.car;
+  scenario.setup.road = build_road(reader, road, base_dir);
+  scenario.setup.body_force = build_forces(reader, forces, base_dir);
+  scenario.setup.name = scenario.name;
+  return scenario;
+}
+
+}  // namespace
+
+Override parse_override(const std::string& text) {
+  const auto eq = text.find('=');
+  if (eq == std::string::npos || eq == 0) {
+    throw ScenarioError(fmt::format("--set {}: expected key.path=value, e.g. "
+                                    "vehicle.sprung_mass_kg=320",
+                                    text));
+  }
+  return {text.substr(0, eq), text.substr(eq + 1)};
+}
+
+sim::Scenario load_scenario_text(const std::string& yaml, const std::string& origin,
+                                 const std::filesystem::path& base_dir,
+                                 const std::vector<Override>& overrides) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml);
+  } catch (const YAML::Exception& e) {
+    throw ScenarioError(fmt::format("{}:{}:{}: malformed YAML: {}", origin, e.mark.line + 1,
+                                    e.mark.column + 1, e.msg));
+  }
+  if (root && !root.IsNull() && !root.IsMap()) {
+    throw ScenarioError(fmt::format("{}:1:1: (top level): expects a mapping of keys, e.g. "
+                                    "'vehicle: {{sprung_mass_kg: 290}}'",
+                                    origin));
+  }
+  return read_scenario(root, origin, base_dir, overrides);
+}
+
+sim::Scenario load_scenario_file(const std::filesystem::path& path,
+                                 const std::vector<Override>& overrides) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    throw ScenarioError(fmt::format("{}: cannot read the scenario file: {}", path.string(),
+                                    std::filesystem::exists(path) ? "permission denied"
+                                                                  : "no such file"));
+  }
+  std::stringstream text;
+  text << in.rdbuf();
+  return load_scenario_text(text.str(), path.string(), path.parent_path(), overrides);
+}
+
+std::string default_scenario_yaml() {
+  const Scenario s = default_scenario();
+  const Section<Scenario> schema = scenario_schema();
+  std::string out;
+  out += "# airsusp scenario: every key with its default, unit and accepted range.\n";
+  out += "# Units are in the key names; pressures in bar, absolute. As it stands this is\n";
+  out += "# test 2 of the thesis (the 5 cm bump), active and passive:\n";
+  out += "#   airsusp defaults > my.yaml && airsusp run my.yaml\n\n";
+  write_fields(out, schema.fields, s, "");
+  for (const auto& c : schema.children) {
+    out += fmt::format("\n{:<44} # {}\n", c.key + ":", c.doc);
+    write_section(out, c, s, "  ");
+  }
+  const RoadSpec road = road_defaults("bump");
+  out += fmt::format("\n{:<44} # one of {}\n", "road:", join(kRoadTypes));
+  out += "  type: bump\n";
+  write_fields(out, road_fields("bump"), road, "  ");
+  out += "# The other road types and their keys, with their defaults:\n";
+  for (const auto& type : kRoadTypes) {
+    if (type == "bump") continue;
+    out += fmt::format("# road:\n#   type: {}\n", type);
+    write_fields(out, road_fields(type), road_defaults(type), "   ", "#");
+  }
+  out += fmt::format("\n{:<44} # list of forces on the body, summed\n", "body_force: []");
+  out += "# Each item is one of these (test 1 of the thesis is the pulse):\n";
+  for (const auto& type : kForceTypes) {
+    ForceSpec f;
+    f.type = type;
+    out += fmt::format("#   - type: {}\n", type);
+    write_fields(out, force_fields(type), f, "     ", "#");
+  }
+  return out;
+}
+
+std::vector<std::string> scenario_key_paths() {
+  std::vector<std::string> paths;
+  collect_paths(paths, scenario_schema(), "");
+  for (const auto& type : kRoadTypes) {
+    paths.push_back("road." + type + ".type");
+    for (const auto& f : road_fields(type)) paths.push_back("road." + type + "." + f.key);
+  }
+  for (const auto& type : kForceTypes) {
+    for (const auto& f : force_fields(type)) paths.push_back("body_force." + type + "." + f.key);
+  }
+  return paths;
+}
+
+}  // namespace airsusp::io

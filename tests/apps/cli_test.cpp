@@ -1,0 +1,216 @@
+// The airsusp command line as a user meets it: the defaults reproduce test 2, every bad
+// input gets one clear message and exit status 2, and nothing is written then.
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Outcome {
+  int status = -1;
+  std::string output;  // stdout and stderr together
+};
+
+/// Runs the CLI with `arguments` (already shell-quoted where needed) in `cwd`.
+Outcome cli(const std::string& arguments, const fs::path& cwd = fs::temp_directory_path()) {
+  const std::string command =
+      "cd '" + cwd.string() + "' && '" + std::string(AIRSUSP_CLI) + "' " + arguments + " 2>&1";
+  Outcome o;
+  FILE* pipe = popen(command.c_str(), "r");
+  if (pipe == nullptr) return o;
+  char buffer[4096];
+  std::size_t n = 0;
+  while ((n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0) o.output.append(buffer, n);
+  const int raw = pclose(pipe);
+  o.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  return o;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+void write(const fs::path& p, const std::string& text) {
+  std::ofstream out(p, std::ios::binary);
+  out << text;
+}
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("airsusp_cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  /// Runs a scenario that must be refused: exit 2, the message holds every part in
+  /// `expected`, and the output folder is not even created.
+  void expect_refused(const std::string& yaml, std::initializer_list<std::string> expected,
+                      const std::string& extra_arguments = "") {
+    write(dir_ / "bad.yaml", yaml);
+    const Outcome o = cli("run bad.yaml --out out --no-figures " + extra_arguments, dir_);
+    EXPECT_EQ(o.status, 2) << o.output;
+    for (const auto& part : expected) {
+      EXPECT_NE(o.output.find(part), std::string::npos) << "missing '" << part << "' in: " << o.output;
+    }
+    EXPECT_EQ(std::count(o.output.begin(), o.output.end(), '\n'), 1) << "one message: " << o.output;
+    EXPECT_FALSE(fs::exists(dir_ / "out")) << "something was written";
+  }
+  fs::path dir_;
+};
+
+TEST_F(Cli, DefaultsRunAsTheyArePrintedReproduceTest2) {
+  const Outcome defaults = cli("defaults > my.yaml", dir_);
+  ASSERT_EQ(defaults.status, 0) << defaults.output;
+  const Outcome run = cli("run my.yaml --out mine --quiet", dir_);
+  ASSERT_EQ(run.status, 0) << run.output;
+  const auto j = nlohmann::json::parse(slurp(dir_ / "mine" / "summary.json"));
+  EXPECT_NEAR(j.at("test2_bump_5cm/active").at("max_abs_body_accel_m_s2").get<double>(), 1.3964,
+              1e-4);
+  EXPECT_NEAR(j.at("test2_bump_5cm/passive").at("max_travel_m").get<double>(), 0.03883, 1e-5);
+  // The same bytes as the thesis scenario file of test 2 gives.
+  const fs::path thesis = fs::path(AIRSUSP_SOURCE_DIR) / "scenarios" / "test2_bump_5cm.yaml";
+  ASSERT_EQ(cli("run '" + thesis.string() + "' --out thesis --quiet --no-figures", dir_).status, 0);
+  EXPECT_EQ(slurp(dir_ / "mine" / "test2_bump_5cm_active.csv"),
+            slurp(dir_ / "thesis" / "test2_bump_5cm_active.csv"));
+  EXPECT_TRUE(fs::exists(dir_ / "mine" / "index.html"));
+  EXPECT_TRUE(fs::exists(dir_ / "mine" / "figures" / "test2_bump_5cm_body_accel.svg"));
+}
+
+TEST_F(Cli, SetOverridesAKeyOfTheFile) {
+  ASSERT_EQ(cli("defaults > my.yaml", dir_).status, 0);
+  ASSERT_EQ(cli("run my.yaml --out heavy --quiet --no-figures --set vehicle.sprung_mass_kg=400 "
+                "--set systems=passive",
+                dir_)
+                .status,
+            0);
+  const auto j = nlohmann::json::parse(slurp(dir_ / "heavy" / "summary.json"));
+  EXPECT_FALSE(j.contains("test2_bump_5cm/active"));
+  const double heavy = j.at("test2_bump_5cm/passive").at("max_abs_body_accel_m_s2").get<double>();
+  EXPECT_GT(std::fabs(heavy - 4.0747), 0.05) << "the override changed nothing";
+}
+
+TEST_F(Cli, MalformedYaml) {
+  expect_refused("vehicle: [1, 2\n", {"bad.yaml:", "malformed YAML"});
+}
+
+TEST_F(Cli, UnknownKeyWithDidYouMean) {
+  expect_refused("vehicle:\n  sprung_mass: 300\n",
+                 {"bad.yaml:2:3:", "vehicle.sprung_mass", "unknown key", "did you mean 'sprung_mass_kg'"});
+}
+
+TEST_F(Cli, WrongType) {
+  expect_refused("vehicle:\n  sprung_mass_kg: heavy\n",
+                 {"bad.yaml:2:19:", "vehicle.sprung_mass_kg", "'heavy'", "not a number", "(0, inf) kg"});
+  expect_refused("air_spring: 3\n", {"bad.yaml:1:13:", "air_spring", "expects a mapping"});
+}
+
+TEST_F(Cli, MassNotPositive) {
+  expect_refused("vehicle:\n  sprung_mass_kg: 0\n",
+                 {"bad.yaml:2:19:", "vehicle.sprung_mass_kg", "value 0", "out of range", "(0, inf) kg"});
+}
+
+TEST_F(Cli, VolumeNotPositive) {
+  expect_refused("air_spring:\n  static_volume_m3: -0.001\n",
+                 {"bad.yaml:2:21:", "air_spring.static_volume_m3", "-0.001", "(0, inf) m^3"});
+}
+
+TEST_F(Cli, SupplyNotAboveAtmosphere) {
+  expect_refused("valve:\n  supply_pressure_bar: 1\n",
+                 {"bad.yaml:2:24:", "valve.supply_pressure_bar", "value 1",
+                  "gas.atmospheric_pressure_bar = 1", "bar"});
+}
+
+TEST_F(Cli, PolytropicExponentNotAboveOne) {
+  expect_refused("gas:\n  polytropic_exponent: 0.9\n",
+                 {"bad.yaml:2:24:", "gas.polytropic_exponent", "0.9", "(1, 2]"});
+}
+
+TEST_F(Cli, NegativeTolerance) {
+  expect_refused("solver:\n  abs_tol_pressure_Pa: -1e-3\n",
+                 {"bad.yaml:2:24:", "solver.abs_tol_pressure_Pa", "-1e-3", "(0, inf) Pa"});
+}
+
+TEST_F(Cli, RoadFileMissing) {
+  expect_refused("road:\n  type: profile\n  file: nowhere.csv\n",
+                 {"bad.yaml:3:9:", "road.file", "nowhere.csv"});
+}
+
+TEST_F(Cli, RoadFileWithNonMonotonicTime) {
+  write(dir_ / "road.csv", "t_s,height_m\n0,0\n0.2,0.01\n0.1,0.02\n");
+  expect_refused("road:\n  type: profile\n  file: road.csv\n",
+                 {"bad.yaml:3:9:", "road.file", "road.csv:4", "0.1", "0.2"});
+}
+
+TEST_F(Cli, BadOverride) {
+  ASSERT_EQ(cli("defaults > ok.yaml", dir_).status, 0);
+  write(dir_ / "bad.yaml", slurp(dir_ / "ok.yaml"));
+  expect_refused(slurp(dir_ / "ok.yaml"),
+                 {"--set vehicle.sprung_mass_kg=-5", "vehicle.sprung_mass_kg", "out of range"},
+                 "--set vehicle.sprung_mass_kg=-5");
+}
+
+TEST_F(Cli, AFailedRunLeavesEarlierOutputsUntouched) {
+  ASSERT_EQ(cli("defaults > ok.yaml", dir_).status, 0);
+  ASSERT_EQ(cli("run ok.yaml --out out --quiet --no-figures", dir_).status, 0);
+  const std::string before = slurp(dir_ / "out" / "summary.json");
+  write(dir_ / "bad.yaml", "vehicle:\n  tyre_stiffness_N_m: -1\n");
+  const Outcome o = cli("run bad.yaml --out out --no-figures", dir_);
+  EXPECT_EQ(o.status, 2);
+  EXPECT_EQ(slurp(dir_ / "out" / "summary.json"), before);
+  for (const auto& e : fs::directory_iterator(dir_ / "out")) {
+    EXPECT_EQ(e.path().string().find(".tmp-"), std::string::npos) << e.path();
+  }
+}
+
+TEST_F(Cli, CheckValidatesWithoutRunning) {
+  ASSERT_EQ(cli("defaults > ok.yaml", dir_).status, 0);
+  write(dir_ / "bad.yaml", "duration_s: -3\n");
+  const Outcome good = cli("check ok.yaml", dir_);
+  EXPECT_EQ(good.status, 0) << good.output;
+  EXPECT_NE(good.output.find("ok.yaml: ok"), std::string::npos);
+  const Outcome bad = cli("check ok.yaml bad.yaml", dir_);
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.output.find("bad.yaml:1:13: duration_s: value -3 is out of range"), std::string::npos)
+      << bad.output;
+  EXPECT_FALSE(fs::exists(dir_ / "results"));
+}
+
+TEST_F(Cli, HelpAndVersion) {
+  const Outcome help = cli("--help");
+  EXPECT_EQ(help.status, 0);
+  EXPECT_NE(help.output.find("Examples:"), std::string::npos);
+  for (const char* sub : {"run", "check", "defaults", "reproduce"}) {
+    const Outcome h = cli(std::string(sub) + " --help");
+    EXPECT_EQ(h.status, 0) << sub;
+    EXPECT_NE(h.output.find("Example"), std::string::npos) << sub << ": " << h.output;
+  }
+  const Outcome version = cli("--version");
+  EXPECT_EQ(version.status, 0);
+  EXPECT_NE(version.output.find("airsusp "), std::string::npos);
+  EXPECT_EQ(cli("frobnicate").status, 2);
+  EXPECT_EQ(cli("run").status, 2);
+}
+
+TEST_F(Cli, MissingScenarioFile) {
+  const Outcome o = cli("run no_such.yaml --out out", dir_);
+  EXPECT_EQ(o.status, 2);
+  EXPECT_NE(o.output.find("no_such.yaml: cannot read the scenario file: no such file"),
+            std::string::npos)
+      << o.output;
+  EXPECT_FALSE(fs::exists(dir_ / "out"));
+}
+
+}  // namespace

@@ -1,0 +1,131 @@
+// The scenario loader: the thesis files, the defaults, every road type, the examples of
+// docs/scenarios.md, and the messages of bad input (file:line:column, key, value, range).
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+#include "airsusp/experiments/thesis_tests.hpp"
+#include "airsusp/io/scenario_file.hpp"
+
+namespace airsusp {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string error_of(const std::string& yaml, const std::vector<io::Override>& overrides = {}) {
+  try {
+    io::load_scenario_text(yaml, "x.yaml", ".", overrides);
+  } catch (const io::ScenarioError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(ScenarioFile, TheThesisFilesLoadWithTheirSetUps) {
+  const auto tests = experiments::thesis_tests();
+  ASSERT_EQ(tests.size(), 6u);
+  EXPECT_EQ(tests[0].name, "test1_roll");
+  EXPECT_EQ(tests[0].setup.body_force.force_N(2.0), -1920.0);
+  EXPECT_EQ(tests[1].setup.road->height_m(0.625), 0.05);  // top of the 5 cm bump
+  EXPECT_EQ(tests[2].expected_status(sim::SuspensionSystem::kActive),
+            sim::RunStatus::kActuatorLimit);
+  EXPECT_DOUBLE_EQ(tests[4].setup.active.spring.static_volume_m3, 0.0011 * 0.021 / 0.0075);
+  EXPECT_NEAR(tests[5].setup.road->height_m(1.625), 0.08, 1e-12);  // second 8 cm bump
+  // The files on disk are the ones built in.
+  for (const auto& file : experiments::thesis_scenario_texts()) {
+    EXPECT_EQ(slurp(fs::path(AIRSUSP_SOURCE_DIR) / "scenarios" / file.file_name), file.text)
+        << file.file_name;
+  }
+}
+
+TEST(ScenarioFile, DefaultsNameEveryKeyAndReadBackAsTheDefaults) {
+  const std::string yaml = io::default_scenario_yaml();
+  for (const std::string& path : io::scenario_key_paths()) {
+    const std::string key = path.substr(path.rfind('.') + 1);
+    EXPECT_NE(yaml.find(key + ":"), std::string::npos) << path;
+  }
+  const sim::Scenario s = io::load_scenario_text(yaml, "defaults");
+  const sim::Scenario t2 = experiments::thesis_tests()[1];
+  EXPECT_EQ(s.name, "test2_bump_5cm");
+  EXPECT_EQ(s.setup.active.spring.effective_area_m2, t2.setup.active.spring.effective_area_m2);
+  EXPECT_EQ(s.setup.active.valve.supply_pressure_Pa, 10e5);
+  EXPECT_EQ(s.setup.gains.b3, 1e-12);
+  for (double t = 0.0; t < 1.0; t += 0.01) {
+    EXPECT_EQ(s.setup.road->height_m(t), t2.setup.road->height_m(t));
+  }
+}
+
+TEST(ScenarioFile, EveryRoadTypeLoadsFromItsTypeAlone) {
+  for (const char* type : {"flat", "bump", "bumps", "step", "pothole", "sine", "swept_sine",
+                           "iso8608"}) {
+    const auto s = io::load_scenario_text("name: x\n", "x.yaml", ".",
+                                          {{"road.type", type}});
+    ASSERT_NE(s.setup.road, nullptr) << type;
+    for (double t = 0.0; t < 3.0; t += 0.05) {
+      ASSERT_TRUE(std::isfinite(s.setup.road->height_m(t))) << type;
+    }
+  }
+}
+
+TEST(ScenarioFile, BarAtTheBoundarySiInside) {
+  const auto s = io::load_scenario_text("valve: {supply_pressure_bar: 12}\n", "x.yaml");
+  EXPECT_DOUBLE_EQ(s.setup.active.valve.supply_pressure_Pa, 12e5);
+}
+
+TEST(ScenarioFile, MessagesNameWhereWhatValueRangeAndUnit) {
+  EXPECT_EQ(error_of("vehicle:\n  sprung_mass: 300\n"),
+            "x.yaml:2:3: vehicle.sprung_mass: unknown key; did you mean 'sprung_mass_kg'?");
+  EXPECT_EQ(error_of("road: {type: bump, hieght_m: 0.1}\n"),
+            "x.yaml:1:20: road.hieght_m: unknown key; did you mean 'height_m'?");
+  EXPECT_EQ(error_of("air_spring:\n  effective_area_m2: 0\n"),
+            "x.yaml:2:22: air_spring.effective_area_m2: value 0 is out of range; accepted "
+            "(0, inf) m^2");
+  EXPECT_EQ(error_of("solver: {max_order: 2.5}\n"),
+            "x.yaml:1:21: solver.max_order: value 2.5 is not a whole number; accepted [1, 5]");
+  EXPECT_EQ(error_of("road: {type: iso8608, road_class: Z}\n"),
+            "x.yaml:1:35: road.road_class: value 'Z' is not one of A, B, C, D, E, F, G, H");
+  EXPECT_EQ(error_of("systems: activ\n"),
+            "x.yaml:1:10: systems: value 'activ' is not one of both, active, passive; did you "
+            "mean 'active'?");
+  EXPECT_EQ(error_of("body_force:\n  - {type: pulse, start_s: 2, end_s: 1}\n"),
+            "x.yaml:2:38: body_force[0].end_s: value 1 is before start_s = 2; accepted "
+            "[start_s, inf) s");
+  EXPECT_EQ(error_of("road_adaptation: {enabled: maybe}\n"),
+            "x.yaml:1:28: road_adaptation.enabled: value 'maybe' is not true or false");
+  EXPECT_EQ(error_of("name: x\n", {{"gas.temperature_K", "-3"}}),
+            "--set gas.temperature_K=-3: gas.temperature_K: value -3 is out of range; accepted "
+            "(0, inf) K");
+  EXPECT_NE(error_of("- a\n- b\n").find("x.yaml:1:1: (top level): expects a mapping"),
+            std::string::npos);
+  EXPECT_THROW(io::parse_override("no_equals_sign"), io::ScenarioError);
+}
+
+TEST(ScenarioFile, EveryExampleOfTheDocsIsAValidScenario) {
+  const fs::path docs = fs::path(AIRSUSP_SOURCE_DIR) / "docs";
+  const std::string text = slurp(docs / "scenarios.md");
+  const std::regex block("```yaml\n([\\s\\S]*?)```");
+  int count = 0;
+  for (auto it = std::sregex_iterator(text.begin(), text.end(), block);
+       it != std::sregex_iterator(); ++it) {
+    const std::string yaml = (*it)[1];
+    SCOPED_TRACE(yaml);
+    const auto s = io::load_scenario_text(yaml, "docs/scenarios.md", docs);
+    EXPECT_FALSE(s.name.empty());
+    ++count;
+  }
+  EXPECT_GE(count, 10);
+}
+
+}  // namespace
+}  // namespace airsusp
