@@ -64,9 +64,6 @@ std::string quantity_caption(const std::string& suffix) {
   return words;
 }
 
-std::string number(double v, const char* unit, int digits) {
-  return fmt::format("{:.{}f} {}", v, digits, unit);
-}
 
 constexpr const char* kStyle = R"(
 :root { --ink: #1d232b; --muted: #5b6672; --rule: #d5dbe1; --head: #eef2f6;
@@ -115,13 +112,6 @@ window.addEventListener('load', function () {
 });
 )";
 
-/// The passive and active entries of one test, either possibly missing.
-struct TestRuns {
-  const SummaryEntry* passive = nullptr;
-  const SummaryEntry* active = nullptr;
-  const SummaryEntry* any() const { return active != nullptr ? active : passive; }
-};
-
 class Page {
  public:
   void add(const std::string& s) { fmt::format_to(std::back_inserter(out_), "{}\n", s); }
@@ -149,94 +139,31 @@ std::string status_cell(const SummaryEntry* e) {
   return fmt::format("<td{}>{}</td>", cls, text);
 }
 
-void add_table(Page& page, const TestRuns& runs) {
-  const SummaryEntry* p = runs.passive;
-  const SummaryEntry* a = runs.active;
-  struct Row {
-    const char* name;
-    double metrics::RunMetrics::*field;
-    const char* unit;
-    int digits;
-  };
-  const Row rows[] = {
-      {"max |body acceleration|", &metrics::RunMetrics::max_abs_body_accel_m_s2, "m/s²", 3},
-      {"RMS body acceleration", &metrics::RunMetrics::rms_body_accel_m_s2, "m/s²", 3},
-      {"max suspension travel (extension)", &metrics::RunMetrics::max_travel_m, "m", 4},
-      {"min suspension travel (compression)", &metrics::RunMetrics::min_travel_m, "m", 4},
-      {"max |roll angle|", &metrics::RunMetrics::max_abs_roll_deg, "°", 2},
-      {"max |dynamic tyre load|", &metrics::RunMetrics::max_abs_tyre_force_N, "N", 0},
-  };
-  // Runs that ended at different times are not compared: the shorter saw less road.
-  const bool comparable = p != nullptr && a != nullptr && p->metrics.t_end_s == a->metrics.t_end_s;
+void add_table(Page& page, const SummaryTable& table) {
   page.add("<table>");
   page.add(
       "<thead><tr><th>quantity</th><th>passive</th><th>active</th><th>improvement</th></tr>"
       "</thead>");
   page.add("<tbody>");
-  for (const Row& r : rows) {
-    const std::string pv = p != nullptr ? number(p->metrics.*(r.field), r.unit, r.digits) : "–";
-    const std::string av = a != nullptr ? number(a->metrics.*(r.field), r.unit, r.digits) : "–";
-    std::string improvement = "<td class=\"num\">n/a</td>";
-    if (comparable) {
-      const double percent =
-          metrics::improvement_percent(p->metrics.*(r.field), a->metrics.*(r.field));
-      const char* cls = percent > 0.0 ? "num better" : percent < 0.0 ? "num worse" : "num";
-      improvement = fmt::format("<td class=\"{}\">{:.1f} %</td>", cls, percent);
-    }
-    page.add(
-        fmt::format("<tr><th scope=\"row\">{}</th><td class=\"num\">{}</td>"
-                    "<td class=\"num\">{}</td>{}</tr>",
-                    html_escaped(r.name), pv, av, improvement));
+  for (const SummaryRow& r : table.rows) {
+    const double percent = r.improvement_percent.value_or(0.0);
+    const char* cls = percent > 0.0 ? "num better" : percent < 0.0 ? "num worse" : "num";
+    page.add(fmt::format(
+        "<tr><th scope=\"row\">{}</th><td class=\"num\">{}</td><td class=\"num\">{}</td>"
+        "<td class=\"{}\">{}</td></tr>",
+        html_escaped(r.quantity), html_escaped(r.passive), html_escaped(r.active), cls,
+        html_escaped(r.improvement)));
   }
-  if (a != nullptr && a->metrics.u_min_V && a->metrics.u_max_V) {
-    page.add(
-        fmt::format("<tr><th scope=\"row\">command u range</th><td class=\"num\">–</td>"
-                    "<td class=\"num\">{:.2f} … {:.2f} V</td><td></td></tr>",
-                    *a->metrics.u_min_V, *a->metrics.u_max_V));
-  }
-  if (a != nullptr && a->metrics.p_min_bar && a->metrics.p_max_bar) {
-    page.add(
-        fmt::format("<tr><th scope=\"row\">pressure range (absolute)</th>"
-                    "<td class=\"num\">–</td><td class=\"num\">{:.3f} … {:.3f} bar</td>"
-                    "<td></td></tr>",
-                    *a->metrics.p_min_bar, *a->metrics.p_max_bar));
-  }
-  page.add(fmt::format("<tr><th scope=\"row\">end</th>{}{}<td></td></tr>", status_cell(p),
-                       status_cell(a)));
+  page.add(fmt::format("<tr><th scope=\"row\">end</th>{}{}<td></td></tr>",
+                       status_cell(table.passive), status_cell(table.active)));
   page.add("</tbody>");
   page.add("</table>");
 }
 
-void add_notes(Page& page, const TestRuns& runs) {
-  std::vector<std::string> notes;
-  for (const SummaryEntry* e : {runs.passive, runs.active}) {
-    if (e == nullptr || e->metrics.reason.empty()) continue;
-    notes.push_back(
-        fmt::format("{} run: {}.", html_escaped(e->system), html_escaped(e->metrics.reason)));
-  }
-  if (const SummaryEntry* a = runs.active; a != nullptr) {
-    const metrics::RunMetrics& m = a->metrics;
-    if (!m.mode_switches.empty()) {
-      std::string modes;
-      for (const auto& s : m.mode_switches) {
-        modes += fmt::format("{}{} at {:.3f} s", modes.empty() ? "" : ", ", s.mode, s.t_s);
-      }
-      notes.push_back("Road-adaptation states entered: " + modes + ".");
-    }
-    if (m.pressure_range.first_above_s) {
-      notes.push_back(
-          fmt::format("Pressure above the spring's working range from {:.4f} s, {:.4f} s in all.",
-                      *m.pressure_range.first_above_s, m.pressure_range.time_above_s));
-    }
-    if (m.pressure_range.first_below_s) {
-      notes.push_back(
-          fmt::format("Pressure below the spring's working range from {:.4f} s, {:.4f} s in all.",
-                      *m.pressure_range.first_below_s, m.pressure_range.time_below_s));
-    }
-  }
-  if (notes.empty()) return;
+void add_notes(Page& page, const SummaryTable& table) {
+  if (table.notes.empty()) return;
   page.add("<ul class=\"notes\">");
-  for (const std::string& n : notes) page.add("<li>" + n + "</li>");
+  for (const std::string& n : table.notes) page.add("<li>" + html_escaped(n) + "</li>");
   page.add("</ul>");
 }
 
@@ -282,14 +209,9 @@ std::string html_escaped(const std::string& text) {
 
 std::string index_html(const std::string& title, const std::vector<SummaryEntry>& entries,
                        const std::vector<std::string>& figure_files) {
-  // Tests in order of first appearance, each with its passive and active entry.
+  const std::vector<SummaryTable> tables = summary_tables(entries);
   std::vector<std::string> order;
-  std::map<std::string, TestRuns> by_test;
-  for (const SummaryEntry& e : entries) {
-    if (by_test.find(e.test) == by_test.end()) order.push_back(e.test);
-    TestRuns& runs = by_test[e.test];
-    (e.system == "passive" ? runs.passive : runs.active) = &e;
-  }
+  for (const SummaryTable& t : tables) order.push_back(t.test);
   // Each figure goes to the test whose name is the longest prefix of its file name + '_'.
   std::map<std::string, std::vector<std::pair<std::string, std::string>>> figures_of;
   std::vector<std::string> other_figures;
@@ -319,10 +241,7 @@ std::string index_html(const std::string& title, const std::vector<SummaryEntry>
   page.add("</head>");
   page.add("<body>");
   page.add("<h1>" + html_escaped(title) + "</h1>");
-  page.add(
-      "<p class=\"note\">Maxima over each run; travel is positive in extension; pressure "
-      "is absolute. Improvement = 1 − |active| / |passive|, given only where both runs "
-      "reached the same end time.</p>");
+  page.add("<p class=\"note\">" + html_escaped(kSummaryIntroduction) + "</p>");
   if (order.size() > 1) {
     page.add("<nav><ul>");
     for (const std::string& test : order) {
@@ -331,13 +250,13 @@ std::string index_html(const std::string& title, const std::vector<SummaryEntry>
     }
     page.add("</ul></nav>");
   }
-  for (const std::string& test : order) {
-    const TestRuns& runs = by_test.at(test);
+  for (const SummaryTable& table : tables) {
+    const std::string& test = table.test;
     page.add(fmt::format("<section id=\"{}\">", html_escaped(id_of(test))));
     page.add("<h2>" + html_escaped(test) + "</h2>");
-    page.add("<p class=\"description\">" + html_escaped(runs.any()->description) + "</p>");
-    add_table(page, runs);
-    add_notes(page, runs);
+    page.add("<p class=\"description\">" + html_escaped(table.description) + "</p>");
+    add_table(page, table);
+    add_notes(page, table);
     if (const auto found = figures_of.find(test); found != figures_of.end()) {
       page.add("<div class=\"figures\">");
       for (const auto& [file, caption] : found->second) add_figure(page, file, caption);

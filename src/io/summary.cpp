@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <iterator>
 #include <map>
 #include <optional>
@@ -74,67 +75,53 @@ nlohmann::ordered_json summary_json(const std::vector<SummaryEntry>& entries) {
   return j;
 }
 
-std::string summary_markdown(const std::vector<SummaryEntry>& entries) {
+std::string run_end_text(const SummaryEntry& e) {
+  return fmt::format("{} at t = {:.4f} s", e.metrics.status, e.metrics.t_end_s);
+}
+
+std::vector<SummaryTable> summary_tables(const std::vector<SummaryEntry>& entries) {
   // Tests in order of first appearance, each with its passive and active entry.
-  std::vector<std::string> order;
-  std::map<std::string, std::map<std::string, const SummaryEntry*>> by_test;
+  std::vector<SummaryTable> tables;
   for (const auto& e : entries) {
-    if (by_test.find(e.test) == by_test.end()) order.push_back(e.test);
-    by_test[e.test][e.system] = &e;
+    auto it = std::find_if(tables.begin(), tables.end(),
+                           [&](const SummaryTable& t) { return t.test == e.test; });
+    if (it == tables.end()) {
+      tables.push_back({e.test, e.description, nullptr, nullptr, {}, {}});
+      it = tables.end() - 1;
+    }
+    (e.system == "active" ? it->active : it->passive) = &e;
   }
-  fmt::memory_buffer out;
-  auto line = [&](const std::string& s) { fmt::format_to(std::back_inserter(out), "{}\n", s); };
-  line("# airsusp reproduction of the thesis' tests");
-  line("");
-  line(
-      "Maxima over each run; travel is positive in extension. Improvement = 1 − |active| / "
-      "|passive|, given only where both runs reached the same end time.");
-  line("");
-  line(
-      "Ride comfort after ISO 2631-1: a_w is the RMS of the body acceleration weighted by Wk, "
-      "VDV = (∫ a_w⁴ dt)^¼, the comfort band the highest whose lower limit a_w reaches. The "
-      "tyre loses contact while the dynamic load is below −(Mb + Mus) g; stroke use is the "
-      "travel peak as a fraction of the available stroke.");
-  for (const std::string& test : order) {
-    const auto& runs = by_test[test];
-    const SummaryEntry* p = runs.count("passive") ? runs.at("passive") : nullptr;
-    const SummaryEntry* a = runs.count("active") ? runs.at("active") : nullptr;
-    const SummaryEntry* any = a ? a : p;
-    line("");
-    line(fmt::format("## {}", test));
-    line("");
-    line(any->description);
-    line("");
-    line("| quantity | passive | active | improvement |");
-    line("|---|---|---|---|");
+  using metrics::RunMetrics;
+  struct Row {
+    const char* name;
+    /// A figure every run has, or one that some runs lack.
+    std::variant<double RunMetrics::*, std::optional<double> RunMetrics::*> field;
+    const char* unit;
+    int digits;
+    double scale;      ///< display unit per SI unit
+    bool improvement;  ///< whether 1 − |active| / |passive| means something
+  };
+  const Row rows[] = {
+      {"max |body acceleration|", &RunMetrics::max_abs_body_accel_m_s2, "m/s²", 3, 1.0, true},
+      {"RMS body acceleration", &RunMetrics::rms_body_accel_m_s2, "m/s²", 3, 1.0, true},
+      {"max suspension travel (extension)", &RunMetrics::max_travel_m, "m", 4, 1.0, true},
+      {"min suspension travel (compression)", &RunMetrics::min_travel_m, "m", 4, 1.0, true},
+      {"max |roll angle|", &RunMetrics::max_abs_roll_deg, "°", 2, 1.0, true},
+      {"max |dynamic tyre load|", &RunMetrics::max_abs_tyre_force_N, "N", 0, 1.0, true},
+      {"weighted RMS body acceleration a_w (ISO 2631-1 Wk)",
+       &RunMetrics::weighted_rms_body_accel_m_s2, "m/s²", 3, 1.0, true},
+      {"vibration dose value VDV", &RunMetrics::vdv_m_s1_75, "m/s^1.75", 3, 1.0, true},
+      {"crest factor of a_w", &RunMetrics::crest_factor, "", 2, 1.0, false},
+      {"RMS dynamic tyre load", &RunMetrics::rms_tyre_force_N, "N", 0, 1.0, true},
+      {"time of lost tyre contact", &RunMetrics::time_lost_contact_s, "s", 4, 1.0, false},
+      {"stroke used (extension)", &RunMetrics::stroke_used_extension, "%", 1, 100.0, false},
+      {"stroke used (compression)", &RunMetrics::stroke_used_compression, "%", 1, 100.0, false},
+  };
+  for (SummaryTable& table : tables) {
+    const SummaryEntry* p = table.passive;
+    const SummaryEntry* a = table.active;
     // Runs that ended at different times are not compared: the shorter saw less road.
     const bool comparable = p && a && p->metrics.t_end_s == a->metrics.t_end_s;
-    using metrics::RunMetrics;
-    struct Row {
-      const char* name;
-      /// A figure every run has, or one that some runs lack.
-      std::variant<double RunMetrics::*, std::optional<double> RunMetrics::*> field;
-      const char* unit;
-      int digits;
-      double scale;      ///< display unit per SI unit
-      bool improvement;  ///< whether 1 − |active| / |passive| means something
-    };
-    const Row rows[] = {
-        {"max \\|body acceleration\\|", &RunMetrics::max_abs_body_accel_m_s2, "m/s²", 3, 1.0, true},
-        {"RMS body acceleration", &RunMetrics::rms_body_accel_m_s2, "m/s²", 3, 1.0, true},
-        {"max suspension travel (extension)", &RunMetrics::max_travel_m, "m", 4, 1.0, true},
-        {"min suspension travel (compression)", &RunMetrics::min_travel_m, "m", 4, 1.0, true},
-        {"max \\|roll angle\\|", &RunMetrics::max_abs_roll_deg, "°", 2, 1.0, true},
-        {"max \\|dynamic tyre load\\|", &RunMetrics::max_abs_tyre_force_N, "N", 0, 1.0, true},
-        {"weighted RMS body acceleration a_w (ISO 2631-1 Wk)",
-         &RunMetrics::weighted_rms_body_accel_m_s2, "m/s²", 3, 1.0, true},
-        {"vibration dose value VDV", &RunMetrics::vdv_m_s1_75, "m/s^1.75", 3, 1.0, true},
-        {"crest factor of a_w", &RunMetrics::crest_factor, "", 2, 1.0, false},
-        {"RMS dynamic tyre load", &RunMetrics::rms_tyre_force_N, "N", 0, 1.0, true},
-        {"time of lost tyre contact", &RunMetrics::time_lost_contact_s, "s", 4, 1.0, false},
-        {"stroke used (extension)", &RunMetrics::stroke_used_extension, "%", 1, 100.0, false},
-        {"stroke used (compression)", &RunMetrics::stroke_used_compression, "%", 1, 100.0, false},
-    };
     for (const Row& r : rows) {
       auto get = [&](const SummaryEntry* e) -> std::optional<double> {
         if (!e) return std::nullopt;
@@ -146,62 +133,107 @@ std::string summary_markdown(const std::vector<SummaryEntry>& entries) {
       auto value = [&](const std::optional<double>& v) {
         return v ? number(*v * r.scale, r.unit, r.digits) : std::string("–");
       };
-      const std::string imp = !r.improvement ? ""
-                              : comparable && pv && av
-                                  ? fmt::format("{:.1f} %", metrics::improvement_percent(*pv, *av))
-                                  : "n/a";
-      line(fmt::format("| {} | {} | {} | {} |", r.name, value(pv), value(av), imp));
+      SummaryRow row{r.name, value(pv), value(av), "", std::nullopt};
+      if (r.improvement) {
+        if (comparable && pv && av) {
+          row.improvement_percent = metrics::improvement_percent(*pv, *av);
+          row.improvement = fmt::format("{:.1f} %", *row.improvement_percent);
+        } else {
+          row.improvement = "n/a";
+        }
+      }
+      table.rows.push_back(std::move(row));
     }
     auto band = [](const SummaryEntry* e) {
       return e && e->metrics.comfort_band ? *e->metrics.comfort_band : std::string("–");
     };
-    line(fmt::format("| comfort band (ISO 2631-1) | {} | {} | |", band(p), band(a)));
+    table.rows.push_back({"comfort band (ISO 2631-1)", band(p), band(a), "", std::nullopt});
     if (a && a->metrics.air_mass_used_kg) {
-      line(fmt::format("| air mass used (from the supply) | – | {:.3f} g | |",
-                       *a->metrics.air_mass_used_kg * 1e3));
-      line(fmt::format("| air mass vented | – | {:.3f} g | |",
-                       *a->metrics.air_mass_vented_kg * 1e3));
+      table.rows.push_back({"air mass used (from the supply)", "–",
+                            fmt::format("{:.3f} g", *a->metrics.air_mass_used_kg * 1e3), "",
+                            std::nullopt});
+      table.rows.push_back({"air mass vented", "–",
+                            fmt::format("{:.3f} g", *a->metrics.air_mass_vented_kg * 1e3), "",
+                            std::nullopt});
     }
     if (a && a->metrics.time_saturated_s) {
-      line(fmt::format("| time with the valve saturated (\\|u\\| > umax) | – | {:.4f} s | |",
-                       *a->metrics.time_saturated_s));
+      table.rows.push_back({"time with the valve saturated (|u| > umax)", "–",
+                            fmt::format("{:.4f} s", *a->metrics.time_saturated_s), "",
+                            std::nullopt});
     }
     if (a && a->metrics.u_min_V) {
-      line(fmt::format("| command u range | – | {:.2f} … {:.2f} V | |", *a->metrics.u_min_V,
-                       *a->metrics.u_max_V));
-      line(fmt::format("| pressure range (absolute) | – | {:.3f} … {:.3f} bar | |",
-                       *a->metrics.p_min_bar, *a->metrics.p_max_bar));
+      table.rows.push_back({"command u range", "–",
+                            fmt::format("{:.2f} … {:.2f} V", *a->metrics.u_min_V,
+                                        *a->metrics.u_max_V),
+                            "", std::nullopt});
+      table.rows.push_back({"pressure range (absolute)", "–",
+                            fmt::format("{:.3f} … {:.3f} bar", *a->metrics.p_min_bar,
+                                        *a->metrics.p_max_bar),
+                            "", std::nullopt});
     }
     for (const SummaryEntry* e : {p, a}) {
-      if (!e) continue;
-      line(
-          fmt::format("| end ({}) | {} | | |", e->system,
-                      fmt::format("{} at t = {:.4f} s{}", e->metrics.status, e->metrics.t_end_s,
-                                  e->metrics.status == e->expected_status ? "" : " (UNEXPECTED)")));
-    }
-    if (a && !a->metrics.reason.empty()) {
-      line("");
-      line(fmt::format("Active run: {}.", a->metrics.reason));
+      if (e && !e->metrics.reason.empty()) {
+        table.notes.push_back(fmt::format("{} run: {}.", e->system == "active" ? "Active" : "Passive",
+                                          e->metrics.reason));
+      }
     }
     if (a && !a->metrics.mode_switches.empty()) {
       std::string modes;
-      for (const auto& s : a->metrics.mode_switches) {
-        modes += fmt::format("{}{} at {:.3f} s", modes.empty() ? "" : ", ", s.mode, s.t_s);
+      for (const auto& sw : a->metrics.mode_switches) {
+        modes += fmt::format("{}{} at {:.3f} s", modes.empty() ? "" : ", ", sw.mode, sw.t_s);
       }
-      line("");
-      line(fmt::format("Road-adaptation states entered: {}.", modes));
+      table.notes.push_back(fmt::format("Road-adaptation states entered: {}.", modes));
     }
     if (a && a->metrics.pressure_range.first_above_s) {
-      line("");
-      line(fmt::format("Pressure above the spring's working range from {:.4f} s, {:.4f} s in all.",
-                       *a->metrics.pressure_range.first_above_s,
-                       a->metrics.pressure_range.time_above_s));
+      table.notes.push_back(
+          fmt::format("Pressure above the spring's working range from {:.4f} s, {:.4f} s in all.",
+                      *a->metrics.pressure_range.first_above_s,
+                      a->metrics.pressure_range.time_above_s));
     }
     if (a && a->metrics.pressure_range.first_below_s) {
+      table.notes.push_back(
+          fmt::format("Pressure below the spring's working range from {:.4f} s, {:.4f} s in all.",
+                      *a->metrics.pressure_range.first_below_s,
+                      a->metrics.pressure_range.time_below_s));
+    }
+  }
+  return tables;
+}
+
+std::string summary_markdown(const std::vector<SummaryEntry>& entries) {
+  fmt::memory_buffer out;
+  auto line = [&](const std::string& s) { fmt::format_to(std::back_inserter(out), "{}\n", s); };
+  auto cell = [](const std::string& s) {
+    std::string escaped;
+    for (char c : s) {
+      if (c == '|') escaped += '\\';
+      escaped += c;
+    }
+    return escaped;
+  };
+  line("# airsusp results");
+  line("");
+  line(std::string(kSummaryIntroduction));
+  for (const SummaryTable& table : summary_tables(entries)) {
+    line("");
+    line(fmt::format("## {}", table.test));
+    line("");
+    line(table.description);
+    line("");
+    line("| quantity | passive | active | improvement |");
+    line("|---|---|---|---|");
+    for (const SummaryRow& r : table.rows) {
+      line(fmt::format("| {} | {} | {} | {} |", cell(r.quantity), cell(r.passive), cell(r.active),
+                       r.improvement));
+    }
+    for (const SummaryEntry* e : {table.passive, table.active}) {
+      if (!e) continue;
+      line(fmt::format("| end ({}) | {}{} | | |", e->system, run_end_text(*e),
+                       e->metrics.status == e->expected_status ? "" : " (UNEXPECTED)"));
+    }
+    for (const std::string& note : table.notes) {
       line("");
-      line(fmt::format("Pressure below the spring's working range from {:.4f} s, {:.4f} s in all.",
-                       *a->metrics.pressure_range.first_below_s,
-                       a->metrics.pressure_range.time_below_s));
+      line(note);
     }
   }
   return fmt::to_string(out);

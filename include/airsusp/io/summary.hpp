@@ -3,6 +3,7 @@
 /// `summary.md` (Table 5.2 of the thesis, for every test).
 
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -31,8 +32,42 @@ inline std::string summary_key(const SummaryEntry& e) { return e.test + "/" + e.
 /// time_saturated_s, air_mass_used_kg and air_mass_vented_kg (see metrics::RunMetrics).
 nlohmann::ordered_json summary_json(const std::vector<SummaryEntry>& entries);
 
-/// One table per test: quantity, passive, active, improvement, as Table 5.2, followed by
-/// the comfort, road-holding, stroke and actuator rows.
+/// What the tables show, in a paragraph for the top of a summary.
+inline constexpr const char* kSummaryIntroduction =
+    "Maxima over each run; travel is positive in extension; pressure is absolute. Improvement = "
+    "1 − |active| / |passive|, given only where both runs reached the same end time. Ride "
+    "comfort after ISO 2631-1: a_w is the RMS of the body acceleration weighted by Wk, VDV = "
+    "(∫ a_w⁴ dt)^¼, the comfort band the highest whose lower limit a_w reaches. The tyre loses "
+    "contact while the dynamic load is below −(Mb + Mus) g; stroke use is the travel peak as a "
+    "fraction of the available stroke.";
+
+/// One row of a test's table, as display text.
+struct SummaryRow {
+  std::string quantity;
+  std::string passive;      ///< "–" where it does not apply
+  std::string active;
+  std::string improvement;  ///< "" where it means nothing, "n/a" where runs differ in length
+  std::optional<double> improvement_percent;
+};
+
+/// The table of one test, as Table 5.2 with the comfort, tyre and actuator figures, and
+/// notes (how runs ended, road-adaptation states, pressure outside its range).
+struct SummaryTable {
+  std::string test;
+  std::string description;
+  const SummaryEntry* passive = nullptr;  ///< into the entries given; null when not run
+  const SummaryEntry* active = nullptr;
+  std::vector<SummaryRow> rows;
+  std::vector<std::string> notes;
+};
+
+/// The tables of all tests, in order of first appearance. Markdown and HTML render these.
+std::vector<SummaryTable> summary_tables(const std::vector<SummaryEntry>& entries);
+
+/// "ok at t = 3.0000 s": how a run ended.
+std::string run_end_text(const SummaryEntry& entry);
+
+/// One table per test (see summary_tables), with how each run ended.
 std::string summary_markdown(const std::vector<SummaryEntry>& entries);
 
 }  // namespace airsusp::io
