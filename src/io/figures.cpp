@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <iterator>
@@ -76,29 +78,50 @@ void render_figures(const std::vector<Figure>& figures, const std::filesystem::p
   std::filesystem::create_directories(folder);
   std::vector<std::filesystem::path> temporaries;
   for (const Figure& fig : figures) temporaries.push_back(temporary_sibling(folder / fig.file_name));
-  const std::filesystem::path script = temporary_sibling(folder / "figures.gp");
-  const std::filesystem::path errors = temporary_sibling(folder / "gnuplot.err");
+  // Two gnuplot processes, each drawing every other figure: the figures do not depend on
+  // each other, so the bytes are the same whichever finishes first.
+  const std::size_t processes = std::min<std::size_t>(2, figures.size());
+  std::vector<std::filesystem::path> scripts, errors;
+  for (std::size_t p = 0; p < processes; ++p) {
+    scripts.push_back(temporary_sibling(folder / fmt::format("figures{}.gp", p)));
+    errors.push_back(temporary_sibling(folder / fmt::format("gnuplot{}.err", p)));
+  }
   auto clean = [&] {
     std::error_code ec;
     for (const auto& t : temporaries) std::filesystem::remove(t, ec);
-    std::filesystem::remove(script, ec);
-    std::filesystem::remove(errors, ec);
+    for (const auto& t : scripts) std::filesystem::remove(t, ec);
+    for (const auto& t : errors) std::filesystem::remove(t, ec);
   };
-  {
-    std::ofstream s(script);
-    s << gnuplot_script(figures, temporaries);
+  std::vector<FILE*> running;
+  for (std::size_t p = 0; p < processes; ++p) {
+    std::vector<Figure> share;
+    std::vector<std::filesystem::path> outputs;
+    for (std::size_t f = p; f < figures.size(); f += processes) {
+      share.push_back(figures[f]);
+      outputs.push_back(temporaries[f]);
+    }
+    {
+      std::ofstream script(scripts[p]);
+      script << gnuplot_script(share, outputs);
+    }
+    const std::string command = "gnuplot " + shell_quoted(scripts[p].string()) + " 2>" +
+                                shell_quoted(errors[p].string());
+    running.push_back(::popen(command.c_str(), "r"));
   }
-  const std::string command = "gnuplot " + shell_quoted(script.string()) + " 2>" +
-                              shell_quoted(errors.string());
-  const int status = std::system(command.c_str());
-  if (status != 0) {
-    std::ifstream e(errors);
-    std::stringstream message;
-    message << e.rdbuf();
+  std::string failure;
+  for (std::size_t p = 0; p < running.size(); ++p) {
+    const int status = running[p] == nullptr ? -1 : ::pclose(running[p]);
+    if (status != 0 && failure.empty()) {
+      std::ifstream e(errors[p]);
+      std::stringstream message;
+      message << e.rdbuf();
+      failure = message.str().empty() ? std::string(" (is gnuplot installed?)")
+                                      : ": " + message.str();
+    }
+  }
+  if (!failure.empty()) {
     clean();
-    throw std::runtime_error("gnuplot failed drawing the figures in " + folder.string() +
-                             (message.str().empty() ? std::string(" (is gnuplot installed?)")
-                                                    : ": " + message.str()));
+    throw std::runtime_error("gnuplot failed drawing the figures in " + folder.string() + failure);
   }
   for (std::size_t f = 0; f < figures.size(); ++f) {
     std::filesystem::rename(temporaries[f], folder / figures[f].file_name);
