@@ -202,9 +202,18 @@ struct ForceSpec {
   std::string force_column = "force_N";
 };
 
-const std::vector<std::string> kRoadTypes = {"flat", "bump",       "bumps",   "step",   "pothole",
-                                             "sine", "swept_sine", "iso8608", "profile"};
-const std::vector<std::string> kForceTypes = {"pulse", "ramp", "table"};
+// Function-local, so that loading a scenario during static initialisation (a benchmark's
+// registration, say) never meets an unconstructed list.
+const std::vector<std::string>& road_types() {
+  static const std::vector<std::string> types = {"flat", "bump",       "bumps",   "step",
+                                                 "pothole", "sine", "swept_sine", "iso8608",
+                                                 "profile"};
+  return types;
+}
+const std::vector<std::string>& force_types() {
+  static const std::vector<std::string> types = {"pulse", "ramp", "table"};
+  return types;
+}
 
 /// The keys of each road type, with their defaults for that type.
 std::vector<Field<RoadSpec>> road_fields(const std::string& type) {
@@ -360,8 +369,11 @@ using sim::Scenario;
 using sim::RunStatus;
 using sim::SuspensionSystem;
 
-const std::vector<std::string> kStatuses = {"ok", "actuator_limit", "non_physical_state",
-                                            "solver_failure"};
+const std::vector<std::string>& statuses() {
+  static const std::vector<std::string> list = {"ok", "actuator_limit", "non_physical_state",
+                                                "solver_failure"};
+  return list;
+}
 
 RunStatus status_from(const std::string& s) {
   if (s == "actuator_limit") return RunStatus::kActuatorLimit;
@@ -395,7 +407,7 @@ Section<Scenario> scenario_schema() {
   for (auto system : {SuspensionSystem::kActive, SuspensionSystem::kPassive}) {
     expected.fields.push_back(choice<S>(
         sim::to_string(system), std::string("of the ") + sim::to_string(system) + " run",
-        kStatuses,
+        statuses(),
         [system](const S& s) { return std::string(sim::to_string(s.expected_status(system))); },
         [system](S& s, const std::string& v) { s.expected[system] = status_from(v); }));
   }
@@ -762,10 +774,10 @@ RoadSpec read_road(Reader& reader, const YAML::Node& node) {
     const YAML::Node t = node["type"];
     reader.seen("road.type", t);
     if (!t.IsScalar() ||
-        std::find(kRoadTypes.begin(), kRoadTypes.end(), t.Scalar()) == kRoadTypes.end()) {
-      const auto near = t.IsScalar() ? closest(t.Scalar(), kRoadTypes) : std::nullopt;
+        std::find(road_types().begin(), road_types().end(), t.Scalar()) == road_types().end()) {
+      const auto near = t.IsScalar() ? closest(t.Scalar(), road_types()) : std::nullopt;
       reader.fail("road.type", t,
-                  fmt::format("value '{}' is not one of {}{}", scalar_text(t), join(kRoadTypes),
+                  fmt::format("value '{}' is not one of {}{}", scalar_text(t), join(road_types()),
                               near ? fmt::format("; did you mean '{}'?", *near) : ""));
     }
     type = t.Scalar();
@@ -784,10 +796,10 @@ ForceSpec read_force(Reader& reader, const YAML::Node& node, const std::string& 
   if (node["type"]) {
     const YAML::Node t = node["type"];
     if (!t.IsScalar() ||
-        std::find(kForceTypes.begin(), kForceTypes.end(), t.Scalar()) == kForceTypes.end()) {
-      const auto near = t.IsScalar() ? closest(t.Scalar(), kForceTypes) : std::nullopt;
+        std::find(force_types().begin(), force_types().end(), t.Scalar()) == force_types().end()) {
+      const auto near = t.IsScalar() ? closest(t.Scalar(), force_types()) : std::nullopt;
       reader.fail(path + ".type", t,
-                  fmt::format("value '{}' is not one of {}{}", scalar_text(t), join(kForceTypes),
+                  fmt::format("value '{}' is not one of {}{}", scalar_text(t), join(force_types()),
                               near ? fmt::format("; did you mean '{}'?", *near) : ""));
     }
     type = t.Scalar();
@@ -1124,18 +1136,18 @@ std::string default_scenario_yaml() {
     write_section(out, c, s, "  ");
   }
   const RoadSpec road = road_defaults("bump");
-  out += fmt::format("\n{:<44} # one of {}\n", "road:", join(kRoadTypes));
+  out += fmt::format("\n{:<44} # one of {}\n", "road:", join(road_types()));
   out += "  type: bump\n";
   write_fields(out, road_fields("bump"), road, "  ");
   out += "# The other road types and their keys, with their defaults:\n";
-  for (const auto& type : kRoadTypes) {
+  for (const auto& type : road_types()) {
     if (type == "bump") continue;
     out += fmt::format("# road:\n#   type: {}\n", type);
     write_fields(out, road_fields(type), road_defaults(type), "   ", "#");
   }
   out += fmt::format("\n{:<44} # list of forces on the body, summed\n", "body_force: []");
   out += "# Each item is one of these (test 1 of the thesis is the pulse):\n";
-  for (const auto& type : kForceTypes) {
+  for (const auto& type : force_types()) {
     ForceSpec f;
     f.type = type;
     out += fmt::format("#   - type: {}\n", type);
@@ -1147,11 +1159,11 @@ std::string default_scenario_yaml() {
 std::vector<std::string> scenario_key_paths() {
   std::vector<std::string> paths;
   collect_paths(paths, scenario_schema(), "");
-  for (const auto& type : kRoadTypes) {
+  for (const auto& type : road_types()) {
     paths.push_back("road." + type + ".type");
     for (const auto& f : road_fields(type)) paths.push_back("road." + type + "." + f.key);
   }
-  for (const auto& type : kForceTypes) {
+  for (const auto& type : force_types()) {
     for (const auto& f : force_fields(type)) paths.push_back("body_force." + type + "." + f.key);
   }
   return paths;
