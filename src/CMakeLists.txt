@@ -23,6 +23,7 @@ add_library(airsusp_core
   physics/body_force.cpp
   physics/road_profiles.cpp
   physics/iso8608.cpp
+  control/valve_inversion.cpp
   control/backstepping.cpp
   control/road_adaptation.cpp
   sim/cvode_integrator.cpp

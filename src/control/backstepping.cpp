@@ -3,7 +3,7 @@
 #include <cmath>
 
 #include "airsusp/physics/air_spring.hpp"
-#include "airsusp/physics/valve.hpp"
+#include "airsusp/control/valve_inversion.hpp"
 
 namespace airsusp::control {
 
@@ -83,11 +83,9 @@ BacksteppingOutput BacksteppingController::evaluate(const physics::ActiveState& 
   const double pressure_rate = -c3 * e3 - (area / mb) * e2 - gains_.b3 * h3 * h3 * e3 + alpha2_rate;
 
   // Valve inversion [4.21]: the mass flow that gives that rate, then the command.
-  const auto& gas = model_.gas;
-  const double k = gas.polytropic_exponent;
   const double volume = physics::air_spring_volume_m3(model_.spring, zeta);
-  const double mass_flow = (volume * pressure_rate + k * x[kPressure] * area * v) /
-                           (k * gas.gas_constant_J_kgK * gas.temperature_K);
+  const double mass_flow = mass_flow_for_pressure_rate(model_.gas, area, volume, x[kPressure],
+                                                       pressure_rate, v);
 
   out.e1_m = e1;
   out.e2_m_s = e2;
@@ -100,21 +98,9 @@ BacksteppingOutput BacksteppingController::evaluate(const physics::ActiveState& 
   out.pressure_rate_demand_Pa_s = pressure_rate;
   out.mass_flow_demand_kg_s = mass_flow;
 
-  if (mass_flow == 0.0) {
-    out.command_V = 0.0;
-    return out;
-  }
-  // Charging uses the supply path, venting the atmosphere path; each needs its pressure drop.
-  const double sign = mass_flow > 0.0 ? 1.0 : -1.0;
-  const physics::ValvePath path = physics::valve_path(model_.valve, gas, sign, x[kPressure]);
-  if (path.direction != sign) {
-    out.feasible = false;
-    out.command_V = sign * HUGE_VAL;
-    return out;
-  }
-  const double gain = physics::valve_flow_gain_kg_sV(model_.valve, gas, sign, x[kPressure]);
-  out.command_V = mass_flow / gain;
-  out.feasible = std::isfinite(out.command_V);
+  const InvertedCommand command = invert_valve(model_.valve, model_.gas, mass_flow, x[kPressure]);
+  out.command_V = command.command_V;
+  out.feasible = command.feasible;
   return out;
 }
 

@@ -1,0 +1,48 @@
+#pragma once
+/// The interface every sampled suspension controller implements, so that an ECU loop (the
+/// simulator's, or a user's own) can run any of them: backstepping, skyhook, LQR, ...
+///
+/// An implementation is constructed once with the nominal plant it is designed for, then
+/// `step` is called once per sample period with the measured state; the command it returns
+/// is held (zero-order hold) until the next call. `step` must not allocate.
+
+#include <string>
+
+#include "airsusp/physics/quarter_car.hpp"
+
+namespace airsusp::control {
+
+/// What the ECU measures at one sample: the plant state as its sensors see it (they may be
+/// noisy and late), and the time. Positions and velocities are deviations from static
+/// equilibrium (SI, z up); the pressure is absolute [Pa].
+struct Measurement {
+  double t_s = 0.0;
+  physics::ActiveState x{};  ///< x1 body [m], x2 body velocity [m/s], x3 wheel [m], x4 [m/s], P [Pa]
+};
+
+/// What a controller decided at one sample.
+struct ControlDecision {
+  double command_V = 0.0;              ///< valve command to hold, within ±max_command_V of the valve
+  double desired_mass_flow_kg_s = 0.0; ///< the flow the law asked for (before any limit)
+  bool saturated = false;              ///< the command was limited
+  int road_mode = 1;                   ///< road-adaptation state, where the law has one
+  double comfort_band_m1_m = 0.0;      ///< m1 in force, where the law has one
+};
+
+class Controller {
+ public:
+  virtual ~Controller() = default;
+  /// Short name for tables: "backstepping", "skyhook", "lqr", ...
+  virtual std::string name() const = 0;
+  /// Back to the state at t = 0 (static equilibrium, filters at rest).
+  virtual void reset() = 0;
+  /// One sample: the command to hold for the next `dt_s` seconds.
+  virtual ControlDecision step(const Measurement& measured, double dt_s) = 0;
+};
+
+/// Limits a command to ±limit [V].
+inline double clip_command(double command_V, double limit_V) {
+  return command_V > limit_V ? limit_V : (command_V < -limit_V ? -limit_V : command_V);
+}
+
+}  // namespace airsusp::control
