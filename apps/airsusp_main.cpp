@@ -6,9 +6,11 @@
 #include <cstdio>
 #include <exception>
 #include <set>
+#include <sstream>
 #include <string>
 #include <vector>
 
+#include "airsusp/experiments/compare.hpp"
 #include "airsusp/experiments/reproduce.hpp"
 #include "airsusp/experiments/run_scenarios.hpp"
 #include "airsusp/io/scenario_file.hpp"
@@ -108,6 +110,41 @@ int main(int argc, char** argv) {
   check->add_option("--set", sets, "Override a key: key.path=value (repeatable)");
   check->footer("Example:\n  airsusp check my.yaml --set solver.rel_tol=1e-6");
 
+  auto* compare = app.add_subcommand(
+      "compare", "Run controllers over the thesis tests and ISO 8608 roads; one table, one plot");
+  std::string controllers_text = "passive,backstepping,limited_backstepping,skyhook,lqr";
+  std::string preset = "realistic";
+  double iso_duration = 5.0;
+  compare->add_option("--out", out_dir, "Output folder")->default_str("compare");
+  compare->add_option("--controllers", controllers_text, "Comma-separated list")
+      ->capture_default_str();
+  compare->add_option("--preset", preset, "thesis or realistic")->capture_default_str();
+  compare->add_option("--iso-duration", iso_duration, "Length of each ISO 8608 run [s]")
+      ->capture_default_str();
+  compare->add_option("--set", sets, "Override a key of every run: key.path=value (repeatable)");
+  compare->add_flag("--no-figures", no_figures, "Skip the comfort-against-travel plot");
+  compare->add_flag("-q,--quiet", quiet, "Print nothing but errors");
+  compare->footer(
+      "Examples:\n  airsusp compare --out compare\n"
+      "  airsusp compare --controllers passive,lqr --set valve.max_area_m2=6e-5");
+
+  auto* sizing = app.add_subcommand(
+      "valve-sizing",
+      "Smallest valve at which a controller halves test 2's peak body acceleration");
+  std::string sizing_controllers = "limited_backstepping,skyhook,lqr";
+  int sizing_points = 9;
+  double sizing_max = 16.0;
+  sizing->add_option("--out", out_dir, "Output folder")->default_str("valve_sizing");
+  sizing->add_option("--controllers", sizing_controllers, "Comma-separated list")
+      ->capture_default_str();
+  sizing->add_option("--points", sizing_points, "Valve sizes on the grid")->capture_default_str();
+  sizing->add_option("--max-factor", sizing_max, "Largest area, in thesis Amax (3e-5 m2)")
+      ->capture_default_str();
+  sizing->add_option("--set", sets, "Override a key of every run: key.path=value (repeatable)");
+  sizing->add_flag("--no-figures", no_figures, "Skip the figure");
+  sizing->add_flag("-q,--quiet", quiet, "Print nothing but errors");
+  sizing->footer("Example:\n  airsusp valve-sizing --out valve_sizing");
+
   auto* defaults = app.add_subcommand(
       "defaults", "Print a complete, commented scenario with every key, default and unit");
   defaults->footer("Example:\n  airsusp defaults > my.yaml && airsusp run my.yaml");
@@ -151,6 +188,54 @@ int main(int argc, char** argv) {
       airsusp::experiments::write_outputs(report, scenarios, output);
       if (!quiet) print_report(report, out_dir, !no_figures);
       return report.all_as_expected ? 0 : kExitUnexpected;
+    }
+    auto split = [](const std::string& text) {
+      std::vector<std::string> items;
+      std::stringstream stream(text);
+      std::string item;
+      while (std::getline(stream, item, ',')) {
+        if (!item.empty()) items.push_back(item);
+      }
+      return items;
+    };
+    if (compare->parsed()) {
+      airsusp::experiments::CompareOptions options;
+      options.out_dir = out_dir == "results" ? "compare" : out_dir;
+      options.controllers = split(controllers_text);
+      options.preset = preset;
+      options.iso_duration_s = iso_duration;
+      options.figures = !no_figures;
+      options.overrides = sets;
+      // Validate every run before any runs.
+      airsusp::experiments::comparison_scenarios(options);
+      airsusp::app::ProgressBar bar(!quiet);
+      const auto report =
+          airsusp::experiments::compare(options, [&](double f) { bar.update(f); });
+      bar.finish();
+      if (!quiet) {
+        std::fputs(report.table_markdown.c_str(), stdout);
+        fmt::print("\n{} runs in {:.1f} s; written to {}\n", report.runs.runs.size(),
+                   report.runs.simulation_seconds, options.out_dir.string());
+      }
+      return 0;
+    }
+    if (sizing->parsed()) {
+      airsusp::experiments::SizingOptions options;
+      options.out_dir = out_dir == "results" ? "valve_sizing" : out_dir;
+      options.controllers = split(sizing_controllers);
+      options.points = sizing_points;
+      options.max_factor = sizing_max;
+      options.figures = !no_figures;
+      options.overrides = sets;
+      airsusp::app::ProgressBar bar(!quiet);
+      const auto report =
+          airsusp::experiments::size_valve(options, [&](double f) { bar.update(f); });
+      bar.finish();
+      if (!quiet) {
+        std::fputs(report.table_markdown.c_str(), stdout);
+        fmt::print("written to {}\n", options.out_dir.string());
+      }
+      return 0;
     }
     if (reproduce->parsed()) {
       airsusp::app::ProgressBar bar(!quiet);

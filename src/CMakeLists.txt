@@ -23,9 +23,18 @@ add_library(airsusp_core
   physics/body_force.cpp
   physics/road_profiles.cpp
   physics/iso8608.cpp
+  physics/iso6358.cpp
+  physics/spool.cpp
+  physics/air_spring_table.cpp
+  physics/bump_stop.cpp
+  physics/reservoir.cpp
   control/valve_inversion.cpp
   control/backstepping.cpp
+  control/limited_backstepping.cpp
+  control/skyhook.cpp
+  control/lqr.cpp
   control/road_adaptation.cpp
+  control/controller_choice.cpp
   sim/cvode_integrator.cpp
   sim/simulation.cpp
   metrics/run_metrics.cpp
@@ -41,6 +50,7 @@ add_library(airsusp_core
   io/scenario_file.cpp
   experiments/run_scenarios.cpp
   experiments/reproduce.cpp
+  experiments/compare.cpp
   ${AIRSUSP_EMBEDDED}
 )
 add_library(airsusp::core ALIAS airsusp_core)
@@ -50,6 +60,6 @@ target_compile_features(airsusp_core PUBLIC cxx_std_20)
 target_link_libraries(airsusp_core
   PUBLIC SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared
          SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared
-         fmt::fmt nlohmann_json::nlohmann_json yaml-cpp
+         fmt::fmt nlohmann_json::nlohmann_json yaml-cpp Eigen3::Eigen
   PRIVATE airsusp_warnings)
 set_target_properties(airsusp_core PROPERTIES POSITION_INDEPENDENT_CODE ON)

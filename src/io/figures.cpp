@@ -59,14 +59,16 @@ std::string gnuplot_script(const std::vector<Figure>& figures,
     add("set title " + quoted(fig.title) + " noenhanced");
     add("set xlabel " + quoted(fig.x_label));
     add("set ylabel " + quoted(fig.y_label));
+    add(fig.log_x ? "set logscale x" : "unset logscale x");
     std::string plot = "plot ";
     for (std::size_t i = 0; i < fig.series.size(); ++i) {
       const Series& s = fig.series[i];
-      plot += fmt::format(
-          "{}{} using {}:(${}*{:.10g}) with lines lw {} dt {} lc rgb '{}' title {} noenhanced",
-          i == 0 ? "" : ", ", quoted(s.csv.string()), s.x_column, s.y_column, s.scale,
-          s.dashed ? 1.5 : 2.0, s.dashed ? 2 : 1, kColours[i % std::size(kColours)],
-          quoted(s.label));
+      const std::string style =
+          s.points ? fmt::format("with points pt {} ps 1.3", 5 + 2 * static_cast<int>(i % 4))
+                   : fmt::format("with lines lw {} dt {}", s.dashed ? 1.5 : 2.0, s.dashed ? 2 : 1);
+      plot += fmt::format("{}{} using {}:(${}*{:.10g}) {} lc rgb '{}' title {} noenhanced",
+                          i == 0 ? "" : ", ", quoted(s.csv.string()), s.x_column, s.y_column,
+                          s.scale, style, kColours[i % std::size(kColours)], quoted(s.label));
     }
     add(plot);
     add("unset output");

@@ -385,6 +385,12 @@ RunStatus status_from(const std::string& s) {
 Section<Scenario> scenario_schema() {
   using S = Scenario;
   Section<S> root;
+  root.fields.push_back(choice<S>(
+      "preset",
+      "defaults the other keys start from: thesis (SPEC, continuous law, unbounded command) or "
+      "realistic (+-5 V, 60 Hz spool, 1 kHz ECU, tabulated spring, bump stops, LQR)",
+      {"thesis", "realistic"}, [](const S& s) { return s.preset; },
+      [](S& s, const std::string& v) { s.preset = v; }));
   root.fields.push_back(text<S>("name", "names the outputs: letters, digits, _ . -",
                                 [](S& s) -> std::string& { return s.name; }));
   root.fields.push_back(text<S>("description", "one line for tables",
@@ -444,6 +450,33 @@ Section<Scenario> scenario_schema() {
                 [](S& s) -> double& { return s.setup.active.spring.min_pressure_Pa; }, 1e5),
       number<S>("max_pressure_bar", "bar", "upper end of the working range, absolute", positive(),
                 [](S& s) -> double& { return s.setup.active.spring.max_pressure_Pa; }, 1e5),
+      choice<S>(
+          "characteristic",
+          "constant: A and V = V0 + A zeta (thesis); double_convoluted: an illustrative "
+          "datasheet-like table scaled to A and V0; table: the CSV of table_file",
+          {"constant", "double_convoluted", "table"},
+          [](const S& s) { return s.spring_characteristic; },
+          [](S& s, const std::string& v) { s.spring_characteristic = v; }),
+      text<S>("table_file", "CSV with columns travel_m, effective_area_m2, volume_m3",
+              [](S& s) -> std::string& { return s.spring_table_file; }),
+      number<S>("table_stroke_m", "m", "half-range of travel of the double_convoluted table",
+                positive(), [](S& s) -> double& { return s.spring_table_stroke_m; }),
+  };
+
+  Section<S> stops{"bump_stops", "rubber stops at the stroke ends (both systems)", {}, {}};
+  stops.fields = {
+      flag<S>("enabled", "fit bump stops (the thesis has none)",
+              [](S& s) -> bool& { return s.bump_stops_enabled; }),
+      number<S>("extension_clearance_m", "m", "free travel in extension", non_negative(),
+                [](S& s) -> double& { return s.bump_stops.extension_clearance_m; }),
+      number<S>("compression_clearance_m", "m", "free travel in compression", non_negative(),
+                [](S& s) -> double& { return s.bump_stops.compression_clearance_m; }),
+      number<S>("stiffness_N_m", "N/m", "k of F = k d + k3 d^3", non_negative(),
+                [](S& s) -> double& { return s.bump_stops.stiffness_N_m; }),
+      number<S>("progressive_N_m3", "N/m^3", "k3 of F = k d + k3 d^3", non_negative(),
+                [](S& s) -> double& { return s.bump_stops.progressive_N_m3; }),
+      number<S>("damping_N_s_m", "N s/m", "damping while in contact", non_negative(),
+                [](S& s) -> double& { return s.bump_stops.damping_N_s_m; }),
   };
 
   Section<S> gas{"gas", "air as an ideal gas", {}, {}};
@@ -466,13 +499,28 @@ Section<Scenario> scenario_schema() {
                 [](S& s) -> double& { return s.setup.active.valve.max_command_V; }),
       number<S>("supply_pressure_bar", "bar", "Ps, absolute; must exceed Patm", positive(),
                 [](S& s) -> double& { return s.setup.active.valve.supply_pressure_Pa; }, 1e5),
+      flag<S>("saturate", "limit the command to +-max_command_V (the thesis does not)",
+              [](S& s) -> bool& { return s.setup.valve_drive.saturate; }),
+      number<S>("dead_band_V", "V", "commands below this do not open the valve", non_negative(),
+                [](S& s) -> double& { return s.setup.valve_drive.dead_band_V; }),
+      flag<S>("spool_dynamics", "second-order spool lag (needs ecu.sampled)",
+              [](S& s) -> bool& { return s.setup.spool_dynamics; }),
+      number<S>("spool_natural_frequency_Hz", "Hz", "natural frequency of the spool lag",
+                positive(), [](S& s) -> double& { return s.setup.valve_drive.natural_frequency_Hz; }),
+      number<S>("spool_damping_ratio", "", "damping ratio of the spool lag", positive(),
+                [](S& s) -> double& { return s.setup.valve_drive.damping_ratio; }),
   };
 
   Section<S> controller{"controller", "backstepping law (chapter 4, Table B.1), SI", {}, {}};
   controller.fields = {
       choice<S>(
-          "type", "control law", {"backstepping"},
-          [](const S&) { return std::string("backstepping"); }, [](S&, const std::string&) {}),
+          "type",
+          "control law; all but the thesis backstepping need ecu.sampled (see docs/controllers.md)",
+          control::controller_type_names(),
+          [](const S& s) { return std::string(control::to_string(s.setup.controller.type)); },
+          [](S& s, const std::string& v) {
+            s.setup.controller.type = control::controller_type_from(v);
+          }),
       number<S>("c1_1_s", "1/s", "c1", positive(),
                 [](S& s) -> double& { return s.setup.gains.c1_1_s; }),
       number<S>("c2_1_s", "1/s", "c2", positive(),
@@ -490,6 +538,68 @@ Section<Scenario> scenario_schema() {
                 "|u| at which the valve inversion is singular: ends the run as actuator_limit",
                 positive(), [](S& s) -> double& { return s.setup.inversion_limit_V; }),
   };
+
+  Section<S> limited{"limited_backstepping", "command-limited backstepping (docs/controllers.md)",
+                     {}, {}};
+  limited.fields = {
+      number<S>("c1_1_s", "1/s", "rate of the body-position error", positive(),
+                [](S& s) -> double& { return s.setup.controller.limited.c1_1_s; }),
+      number<S>("c2_1_s", "1/s", "rate of the body-velocity error", positive(),
+                [](S& s) -> double& { return s.setup.controller.limited.c2_1_s; }),
+      number<S>("c3_1_s", "1/s", "rate of the force error", positive(),
+                [](S& s) -> double& { return s.setup.controller.limited.c3_1_s; }),
+      number<S>("lambda1_1_s2", "1/s^2", "weight of the position error", positive(),
+                [](S& s) -> double& { return s.setup.controller.limited.lambda1_1_s2; }),
+      number<S>("lambda3_1_s2", "1/s^2", "weight of the force error", positive(),
+                [](S& s) -> double& { return s.setup.controller.limited.lambda3_1_s2; }),
+      number<S>("kappa1_1_s", "1/s", "gain of phi_m on the filter rate", non_negative(),
+                [](S& s) -> double& { return s.setup.controller.limited.kappa1_1_s; }),
+      number<S>("filter_natural_frequency_rad_s", "rad/s", "command filter of the virtual control",
+                positive(),
+                [](S& s) -> double& {
+                  return s.setup.controller.limited.filter_natural_frequency_rad_s;
+                }),
+      number<S>("min_desired_pressure_bar", "bar", "lowest pressure the law plans for",
+                positive(),
+                [](S& s) -> double& { return s.setup.controller.limited.min_desired_pressure_Pa; },
+                1e5),
+      number<S>("max_desired_pressure_bar", "bar", "highest pressure the law plans for",
+                positive(),
+                [](S& s) -> double& { return s.setup.controller.limited.max_desired_pressure_Pa; },
+                1e5),
+      number<S>("max_command_V", "V", "the law keeps |u| within this", positive(),
+                [](S& s) -> double& { return s.setup.controller.limited.max_command_V; }),
+  };
+  Section<S> skyhook{"skyhook", "force-tracking skyhook, clipped (docs/controllers.md)", {}, {}};
+  skyhook.fields = {
+      number<S>("sky_damping_N_s_m", "N s/m", "c_sky of F = -c_sky x2", non_negative(),
+                [](S& s) -> double& { return s.setup.controller.skyhook.sky_damping_N_s_m; }),
+      number<S>("pressure_loop_1_s", "1/s", "bandwidth of the pressure-tracking loop", positive(),
+                [](S& s) -> double& { return s.setup.controller.skyhook.pressure_loop_1_s; }),
+      number<S>("pressure_margin_bar", "bar", "margin from both ends of the pressure range",
+                non_negative(),
+                [](S& s) -> double& { return s.setup.controller.skyhook.pressure_margin_Pa; },
+                1e5),
+      number<S>("max_command_V", "V", "the command is clipped to +-this", positive(),
+                [](S& s) -> double& { return s.setup.controller.skyhook.max_command_V; }),
+  };
+  Section<S> lqr{"lqr", "LQR on the linearised plant, weights of its cost (docs/controllers.md)",
+                 {}, {}};
+  lqr.fields = {
+      number<S>("body_accel", "1/(m/s^2)^2", "weight of the body acceleration", non_negative(),
+                [](S& s) -> double& { return s.setup.controller.lqr.body_accel; }),
+      number<S>("travel", "1/m^2", "weight of the travel", non_negative(),
+                [](S& s) -> double& { return s.setup.controller.lqr.travel; }),
+      number<S>("tyre_deflection", "1/m^2", "weight of the wheel displacement", non_negative(),
+                [](S& s) -> double& { return s.setup.controller.lqr.tyre_deflection; }),
+      number<S>("body_velocity", "1/(m/s)^2", "weight of the body velocity", non_negative(),
+                [](S& s) -> double& { return s.setup.controller.lqr.body_velocity; }),
+      number<S>("mass_flow", "1/(kg/s)^2", "weight of the mass flow (the input)", positive(),
+                [](S& s) -> double& { return s.setup.controller.lqr.mass_flow; }),
+      number<S>("max_command_V", "V", "the command is clipped to +-this", positive(),
+                [](S& s) -> double& { return s.setup.controller.lqr_max_command_V; }),
+  };
+  controller.children = {limited, skyhook, lqr};
 
   auto band = [](std::string key, bool rough) {
     Section<S> b{std::move(key), rough ? "comfort band on rough roads" : "on smooth roads", {}, {}};
@@ -516,6 +626,25 @@ Section<Scenario> scenario_schema() {
                 [](S& s) -> double& { return s.setup.adaptation.dwell_s; }),
   };
   adaptation.children = {band("smooth", false), band("rough", true)};
+
+  Section<S> ecu{"ecu", "the controller in discrete time (false: continuous, as the thesis)",
+                 {}, {}};
+  ecu.fields = {
+      flag<S>("sampled", "run the law at sample_rate_Hz with a zero-order hold",
+              [](S& s) -> bool& { return s.setup.ecu.sampled; }),
+      number<S>("sample_rate_Hz", "Hz", "ECU rate", closed(10, 1e6),
+                [](S& s) -> double& { return s.setup.ecu.sample_rate_Hz; }),
+      integer<S>("delay_samples", "", "measurement delay in samples", closed(0, 1000),
+                 [](S& s) -> int& { return s.setup.ecu.delay_samples; }),
+      number<S>("noise_position_m", "m", "sensor noise (standard deviation) on x1, x3",
+                non_negative(), [](S& s) -> double& { return s.setup.ecu.noise_position_m; }),
+      number<S>("noise_velocity_m_s", "m/s", "sensor noise on x2, x4", non_negative(),
+                [](S& s) -> double& { return s.setup.ecu.noise_velocity_m_s; }),
+      number<S>("noise_pressure_bar", "bar", "sensor noise on P", non_negative(),
+                [](S& s) -> double& { return s.setup.ecu.noise_pressure_Pa; }, 1e5),
+      integer<S>("noise_seed", "", "same seed, same noise", closed(0, 9007199254740992.0),
+                 [](S& s) -> std::uint64_t& { return s.setup.ecu.noise_seed; }),
+  };
 
   Section<S> passive{"passive", "the passive reference (2.1, 2.2)", {}, {}};
   passive.fields = {
@@ -551,8 +680,8 @@ Section<Scenario> scenario_schema() {
               [](S& s) -> bool& { return s.figures; }),
   };
 
-  root.children = {expected, vehicle, spring, gas, valve, controller, adaptation, passive, solver,
-                   output};
+  root.children = {expected, vehicle, spring, stops,   gas,    valve,  controller,
+                   adaptation, ecu, passive, solver, output};
   return root;
 }
 
@@ -923,6 +1052,25 @@ physics::BodyForce build_forces(Reader& reader, const std::vector<ForceSpec>& sp
 // ---------------------------------------------------------------------------------------
 // The defaults, written out.
 
+/// The `realistic` preset (issue 4): a real valve (±5 V, 60 Hz spool with damping 0.7), a
+/// 1 kHz ECU with zero-order hold, a height-dependent air spring, bump stops at ±0.1 m, and
+/// the controller that beats the passive car on test 2 within 110 % of its stroke (LQR;
+/// docs/controllers.md).
+void apply_preset(Scenario& s, const std::string& preset) {
+  s.preset = preset;
+  if (preset != "realistic") return;
+  s.setup.valve_drive.saturate = true;
+  s.setup.valve_drive.max_command_V = s.setup.active.valve.max_command_V;
+  s.setup.valve_drive.natural_frequency_Hz = 60.0;
+  s.setup.valve_drive.damping_ratio = 0.7;
+  s.setup.spool_dynamics = true;
+  s.setup.ecu.sampled = true;
+  s.setup.ecu.sample_rate_Hz = 1000.0;
+  s.spring_characteristic = "double_convoluted";
+  s.bump_stops_enabled = true;
+  s.setup.controller.type = control::ControllerType::kLqr;
+}
+
 /// The thesis' test 2 as a scenario.
 Scenario default_scenario() {
   Scenario s;
@@ -1024,6 +1172,13 @@ Scenario read_scenario(YAML::Node root, const std::string& origin,
 
   Reader reader(origin, overridden);
   Scenario scenario = default_scenario();
+  // The preset sets the defaults every other key starts from, wherever it stands.
+  if (root.IsMap() && root["preset"]) {
+    const YAML::Node node = root["preset"];
+    const Section<Scenario> schema = scenario_schema();
+    read_field(reader, schema.fields.front(), node, "preset", scenario);
+    apply_preset(scenario, scenario.preset);
+  }
   scenario.source = origin;
   RoadSpec road = road_defaults("bump");
   std::vector<ForceSpec> forces;
@@ -1070,6 +1225,54 @@ Scenario read_scenario(YAML::Node root, const std::string& origin,
                                "(min_pressure_bar, inf) bar",
                                a.spring.max_pressure_Pa / 1e5, a.spring.min_pressure_Pa / 1e5));
   }
+
+  if (scenario.setup.controller.type != control::ControllerType::kBackstepping &&
+      !scenario.setup.ecu.sampled) {
+    reader.fail_at("controller.type",
+                   fmt::format("value '{}' needs ecu.sampled: true (only the thesis backstepping "
+                               "runs in continuous time)",
+                               control::to_string(scenario.setup.controller.type)));
+  }
+  if (scenario.setup.spool_dynamics && !scenario.setup.ecu.sampled) {
+    reader.fail_at("valve.spool_dynamics",
+                   "value true needs ecu.sampled: true (the spool lag is integrated between "
+                   "ECU samples)");
+  }
+
+  if (scenario.spring_characteristic == "double_convoluted") {
+    a.spring_table = std::make_shared<physics::TabulatedAirSpring>(
+        physics::default_double_convoluted_table(a.spring.effective_area_m2,
+                                                 a.spring.static_volume_m3,
+                                                 scenario.spring_table_stroke_m));
+  } else if (scenario.spring_characteristic == "table") {
+    if (scenario.spring_table_file.empty()) {
+      reader.fail_at("air_spring.characteristic",
+                     "value 'table' needs air_spring.table_file, a CSV of travel_m, "
+                     "effective_area_m2 and volume_m3");
+    }
+    const auto file = resolve(base_dir, scenario.spring_table_file);
+    ProfileTable area =
+        read_table(reader, "air_spring.table_file", file, "travel_m", "effective_area_m2");
+    ProfileTable volume = read_table(reader, "air_spring.table_file", file, "travel_m", "volume_m3");
+    try {
+      a.spring_table = std::make_shared<physics::TabulatedAirSpring>(
+          physics::AirSpringTable{area.x, area.y, volume.y});
+    } catch (const std::exception& e) {
+      reader.fail_at("air_spring.table_file", e.what());
+    }
+  }
+  if (scenario.bump_stops_enabled) {
+    try {
+      physics::validate_bump_stop_params(scenario.bump_stops);
+    } catch (const std::exception& e) {
+      reader.fail_at("bump_stops", e.what());
+    }
+    a.bump_stops = scenario.bump_stops;
+    scenario.setup.passive.bump_stops = scenario.bump_stops;
+  }
+
+  // The valve driver saturates at the valve's full-opening command.
+  scenario.setup.valve_drive.max_command_V = a.valve.max_command_V;
 
   // The passive reference shares the vehicle.
   scenario.setup.passive.car = a.car;

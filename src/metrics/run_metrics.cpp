@@ -181,8 +181,11 @@ RunMetrics compute_metrics(const sim::RunResult& result, const MetricsContext& c
     m.p_max_bar = *std::max_element(p.begin(), p.end()) / 1e5;
     m.pressure_range = result.pressure_range;
     m.mode_switches = result.mode_switches;
-    m.time_saturated_s =
-        time_above(t, u, context.max_command_V) + time_above(t, negated(u), context.max_command_V);
+    // Saturated: the law asked for more than the valve's full opening (its request, where
+    // the trace has one; otherwise the command itself).
+    const auto& request = trace.has("u_request_V") ? trace.column("u_request_V") : u;
+    m.time_saturated_s = time_above(t, request, context.max_command_V) +
+                         time_above(t, negated(request), context.max_command_V);
     m.air_mass_used_kg = positive_part_integral(t, flow);
     m.air_mass_vented_kg = positive_part_integral(t, negated(flow));
   }

@@ -5,11 +5,24 @@ namespace airsusp::physics {
 ActivePlant::ActivePlant(const ActivePlantParams& params)
     : params_(params), static_pressure_Pa_(static_pressure_Pa(params)) {}
 
+double ActivePlant::volume_m3(double travel_m) const {
+  return params_.spring_table ? params_.spring_table->volume_m3(travel_m)
+                              : air_spring_volume_m3(params_.spring, travel_m);
+}
+
 double ActivePlant::suspension_force_N(const ActiveState& x) const {
   const double travel = x[kBodyPosition] - x[kWheelPosition];
   const double travel_rate = x[kBodyVelocity] - x[kWheelVelocity];
-  return -params_.spring.stiffness_N_m * travel - params_.car.damping_N_s_m * travel_rate +
-         params_.spring.effective_area_m2 * (x[kPressure] - static_pressure_Pa_);
+  double force = -params_.spring.stiffness_N_m * travel - params_.car.damping_N_s_m * travel_rate;
+  if (params_.spring_table) {
+    const double patm = params_.gas.atmospheric_pressure_Pa;
+    force += (x[kPressure] - patm) * params_.spring_table->effective_area_m2(travel) -
+             (static_pressure_Pa_ - patm) * params_.spring_table->effective_area_m2(0.0);
+  } else {
+    force += params_.spring.effective_area_m2 * (x[kPressure] - static_pressure_Pa_);
+  }
+  if (params_.bump_stops) force += bump_stop_force_N(*params_.bump_stops, travel, travel_rate);
+  return force;
 }
 
 ActiveState ActivePlant::derivatives(const ActiveState& x, double command_V,
@@ -25,8 +38,11 @@ ActiveState ActivePlant::derivatives(const ActiveState& x, double command_V,
       (suspension + in.body_force_N) / car.sprung_mass_kg,
       x[kWheelVelocity],
       (-suspension - tyre) / car.unsprung_mass_kg,
-      air_spring_pressure_rate_Pa_s(params_.spring, params_.gas, x[kPressure], travel, travel_rate,
-                                    mass_flow),
+      params_.spring_table
+          ? params_.spring_table->pressure_rate_Pa_s(params_.gas, x[kPressure], travel,
+                                                     travel_rate, mass_flow)
+          : air_spring_pressure_rate_Pa_s(params_.spring, params_.gas, x[kPressure], travel,
+                                          travel_rate, mass_flow),
   };
 }
 
@@ -34,7 +50,8 @@ PassiveState PassivePlant::derivatives(const PassiveState& x, const PlantInputs&
   const auto& car = params_.car;
   const double travel = x[kBodyPosition] - x[kWheelPosition];
   const double travel_rate = x[kBodyVelocity] - x[kWheelVelocity];
-  const double suspension = -params_.spring_stiffness_N_m * travel - car.damping_N_s_m * travel_rate;
+  double suspension = -params_.spring_stiffness_N_m * travel - car.damping_N_s_m * travel_rate;
+  if (params_.bump_stops) suspension += bump_stop_force_N(*params_.bump_stops, travel, travel_rate);
   const double tyre = car.tyre_stiffness_N_m * (x[kWheelPosition] - in.road_m);
   return {
       x[kBodyVelocity],
@@ -51,7 +68,8 @@ double PassivePlant::energy_J(const PassiveState& x, double road_m) const {
   return 0.5 * car.sprung_mass_kg * x[kBodyVelocity] * x[kBodyVelocity] +
          0.5 * car.unsprung_mass_kg * x[kWheelVelocity] * x[kWheelVelocity] +
          0.5 * params_.spring_stiffness_N_m * travel * travel +
-         0.5 * car.tyre_stiffness_N_m * tyre * tyre;
+         0.5 * car.tyre_stiffness_N_m * tyre * tyre +
+         (params_.bump_stops ? bump_stop_energy_J(*params_.bump_stops, travel) : 0.0);
 }
 
 }  // namespace airsusp::physics

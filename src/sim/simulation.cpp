@@ -8,7 +8,9 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <random>
 
+#include "airsusp/control/backstepping_ecu.hpp"
 #include "airsusp/physics/air_spring.hpp"
 
 namespace airsusp::sim {
@@ -40,8 +42,8 @@ std::vector<std::string> trace_columns(SuspensionSystem system) {
                                     "travel_m",   "body_accel_m_s2", "tyre_force_N",
                                     "body_force_N", "roll_deg"};
   if (system == SuspensionSystem::kActive) {
-    for (const char* n : {"pressure_Pa_abs", "u_V", "mass_flow_kg_s", "filter_m", "road_mode",
-                          "m1_m", "m2_m"}) {
+    for (const char* n : {"pressure_Pa_abs", "u_V", "valve_V", "u_request_V", "mass_flow_kg_s",
+                          "filter_m", "road_mode", "m1_m", "m2_m"}) {
       names.emplace_back(n);
     }
   }
@@ -52,6 +54,8 @@ namespace {
 
 constexpr int kActiveStates = 6;  // x1..x4, P, x̄3
 constexpr int kFilter = 5;
+constexpr int kSpoolSlot = 5;  // sampled with spool dynamics: s [V], s' [V/s]
+constexpr int kSpoolRateSlot = 6;
 
 enum ActiveRoot : int {
   kRootAdaptation = 0,
@@ -85,49 +89,82 @@ struct SegmentInputs {
   }
 };
 
-/// Plant, law and filter in closed loop: y = (x1, x2, x3, x4, P, x̄3).
+/// The active plant with its command source. Continuous (the thesis preset): law and filter
+/// in closed loop, y = (x1, x2, x3, x4, P, x̄3). Sampled: the command is held between ECU
+/// samples, y = (x1, x2, x3, x4, P[, s, s']) with the spool's position s [V] and rate.
 class ActiveClosedLoop final : public OdeSystem {
  public:
   ActiveClosedLoop(const RunSetup& setup, const control::RoadAdaptation& adaptation)
       : plant_(setup.active),
         law_(setup.active, setup.gains),
         adaptation_(adaptation),
+        drive_(setup.valve_drive),
+        sampled_(setup.ecu.sampled),
+        spool_(setup.ecu.sampled && setup.spool_dynamics),
         inversion_limit_V_(setup.inversion_limit_V),
         min_volume_m3_(setup.min_volume_fraction * setup.active.spring.static_volume_m3) {
     inputs.road = setup.road.get();
     inputs.force = &setup.body_force;
   }
 
-  int size() const override { return kActiveStates; }
+  int size() const override { return sampled_ ? (spool_ ? 7 : 5) : kActiveStates; }
   int root_count() const override { return kActiveRootCount; }
+  bool sampled() const { return sampled_; }
+  bool spool() const { return spool_; }
+
+  /// The command that reaches the valve's orifice at state y [V]: the law's (continuous) or
+  /// the held one (sampled), through saturation and dead band, or the spool's position.
+  /// NaN where the continuous law has no command and nothing limits it.
+  double valve_command(const double* y) const {
+    if (spool_) return physics::clip_opening_V(drive_, y[kSpoolSlot]);
+    if (sampled_) return physics::effective_command_V(drive_, held_command_V);
+    const control::BacksteppingOutput law = law_.evaluate(plant_state(y), y[kFilter], adaptation_.band());
+    if (!law.feasible || !std::isfinite(law.command_V)) {
+      if (!drive_.saturate) return std::numeric_limits<double>::quiet_NaN();
+      return physics::effective_command_V(drive_, law.command_V > 0 ? HUGE_VAL : -HUGE_VAL);
+    }
+    return physics::effective_command_V(drive_, law.command_V);
+  }
 
   int rhs(double t, const double* y, double* ydot) const override {
-    if (!all_finite(y, kActiveStates)) return 1;
+    const int n = size();
+    if (!all_finite(y, n)) return 1;
     const ActiveState x = plant_state(y);
     const double travel = x[kBodyPosition] - x[kWheelPosition];
     if (x[kPressure] <= 0.0 ||
-        physics::air_spring_volume_m3(plant_.params().spring, travel) <= 0.0) {
+        plant_.volume_m3(travel) <= 0.0) {
       return 1;
     }
-    const control::BacksteppingOutput law = law_.evaluate(x, y[kFilter], adaptation_.band());
-    if (!law.feasible || !std::isfinite(law.command_V)) return 1;
-    const ActiveState dx = plant_.derivatives(x, law.command_V, inputs.at(t));
+    const double command = valve_command(y);
+    if (!std::isfinite(command)) return 1;
+    const ActiveState dx = plant_.derivatives(x, command, inputs.at(t));
     for (int i = 0; i < 5; ++i) ydot[i] = dx[static_cast<std::size_t>(i)];
-    ydot[kFilter] = law.filter_rate_m_s;
-    return all_finite(ydot, kActiveStates) ? 0 : 1;
+    if (!sampled_) {
+      ydot[kFilter] = law_.evaluate(x, y[kFilter], adaptation_.band()).filter_rate_m_s;
+    } else if (spool_) {
+      const auto ds = physics::spool_derivatives(drive_, y[kSpoolSlot], y[kSpoolRateSlot],
+                                                 held_command_V);
+      ydot[kSpoolSlot] = ds[0];
+      ydot[kSpoolRateSlot] = ds[1];
+    }
+    return all_finite(ydot, n) ? 0 : 1;
   }
 
   int roots(double, const double* y, double* g) const override {
     const ActiveState x = plant_state(y);
     const double travel = x[kBodyPosition] - x[kWheelPosition];
     const auto& spring = plant_.params().spring;
-    g[kRootAdaptation] = adaptation_.threshold_function(travel);
+    g[kRootAdaptation] = sampled_ ? 1.0 : adaptation_.threshold_function(travel);
     g[kRootPressureLow] = x[kPressure] - spring.min_pressure_Pa;
     g[kRootPressureHigh] = x[kPressure] - spring.max_pressure_Pa;
-    const control::BacksteppingOutput law = law_.evaluate(x, y[kFilter], adaptation_.band());
-    const double command = law.feasible ? std::fabs(law.command_V) : HUGE_VAL;
-    g[kRootInversion] = inversion_limit_V_ - command;
-    g[kRootVolume] = physics::air_spring_volume_m3(spring, travel) - min_volume_m3_;
+    g[kRootInversion] = 1.0;
+    if (!sampled_ && !drive_.saturate) {
+      // Unlimited, the law's command runs away where its flow has no pressure drop.
+      const control::BacksteppingOutput law = law_.evaluate(x, y[kFilter], adaptation_.band());
+      const double command = law.feasible ? std::fabs(law.command_V) : HUGE_VAL;
+      g[kRootInversion] = inversion_limit_V_ - command;
+    }
+    g[kRootVolume] = plant_.volume_m3(travel) - min_volume_m3_;
     g[kRootPressureZero] = x[kPressure];
     return 0;
   }
@@ -138,11 +175,15 @@ class ActiveClosedLoop final : public OdeSystem {
   const control::BacksteppingController& law() const { return law_; }
 
   SegmentInputs inputs;
+  double held_command_V = 0.0;  ///< sampled: the command the ECU holds [V]
 
  private:
   physics::ActivePlant plant_;
   control::BacksteppingController law_;
   const control::RoadAdaptation& adaptation_;
+  physics::SpoolParams drive_;
+  bool sampled_;
+  bool spool_;
   double inversion_limit_V_;
   double min_volume_m3_;
 };
@@ -182,15 +223,17 @@ std::vector<double> input_breakpoints(const RunSetup& setup) {
   return times;
 }
 
-IntegratorOptions integrator_options(const SolverOptions& s, SuspensionSystem system) {
+IntegratorOptions integrator_options(const SolverOptions& s, const OdeSystem& system) {
   IntegratorOptions o;
   o.rel_tol = s.rel_tol;
   o.max_order = s.max_order;
   o.abs_tol = {s.abs_tol_position_m, s.abs_tol_velocity_m_s, s.abs_tol_position_m,
                s.abs_tol_velocity_m_s};
-  if (system == SuspensionSystem::kActive) {
-    o.abs_tol.push_back(s.abs_tol_pressure_Pa);
-    o.abs_tol.push_back(s.abs_tol_position_m);
+  if (system.size() >= 5) o.abs_tol.push_back(s.abs_tol_pressure_Pa);
+  if (system.size() == 6) o.abs_tol.push_back(s.abs_tol_position_m);  // filter
+  if (system.size() == 7) {
+    o.abs_tol.push_back(1e-6);  // spool position [V]
+    o.abs_tol.push_back(1e-3);  // spool rate [V/s]
   }
   return o;
 }
@@ -214,8 +257,15 @@ class Runner {
       passive_ = std::make_unique<PassiveLoop>(setup);
       system_ = passive_.get();
     }
-    integrator_ = std::make_unique<CvodeIntegrator>(*system_,
-                                                    integrator_options(setup.solver, setup.system));
+    integrator_ =
+        std::make_unique<CvodeIntegrator>(*system_, integrator_options(setup.solver, *system_));
+    if (active_ && active_->sampled()) {
+      controller_ = control::make_controller(setup.controller, setup.active, setup.gains,
+                                             setup.adaptation, setup.ecu.sample_rate_Hz);
+      ecu_period_s_ = 1.0 / setup.ecu.sample_rate_Hz;
+      delayed_.assign(static_cast<std::size_t>(setup.ecu.delay_samples) + 1, ActiveState{});
+      noise_.seed(setup.ecu.noise_seed);
+    }
   }
 
   RunResult run() {
@@ -235,15 +285,24 @@ class Runner {
     }
 
     double t = 0.0;
+    const bool sampled = controller_ != nullptr;
+    long next_ecu = 0;
+    if (sampled) {
+      std::fill(delayed_.begin(), delayed_.end(), ActiveClosedLoop::plant_state(y.data()));
+      if (!ecu_update(t, y)) return finish(t);
+      next_ecu = 1;
+    }
     restart(t, y);
     if (!record_sample(t, y)) return finish(t);
     long next_sample = 1;
     std::size_t next_break = 0;
 
     while (t < duration) {
-      const double deadline = active_ ? adaptation_.deadline_s() : HUGE_VAL;
+      const double deadline = active_ && !sampled ? adaptation_.deadline_s() : HUGE_VAL;
+      const double t_ecu =
+          sampled ? static_cast<double>(next_ecu) / setup_.ecu.sample_rate_Hz : HUGE_VAL;
       double t_stop = next_break < breakpoints.size() ? breakpoints[next_break] : duration;
-      t_stop = std::min({t_stop, duration, std::max(deadline, t)});
+      t_stop = std::min({t_stop, duration, std::max(deadline, t), t_ecu});
       const double t_sample =
           next_sample < samples ? static_cast<double>(next_sample) / rate : HUGE_VAL;
       const double t_out = std::min(t_sample, t_stop);
@@ -266,6 +325,11 @@ class Runner {
       if (step.outcome == AdvanceOutcome::kRoot) {
         if (!handle_roots(t, y)) return finish(t);
         continue;
+      }
+      if (t == t_ecu && t < duration) {
+        // The new command holds from this instant: decide it before recording the sample.
+        if (!ecu_update(t, y)) return finish(t);
+        ++next_ecu;
       }
       if (t == t_sample) {
         if (!record_sample(t, y)) return finish(t);
@@ -367,13 +431,53 @@ class Runner {
         charging ? "a supply of" : "an atmosphere of", other_bar, setup_.inversion_limit_V);
   }
 
+  /// One ECU sample at t: measure (late and noisy as set), run the controller, hold its
+  /// command. Returns false (and ends the run) when the command cannot be applied.
+  bool ecu_update(double t, const std::vector<double>& y) {
+    const ActiveState truth = ActiveClosedLoop::plant_state(y.data());
+    delayed_[delay_head_] = truth;
+    delay_head_ = (delay_head_ + 1) % delayed_.size();
+    control::Measurement measured{t, delayed_[delay_head_]};
+    const EcuSettings& ecu = setup_.ecu;
+    const double sigma[5] = {ecu.noise_position_m, ecu.noise_velocity_m_s, ecu.noise_position_m,
+                             ecu.noise_velocity_m_s, ecu.noise_pressure_Pa};
+    for (std::size_t i = 0; i < 5; ++i) {
+      if (sigma[i] > 0.0) measured.x[i] += sigma[i] * gaussian();
+    }
+    const control::ControlDecision decision = controller_->step(measured, ecu_period_s_);
+    const double u = decision.command_V;
+    const bool limited = setup_.valve_drive.saturate;
+    if (std::isnan(u) || (!limited && !(std::fabs(u) < setup_.inversion_limit_V))) {
+      fail(RunStatus::kActuatorLimit, t,
+           fmt::format("the {} controller asked for u = {:.4g} V at t = {:.6f} s with P = {:.4f} "
+                       "bar, beyond the inversion limit of {:.4g} V and with no valve saturation",
+                       controller_->name(), u, t, truth[kPressure] / 1e5,
+                       setup_.inversion_limit_V));
+      return false;
+    }
+    active_->held_command_V = std::isfinite(u) ? u : (u > 0 ? HUGE_VAL : -HUGE_VAL);
+    if (decision.road_mode != last_decision_.road_mode) {
+      result_.mode_switches.push_back({t, decision.road_mode});
+    }
+    last_decision_ = decision;
+    return true;
+  }
+
+  /// A standard normal deviate, the same on every platform (Box–Muller on our own mapping
+  /// of the 64-bit generator to (0, 1)).
+  double gaussian() {
+    auto uniform = [&] { return (static_cast<double>(noise_() >> 11) + 0.5) * 0x1.0p-53; };
+    const double r = std::sqrt(-2.0 * std::log(uniform()));
+    return r * std::cos(2.0 * std::numbers::pi * uniform());
+  }
+
   std::string describe_state(const std::vector<double>& y) const {
     const double travel = y[kBodyPosition] - y[kWheelPosition];
     if (!active_) return fmt::format("with travel {:.4f} m", travel);
     const auto& spring = setup_.active.spring;
     return fmt::format("with travel {:.4f} m, P = {:.4f} bar, V = {:.3g} % of V0", travel,
                        y[kPressure] / 1e5,
-                       100.0 * physics::air_spring_volume_m3(spring, travel) /
+                       100.0 * active_->plant().volume_m3(travel) /
                            spring.static_volume_m3);
   }
 
@@ -405,7 +509,7 @@ class Runner {
   bool record_sample(double t, const std::vector<double>& y) {
     const double road = setup_.road->height_m(t);
     const double force = setup_.body_force.force_N(t);
-    std::array<double, 18> row{};
+    std::array<double, 20> row{};
     row[0] = t;
     row[1] = road;
     for (int i = 0; i < 4; ++i) row[2 + static_cast<std::size_t>(i)] = y[static_cast<std::size_t>(i)];
@@ -420,22 +524,47 @@ class Runner {
     const physics::PlantInputs inputs{road, force};
     if (active_) {
       const ActiveState x = ActiveClosedLoop::plant_state(y.data());
-      const auto law = active_->law().evaluate(x, y[kFilter], adaptation_.band());
-      if (!law.feasible || !std::isfinite(law.command_V)) {
+      const double valve = active_->valve_command(y.data());
+      if (!std::isfinite(valve)) {
         fail(RunStatus::kActuatorLimit, t, inversion_reason(t, y));
         return false;
       }
-      const ActiveState dx = active_->plant().derivatives(x, law.command_V, inputs);
+      // The law's request, what the valve driver passes on (saturated, dead band), and the
+      // opening it reaches (the spool's position, or the driver's output without spool).
+      double request = valve;
+      double filter = 0.0;
+      int mode = static_cast<int>(adaptation_.mode());
+      double m1 = adaptation_.band().m1_m;
+      double m2 = adaptation_.band().m2_m;
+      if (controller_) {
+        request = active_->held_command_V;
+        mode = last_decision_.road_mode;
+        m1 = last_decision_.comfort_band_m1_m;
+        m2 = 0.0;
+        if (const auto* ecu = dynamic_cast<const control::BacksteppingEcu*>(controller_.get())) {
+          filter = ecu->filter_m();
+          m2 = ecu->adaptation().band().m2_m;
+        }
+      } else {
+        const auto law = active_->law().evaluate(x, y[kFilter], adaptation_.band());
+        request = law.feasible ? law.command_V : (law.command_V > 0 ? HUGE_VAL : -HUGE_VAL);
+        filter = y[kFilter];
+      }
+      const double driven = physics::effective_command_V(setup_.valve_drive, request);
+      const double cap = setup_.inversion_limit_V;
+      const ActiveState dx = active_->plant().derivatives(x, valve, inputs);
       row[7] = dx[kBodyVelocity];
       row[11] = x[kPressure];
-      row[12] = law.command_V;
-      row[13] = physics::valve_mass_flow_kg_s(setup_.active.valve, setup_.active.gas,
-                                              law.command_V, x[kPressure]);
-      row[14] = y[kFilter];
-      row[15] = static_cast<double>(adaptation_.mode());
-      row[16] = adaptation_.band().m1_m;
-      row[17] = adaptation_.band().m2_m;
-      width = 18;
+      row[12] = std::isfinite(driven) ? driven : valve;
+      row[13] = valve;
+      row[14] = std::clamp(request, -cap, cap);
+      row[15] = physics::valve_mass_flow_kg_s(setup_.active.valve, setup_.active.gas, valve,
+                                              x[kPressure]);
+      row[16] = filter;
+      row[17] = static_cast<double>(mode);
+      row[18] = m1;
+      row[19] = m2;
+      width = 20;
     } else {
       const physics::PassiveState x{y[0], y[1], y[2], y[3]};
       row[7] = passive_->plant().derivatives(x, inputs)[kBodyVelocity];
@@ -490,6 +619,12 @@ class Runner {
   std::unique_ptr<PassiveLoop> passive_;
   const OdeSystem* system_ = nullptr;
   std::unique_ptr<CvodeIntegrator> integrator_;
+  std::unique_ptr<control::Controller> controller_;  ///< sampled runs only
+  double ecu_period_s_ = 0.0;
+  std::vector<ActiveState> delayed_;  ///< ring of the last delay_samples + 1 true states
+  std::size_t delay_head_ = 0;
+  std::mt19937_64 noise_;
+  control::ControlDecision last_decision_;
   RunResult result_;
   std::optional<double> below_since_;
   std::optional<double> above_since_;

@@ -2,3 +2,4 @@
 airsusp_add_test(experiments_reference_traces_test reference_traces_test.cpp)
 airsusp_add_test(experiments_thesis_tests_test thesis_tests_test.cpp)
 airsusp_add_test(experiments_reproduce_test reproduce_test.cpp)
+airsusp_add_test(experiments_realistic_test realistic_test.cpp)

@@ -126,7 +126,9 @@ TEST(RunMetrics, AirMassUsedAndVentedIntegrateTheMassFlow) {
 TEST(RunMetrics, TimeSaturatedIsTheTimeWithTheCommandBeyondUmax) {
   // u = 10 sin 2πt V with umax = 5 V: |sin| > 1/2 for two thirds of each period.
   const auto run = synthetic_run(SuspensionSystem::kActive, grid(2.0), [](double t) {
-    return Signals{{"u_V", 10.0 * std::sin(2.0 * kPi * t)}, {"pressure_Pa_abs", 5e5}};
+    return Signals{{"u_V", 10.0 * std::sin(2.0 * kPi * t)},
+                   {"u_request_V", 10.0 * std::sin(2.0 * kPi * t)},
+                   {"pressure_Pa_abs", 5e5}};
   });
   const RunMetrics m = compute_metrics(run);
   ASSERT_TRUE(m.time_saturated_s);

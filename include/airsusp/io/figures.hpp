@@ -15,6 +15,7 @@ struct Series {
   int y_column = 2;
   double scale = 1.0;
   bool dashed = false;
+  bool points = false;  ///< markers instead of a line
 };
 
 struct Figure {
@@ -23,6 +24,7 @@ struct Figure {
   std::string x_label;    ///< with unit, e.g. "time [s]"
   std::string y_label;    ///< with unit
   std::vector<Series> series;
+  bool log_x = false;  ///< logarithmic x axis
 };
 
 /// Draws every figure into `folder` with one gnuplot process. Each SVG is written under a

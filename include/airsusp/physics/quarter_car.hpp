@@ -6,8 +6,12 @@
 /// body are the inputs besides the valve command.
 
 #include <array>
+#include <memory>
+#include <optional>
 
 #include "airsusp/physics/air_spring.hpp"
+#include "airsusp/physics/air_spring_table.hpp"
+#include "airsusp/physics/bump_stop.hpp"
 #include "airsusp/physics/gas.hpp"
 #include "airsusp/physics/valve.hpp"
 
@@ -30,12 +34,18 @@ struct ActivePlantParams {
   AirSpringParams spring;
   ValveParams valve;
   GasParams gas;
+  /// A height-dependent air spring (area and volume over travel, SPEC §7); null: the
+  /// thesis' constant area with V = V0 + A ζ.
+  std::shared_ptr<const TabulatedAirSpring> spring_table;
+  /// Bump stops at the stroke ends; none in the thesis.
+  std::optional<BumpStopParams> bump_stops;
 };
 
 /// The passive reference: linear spring and damper with the same masses and tyre [2.1, 2.2].
 struct PassivePlantParams {
   QuarterCarParams car;
   double spring_stiffness_N_m = 16812.0;  ///< K_pas
+  std::optional<BumpStopParams> bump_stops;  ///< the same stops as the active car, if any
 };
 
 /// Named indices of the plant state vectors.
@@ -56,10 +66,15 @@ struct PlantInputs {
   double body_force_N = 0.0;  ///< external vertical force F_d on the body, positive up [N]
 };
 
-/// Static pressure that carries the body weight: P0 = Patm + Mb g / A [Pa, absolute].
+/// Effective area at the static height [m²]: the table's A(0), or the constant A.
+inline double static_area_m2(const ActivePlantParams& p) {
+  return p.spring_table ? p.spring_table->effective_area_m2(0.0) : p.spring.effective_area_m2;
+}
+
+/// Static pressure that carries the body weight: P0 = Patm + Mb g / A(0) [Pa, absolute].
 inline double static_pressure_Pa(const ActivePlantParams& p) {
   return p.gas.atmospheric_pressure_Pa +
-         p.car.sprung_mass_kg * p.car.gravity_m_s2 / p.spring.effective_area_m2;
+         p.car.sprung_mass_kg * p.car.gravity_m_s2 / static_area_m2(p);
 }
 
 /// The active plant, equations [4.9] with the errata of SPEC §1 fixed.
@@ -75,8 +90,13 @@ class ActivePlant {
   /// P' = (k R T / V) ṁ(u, P) − (k P / V) A ζ'.
   ActiveState derivatives(const ActiveState& x, double command_V, const PlantInputs& in) const;
 
-  /// Suspension force on the body [N] (spring, damper and pressure, without F_d).
+  /// Suspension force on the body [N] (spring, damper, pressure and bump stops, without F_d):
+  /// −Ka ζ − Ca ζ' + (P − Patm) A(ζ) − (P0 − Patm) A(0) + F_stop; with a constant area the
+  /// pressure term is A (P − P0).
   double suspension_force_N(const ActiveState& x) const;
+
+  /// Air-spring volume at travel ζ [m³]: V0 + A ζ, or the table's V(ζ).
+  double volume_m3(double travel_m) const;
 
  private:
   ActivePlantParams params_;

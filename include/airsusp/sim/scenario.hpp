@@ -10,6 +10,7 @@
 namespace airsusp::sim {
 
 struct Scenario {
+  std::string preset = "thesis";  ///< "thesis" or "realistic": the defaults the file starts from
   std::string name;         ///< names the outputs; [A-Za-z0-9_.-]+
   std::string description;  ///< one line for tables
   std::string source;       ///< the file (or "<text>") it was read from
@@ -23,6 +24,13 @@ struct Scenario {
   double stroke_extension_m = 0.1;    ///< available stroke in extension, for metrics
   double stroke_compression_m = 0.1;  ///< available stroke in compression, for metrics
   bool figures = true;      ///< draw per-run figures
+  // What the file said of the air spring's characteristic and the bump stops; the plant's
+  // parameters in `setup` are built from these.
+  std::string spring_characteristic = "constant";
+  std::string spring_table_file;
+  double spring_table_stroke_m = 0.1;
+  bool bump_stops_enabled = false;
+  physics::BumpStopParams bump_stops;
 
   RunSetup setup_for(SuspensionSystem system) const {
     RunSetup s = setup;

@@ -1,6 +1,7 @@
 #pragma once
 /// One simulated run of a quarter car, active or passive: what goes in and what comes out.
 
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -8,10 +9,12 @@
 #include <vector>
 
 #include "airsusp/control/backstepping.hpp"
+#include "airsusp/control/controller_choice.hpp"
 #include "airsusp/control/road_adaptation.hpp"
 #include "airsusp/physics/body_force.hpp"
 #include "airsusp/physics/quarter_car.hpp"
 #include "airsusp/physics/road.hpp"
+#include "airsusp/physics/spool.hpp"
 #include "airsusp/sim/cvode_integrator.hpp"
 #include "airsusp/sim/trace.hpp"
 
@@ -30,6 +33,27 @@ struct SolverOptions {
   long max_steps = 2'000'000;      ///< over the whole run
   double max_wall_time_s = 60.0;   ///< backstop on the whole run
 };
+
+/// The ECU that runs a controller in discrete time (SPEC §7): rate, zero-order hold on the
+/// command, measurement delay and noise.
+struct EcuSettings {
+  /// false: the thesis law in continuous time, as the thesis ran it (the default preset).
+  bool sampled = false;
+  double sample_rate_Hz = 1000.0;
+  int delay_samples = 0;            ///< the law sees the state this many samples late
+  double noise_position_m = 0.0;    ///< standard deviation on x1, x3
+  double noise_velocity_m_s = 0.0;  ///< standard deviation on x2, x4
+  double noise_pressure_Pa = 0.0;   ///< standard deviation on P
+  std::uint64_t noise_seed = 1;     ///< same seed, same noise
+};
+
+/// The valve drive of the thesis preset: no saturation, no dead band, no spool dynamics.
+inline physics::SpoolParams thesis_valve_drive() {
+  physics::SpoolParams spool;
+  spool.saturate = false;
+  spool.dead_band_V = 0.0;
+  return spool;
+}
 
 /// Everything one run needs.
 struct RunSetup {
@@ -52,6 +76,12 @@ struct RunSetup {
   /// and the solver's step size run away before it.
   double min_volume_fraction = 0.01;
   SolverOptions solver;
+  /// Saturation and dead band of the valve command, and the spool's second-order lag.
+  physics::SpoolParams valve_drive = thesis_valve_drive();
+  bool spool_dynamics = false;  ///< integrate the spool lag (sampled ECU only)
+  EcuSettings ecu;
+  /// The sampled controller (ecu.sampled); the thesis backstepping by default.
+  control::ControllerChoice controller;
 };
 
 enum class RunStatus { kOk, kActuatorLimit, kNonPhysicalState, kSolverFailure };

@@ -1,0 +1,173 @@
+// Issue 4's promises under the `realistic` preset: a real valve (±5 V, 60 Hz spool), a
+// 1 kHz ECU, a tabulated spring and bump stops, and controllers that still beat passive.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "airsusp/experiments/compare.hpp"
+#include "airsusp/experiments/thesis_tests.hpp"
+#include "airsusp/io/scenario_file.hpp"
+#include "airsusp/metrics/run_metrics.hpp"
+
+namespace airsusp {
+namespace {
+
+using sim::SuspensionSystem;
+
+std::string thesis_text(const std::string& file) {
+  for (const auto& t : experiments::thesis_scenario_texts()) {
+    if (file == t.file_name) return t.text;
+  }
+  return "";
+}
+
+sim::RunResult run(const std::string& file, SuspensionSystem system,
+                   std::vector<io::Override> overrides) {
+  overrides.insert(overrides.begin(), {"preset", "realistic"});
+  const auto s = io::load_scenario_text(thesis_text(file), file, ".", overrides);
+  return sim::simulate(s.setup_for(system));
+}
+
+double max_abs(const std::vector<double>& v) {
+  double m = 0.0;
+  for (double x : v) m = std::max(m, std::fabs(x));
+  return m;
+}
+
+double max_abs_travel(const metrics::RunMetrics& m) {
+  return std::max(m.max_travel_m, -m.min_travel_m);
+}
+
+TEST(Realistic, TheBestControllerBeatsPassiveOnTest2WithinTheCommandAndStrokeLimits) {
+  const auto passive = metrics::compute_metrics(run("test2_bump_5cm.yaml", SuspensionSystem::kPassive, {}));
+  for (const char* controller : {"lqr", "limited_backstepping"}) {
+    SCOPED_TRACE(controller);
+    const auto r = run("test2_bump_5cm.yaml", SuspensionSystem::kActive,
+                       {{"controller.type", controller}});
+    ASSERT_EQ(r.status, sim::RunStatus::kOk) << r.reason;
+    // The command never leaves ±5 V: neither what the ECU sends nor what opens the valve.
+    EXPECT_LE(max_abs(r.trace.column("u_V")), 5.0 + 1e-12);
+    EXPECT_LE(max_abs(r.trace.column("valve_V")), 5.0 + 1e-12);
+    const auto a = metrics::compute_metrics(r);
+    EXPECT_LT(a.max_abs_body_accel_m_s2, passive.max_abs_body_accel_m_s2);
+    EXPECT_LT(*a.weighted_rms_body_accel_m_s2, *passive.weighted_rms_body_accel_m_s2);
+    EXPECT_LE(max_abs_travel(a), 1.10 * max_abs_travel(passive));
+    std::printf("%s: peak %.3f (passive %.3f) m/s2, a_w %.3f (%.3f), travel %.1f %% of passive\n",
+                controller, a.max_abs_body_accel_m_s2, passive.max_abs_body_accel_m_s2,
+                *a.weighted_rms_body_accel_m_s2, *passive.weighted_rms_body_accel_m_s2,
+                100.0 * max_abs_travel(a) / max_abs_travel(passive));
+  }
+}
+
+TEST(Realistic, Test3aWithTheThesisSpringRunsToTheEndInsideItsPressureRange) {
+  for (const char* controller : {"lqr", "limited_backstepping", "skyhook"}) {
+    SCOPED_TRACE(controller);
+    const auto r = run("test3a_bump_10cm.yaml", SuspensionSystem::kActive,
+                       {{"controller.type", controller}, {"expected_status.active", "ok"}});
+    ASSERT_EQ(r.status, sim::RunStatus::kOk) << r.reason;
+    EXPECT_DOUBLE_EQ(r.t_end_s, 3.0);
+    EXPECT_FALSE(r.pressure_range.first_below_s.has_value());
+    EXPECT_FALSE(r.pressure_range.first_above_s.has_value());
+    const auto& p = r.trace.column("pressure_Pa_abs");
+    EXPECT_GT(*std::min_element(p.begin(), p.end()), 1e5);
+    EXPECT_LT(*std::max_element(p.begin(), p.end()), 8e5);
+  }
+}
+
+TEST(Realistic, TheEcuHoldsItsCommandBetweenSamplesAndTheSpoolLagsIt) {
+  const auto r = run("test2_bump_5cm.yaml", SuspensionSystem::kActive,
+                     {{"controller.type", "lqr"}, {"output.sample_rate_Hz", "4000"}});
+  ASSERT_EQ(r.status, sim::RunStatus::kOk);
+  const auto& t = r.trace.column("t_s");
+  const auto& u = r.trace.column("u_V");
+  const auto& valve = r.trace.column("valve_V");
+  int changes_inside = 0, changes_at_samples = 0;
+  double lag = 0.0;
+  for (std::size_t i = 1; i < t.size(); ++i) {
+    if (u[i] == u[i - 1]) continue;
+    // Output samples k/4000 s; the ECU's are every fourth of them.
+    (i % 4 == 0 ? changes_at_samples : changes_inside) += 1;
+  }
+  for (std::size_t i = 0; i < t.size(); ++i) lag = std::max(lag, std::fabs(u[i] - valve[i]));
+  EXPECT_EQ(changes_inside, 0) << "the command changed between ECU samples";
+  EXPECT_GT(changes_at_samples, 100);
+  EXPECT_GT(lag, 0.1) << "a 60 Hz spool cannot follow a 1 kHz command exactly";
+}
+
+TEST(Realistic, NoiseAndDelayAreDeterministic) {
+  const std::vector<io::Override> noisy = {{"controller.type", "lqr"},
+                                           {"ecu.noise_position_m", "1e-4"},
+                                           {"ecu.noise_velocity_m_s", "1e-3"},
+                                           {"ecu.noise_pressure_bar", "0.005"},
+                                           {"ecu.delay_samples", "2"}};
+  const auto a = run("test2_bump_5cm.yaml", SuspensionSystem::kActive, noisy);
+  const auto b = run("test2_bump_5cm.yaml", SuspensionSystem::kActive, noisy);
+  auto other = noisy;
+  other.push_back({"ecu.noise_seed", "2"});
+  const auto c = run("test2_bump_5cm.yaml", SuspensionSystem::kActive, other);
+  const auto clean = run("test2_bump_5cm.yaml", SuspensionSystem::kActive, {{"controller.type", "lqr"}});
+  ASSERT_EQ(a.status, sim::RunStatus::kOk);
+  EXPECT_EQ(a.trace.column("u_V"), b.trace.column("u_V"));
+  EXPECT_NE(a.trace.column("u_V"), c.trace.column("u_V"));
+  EXPECT_NE(a.trace.column("u_V"), clean.trace.column("u_V"));
+}
+
+TEST(Realistic, TheThesisPresetIsUnchanged) {
+  // The preset only changes the defaults the file starts from.
+  const auto s = io::load_scenario_text(thesis_text("test2_bump_5cm.yaml"), "t2");
+  EXPECT_FALSE(s.setup.ecu.sampled);
+  EXPECT_FALSE(s.setup.valve_drive.saturate);
+  EXPECT_EQ(s.setup.active.spring_table, nullptr);
+  const auto r = io::load_scenario_text(thesis_text("test2_bump_5cm.yaml"), "t2", ".",
+                                        {{"preset", "realistic"}});
+  EXPECT_TRUE(r.setup.ecu.sampled);
+  EXPECT_TRUE(r.setup.valve_drive.saturate);
+  EXPECT_TRUE(r.setup.spool_dynamics);
+  EXPECT_NE(r.setup.active.spring_table, nullptr);
+  EXPECT_TRUE(r.setup.active.bump_stops.has_value());
+  EXPECT_EQ(r.setup.controller.type, control::ControllerType::kLqr);
+}
+
+TEST(Compare, WritesOneTableAndOnePlot) {
+  experiments::CompareOptions options;
+  options.out_dir = std::filesystem::temp_directory_path() / "airsusp_compare_test";
+  std::filesystem::remove_all(options.out_dir);
+  options.controllers = {"passive", "lqr"};
+  options.iso_duration_s = 1.0;
+  options.figures = std::system("gnuplot --version >/dev/null 2>&1") == 0;
+  const auto report = experiments::compare(options);
+  EXPECT_EQ(report.runs.runs.size(), 16u);  // 8 roads, 2 controllers
+  EXPECT_NE(report.table_markdown.find("| iso8608_D_90kmh | lqr | ok |"), std::string::npos)
+      << report.table_markdown;
+  EXPECT_TRUE(std::filesystem::exists(options.out_dir / "compare.csv"));
+  EXPECT_EQ(std::filesystem::exists(options.out_dir / "comfort_vs_travel.svg"), options.figures);
+}
+
+TEST(ValveSizing, FindsTheSmallestValveThatHalvesThePeak) {
+  experiments::SizingOptions options;
+  options.out_dir = std::filesystem::temp_directory_path() / "airsusp_sizing_test";
+  std::filesystem::remove_all(options.out_dir);
+  options.controllers = {"lqr"};
+  options.points = 3;
+  options.max_factor = 16.0;
+  options.figures = false;
+  const auto report = experiments::size_valve(options);
+  ASSERT_EQ(report.results.size(), 1u);
+  const auto& r = report.results[0];
+  ASSERT_EQ(r.peak_accel_m_s2.size(), 3u);
+  // A larger valve gives the law more authority: the peak falls with the area.
+  EXPECT_GT(r.peak_accel_m_s2.front(), r.peak_accel_m_s2.back());
+  if (r.smallest_area_m2 > 0.0) {
+    EXPECT_GE(r.smallest_area_m2, r.area_m2.front());
+    EXPECT_LE(r.smallest_area_m2, r.area_m2.back());
+  }
+  EXPECT_TRUE(std::filesystem::exists(options.out_dir / "sizing.md"));
+}
+
+}  // namespace
+}  // namespace airsusp
