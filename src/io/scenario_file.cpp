@@ -499,6 +499,20 @@ Section<Scenario> scenario_schema() {
                 [](S& s) -> double& { return s.setup.active.valve.max_command_V; }),
       number<S>("supply_pressure_bar", "bar", "Ps, absolute; must exceed Patm", positive(),
                 [](S& s) -> double& { return s.setup.active.valve.supply_pressure_Pa; }, 1e5),
+      choice<S>(
+          "flow_model",
+          "orifice: the thesis' [3.13-3.16]; iso6358: sonic conductance C, critical ratio b and "
+          "a laminar region near sigma = 1",
+          {"orifice", "iso6358"},
+          [](const S& s) { return std::string(s.setup.active.valve.iso6358 ? "iso6358" : "orifice"); },
+          [](S& s, const std::string& v) { s.setup.active.valve.iso6358 = v == "iso6358"; }),
+      number<S>("sonic_conductance_dm3_s_bar", "dm^3/(s bar)",
+                "ISO 6358 C at full opening; 0: the C whose choked flow equals the orifice's",
+                non_negative(),
+                [](S& s) -> double& { return s.setup.active.valve.iso.sonic_conductance_m3_sPa; },
+                1e-8),
+      number<S>("critical_ratio", "", "ISO 6358 b", open(0, 1),
+                [](S& s) -> double& { return s.setup.active.valve.iso.critical_ratio; }),
       flag<S>("saturate", "limit the command to +-max_command_V (the thesis does not)",
               [](S& s) -> bool& { return s.setup.valve_drive.saturate; }),
       number<S>("dead_band_V", "V", "commands below this do not open the valve", non_negative(),
@@ -1271,6 +1285,12 @@ Scenario read_scenario(YAML::Node root, const std::string& origin,
     scenario.setup.passive.bump_stops = scenario.bump_stops;
   }
 
+  if (a.valve.iso6358 && a.valve.iso.sonic_conductance_m3_sPa == 0.0) {
+    // The ISO 6358 valve of the same size as the orifice: equal choked flow.
+    const double b = a.valve.iso.critical_ratio;
+    a.valve.iso = physics::iso6358_equivalent_to_orifice(a.valve.max_area_m2, a.gas);
+    if (reader.was_set("valve.critical_ratio")) a.valve.iso.critical_ratio = b;
+  }
   // The valve driver saturates at the valve's full-opening command.
   scenario.setup.valve_drive.max_command_V = a.valve.max_command_V;
 

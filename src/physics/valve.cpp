@@ -16,6 +16,14 @@ double valve_flow_gain_kg_sV(const ValveParams& valve, const GasParams& gas, dou
                              double spring_pressure_Pa) {
   const ValvePath path = valve_path(valve, gas, command_sign, spring_pressure_Pa);
   if (path.direction == 0.0) return 0.0;
+  if (valve.iso6358) {
+    // Full opening's flow per volt of command (the opening is linear in |u| up to umax).
+    const double sign = command_sign >= 0.0 ? 1.0 : -1.0;
+    return path.direction * sign *
+           iso6358_mass_flow_kg_s(valve.iso, path.upstream_Pa, path.downstream_Pa,
+                                  gas.temperature_K, 1.0) /
+           valve.max_command_V;
+  }
   const double sigma = path.downstream_Pa / path.upstream_Pa;
   // ṁ = direction · (Amax |u| / umax) P_up C0 φ; as a gain on u of sign s, |u| = s u.
   const double sign = command_sign >= 0.0 ? 1.0 : -1.0;
@@ -26,6 +34,14 @@ double valve_flow_gain_kg_sV(const ValveParams& valve, const GasParams& gas, dou
 double valve_mass_flow_kg_s(const ValveParams& valve, const GasParams& gas, double command_V,
                             double spring_pressure_Pa) {
   if (command_V == 0.0) return 0.0;
+  if (valve.iso6358) {
+    const ValvePath path = valve_path(valve, gas, command_V, spring_pressure_Pa);
+    if (path.direction == 0.0) return 0.0;
+    const double opening = std::fabs(command_V) / valve.max_command_V;
+    return path.direction * iso6358_mass_flow_kg_s(valve.iso, path.upstream_Pa,
+                                                   path.downstream_Pa, gas.temperature_K,
+                                                   opening);
+  }
   return valve_flow_gain_kg_sV(valve, gas, command_V, spring_pressure_Pa) * command_V;
 }
 

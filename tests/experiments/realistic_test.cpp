@@ -171,3 +171,30 @@ TEST(ValveSizing, FindsTheSmallestValveThatHalvesThePeak) {
 
 }  // namespace
 }  // namespace airsusp
+
+namespace airsusp {
+namespace {
+
+TEST(Iso6358Valve, TheEquivalentValveMatchesTheOrificeWhereChokedAndRunsTest2) {
+  const auto s = io::load_scenario_text(thesis_text("test2_bump_5cm.yaml"), "t2", ".",
+                                        {{"preset", "realistic"}, {"valve.flow_model", "iso6358"}});
+  const auto& iso = s.setup.active.valve;
+  ASSERT_TRUE(iso.iso6358);
+  EXPECT_GT(iso.iso.sonic_conductance_m3_sPa, 0.0);
+  physics::ValveParams orifice = iso;
+  orifice.iso6358 = false;
+  const auto& gas = s.setup.active.gas;
+  // Charging from 10 bar into 3 bar and venting 6 bar to 1 bar are both choked.
+  for (double u : {2.0, -2.0, 5.0}) {
+    const double p = u > 0 ? 3e5 : 6e5;
+    EXPECT_NEAR(physics::valve_mass_flow_kg_s(iso, gas, u, p),
+                physics::valve_mass_flow_kg_s(orifice, gas, u, p),
+                1e-9 * std::fabs(physics::valve_mass_flow_kg_s(orifice, gas, u, p)));
+  }
+  const auto r = sim::simulate(s.setup_for(SuspensionSystem::kActive));
+  EXPECT_EQ(r.status, sim::RunStatus::kOk) << r.reason;
+  EXPECT_LE(max_abs(r.trace.column("u_V")), 5.0 + 1e-12);
+}
+
+}  // namespace
+}  // namespace airsusp

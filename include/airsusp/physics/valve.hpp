@@ -2,6 +2,7 @@
 /// 3/3 proportional valve between supply, air spring and atmosphere (thesis §3.4).
 
 #include "airsusp/physics/gas.hpp"
+#include "airsusp/physics/iso6358.hpp"
 
 namespace airsusp::physics {
 
@@ -10,6 +11,10 @@ struct ValveParams {
   double max_area_m2 = 3.0e-5;        ///< Amax, orifice area at |u| = umax [m²]
   double max_command_V = 5.0;         ///< umax, the command of full opening [V]
   double supply_pressure_Pa = 10.0e5;  ///< Ps, supply pressure, absolute [Pa]
+  /// false: the thesis' orifice [3.13–3.16]; true: ISO 6358 with `iso`, the opening
+  /// |u| / umax (limited to 1) scaling its sonic conductance.
+  bool iso6358 = false;
+  Iso6358Params iso;
 };
 
 /// The two pressures across the open path of the valve for a command sign.
