@@ -1,8 +1,8 @@
 // The airsusp command line.
 
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <CLI/CLI.hpp>
 #include <cstdio>
 #include <exception>
 #include <set>
@@ -36,8 +36,8 @@ void print_report(const RunReport& report, const std::string& out_dir, bool figu
     }
   }
   fmt::print("{} runs simulated in {:.3f} s; outputs{} written to {} in {:.3f} s\n",
-             report.runs.size(), report.simulation_seconds, figures ? " and figures" : "",
-             out_dir, report.output_seconds);
+             report.runs.size(), report.simulation_seconds, figures ? " and figures" : "", out_dir,
+             report.output_seconds);
 }
 
 std::vector<airsusp::io::Override> parse_overrides(const std::vector<std::string>& sets) {
@@ -84,9 +84,10 @@ int main(int argc, char** argv) {
   std::vector<std::string> files;
   std::vector<std::string> sets;
 
-  auto* reproduce = app.add_subcommand(
-      "reproduce", "Run the thesis' tests 1, 2, 3a and 3b, active and passive; write CSV, "
-                   "summary.json, summary.md, figures and index.html");
+  auto* reproduce =
+      app.add_subcommand("reproduce",
+                         "Run the thesis' tests 1, 2, 3a and 3b, active and passive; write CSV, "
+                         "summary.json, summary.md, figures and index.html");
   reproduce->add_option("--out", out_dir, "Output folder (created when missing)")
       ->capture_default_str();
   reproduce->add_flag("--no-figures", no_figures, "Skip the gnuplot figures");
@@ -209,8 +210,7 @@ int main(int argc, char** argv) {
       // Validate every run before any runs.
       airsusp::experiments::comparison_scenarios(options);
       airsusp::app::ProgressBar bar(!quiet);
-      const auto report =
-          airsusp::experiments::compare(options, [&](double f) { bar.update(f); });
+      const auto report = airsusp::experiments::compare(options, [&](double f) { bar.update(f); });
       bar.finish();
       if (!quiet) {
         std::fputs(report.table_markdown.c_str(), stdout);

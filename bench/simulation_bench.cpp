@@ -18,9 +18,9 @@ void run_one(benchmark::State& state, airsusp::sim::RunSetup setup) {
     benchmark::DoNotOptimize(result);
   }
   state.counters["simulated_s"] = simulated;
-  state.counters["wall_per_sim_s"] = benchmark::Counter(
-      simulated * static_cast<double>(state.iterations()),
-      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["wall_per_sim_s"] =
+      benchmark::Counter(simulated * static_cast<double>(state.iterations()),
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
 void all_simulations(benchmark::State& state) {

@@ -48,9 +48,15 @@ int main(int argc, char** argv) {
       for (int e = 0; e < edits && !input.empty(); ++e) {
         const std::size_t at = random() % input.size();
         switch (random() % 4) {
-          case 0: input[at] = alphabet[random() % alphabet.size()]; break;
-          case 1: input.resize(at); break;
-          case 2: input.insert(at, 1, alphabet[random() % alphabet.size()]); break;
+          case 0:
+            input[at] = alphabet[random() % alphabet.size()];
+            break;
+          case 1:
+            input.resize(at);
+            break;
+          case 2:
+            input.insert(at, 1, alphabet[random() % alphabet.size()]);
+            break;
           default: {
             const std::string& other = inputs[random() % inputs.size()];
             if (!other.empty()) input.insert(at, other.substr(random() % other.size(), 40));

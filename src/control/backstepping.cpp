@@ -2,8 +2,8 @@
 
 #include <cmath>
 
-#include "airsusp/physics/air_spring.hpp"
 #include "airsusp/control/valve_inversion.hpp"
+#include "airsusp/physics/air_spring.hpp"
 
 namespace airsusp::control {
 
@@ -79,13 +79,14 @@ BacksteppingOutput BacksteppingController::evaluate(const physics::ActiveState& 
       a_zeta * v + a_e1 * e1_rate + a_x2 * body_accel + a_v * (body_accel - wheel_accel_no_road);
   const double h3 = -a_v * kt / mus;
 
-  // Step 3 [4.20]: the pressure rate that makes V̇ = −(c1+ρ)e1² − c2 e2² − (c3 + b3 h3²) e3² − h3 r e3.
+  // Step 3 [4.20]: the pressure rate that makes V̇ = −(c1+ρ)e1² − c2 e2² − (c3 + b3 h3²) e3² − h3 r
+  // e3.
   const double pressure_rate = -c3 * e3 - (area / mb) * e2 - gains_.b3 * h3 * h3 * e3 + alpha2_rate;
 
   // Valve inversion [4.21]: the mass flow that gives that rate, then the command.
   const double volume = physics::air_spring_volume_m3(model_.spring, zeta);
-  const double mass_flow = mass_flow_for_pressure_rate(model_.gas, area, volume, x[kPressure],
-                                                       pressure_rate, v);
+  const double mass_flow =
+      mass_flow_for_pressure_rate(model_.gas, area, volume, x[kPressure], pressure_rate, v);
 
   out.e1_m = e1;
   out.e2_m_s = e2;

@@ -7,17 +7,21 @@
 namespace airsusp::control {
 
 const std::vector<std::string>& controller_type_names() {
-  static const std::vector<std::string> names = {"backstepping", "limited_backstepping",
-                                                 "skyhook", "lqr"};
+  static const std::vector<std::string> names = {"backstepping", "limited_backstepping", "skyhook",
+                                                 "lqr"};
   return names;
 }
 
 const char* to_string(ControllerType type) {
   switch (type) {
-    case ControllerType::kBackstepping: return "backstepping";
-    case ControllerType::kLimitedBackstepping: return "limited_backstepping";
-    case ControllerType::kSkyhook: return "skyhook";
-    case ControllerType::kLqr: return "lqr";
+    case ControllerType::kBackstepping:
+      return "backstepping";
+    case ControllerType::kLimitedBackstepping:
+      return "limited_backstepping";
+    case ControllerType::kSkyhook:
+      return "skyhook";
+    case ControllerType::kLqr:
+      return "lqr";
   }
   return "backstepping";
 }

@@ -8,11 +8,15 @@ namespace airsusp::control {
 double RoadAdaptation::threshold_function(double travel_m) const noexcept {
   const double magnitude = std::fabs(travel_m);
   switch (mode_) {
-    case RoadMode::kSmooth: return magnitude - params_.smooth_to_rough_travel_m;
-    case RoadMode::kLeavingSmooth: return magnitude - params_.smooth.m1_m;
+    case RoadMode::kSmooth:
+      return magnitude - params_.smooth_to_rough_travel_m;
+    case RoadMode::kLeavingSmooth:
+      return magnitude - params_.smooth.m1_m;
     case RoadMode::kRough:
-    case RoadMode::kCalming: return magnitude - params_.rough_to_smooth_travel_m;
-    case RoadMode::kBackToSmooth: return 1.0;
+    case RoadMode::kCalming:
+      return magnitude - params_.rough_to_smooth_travel_m;
+    case RoadMode::kBackToSmooth:
+      return 1.0;
   }
   return 1.0;
 }
@@ -20,11 +24,16 @@ double RoadAdaptation::threshold_function(double travel_m) const noexcept {
 int RoadAdaptation::threshold_direction() const noexcept {
   if (!params_.enabled) return 0;
   switch (mode_) {
-    case RoadMode::kSmooth: return +1;
-    case RoadMode::kLeavingSmooth: return -1;
-    case RoadMode::kRough: return -1;
-    case RoadMode::kCalming: return +1;
-    case RoadMode::kBackToSmooth: return 0;
+    case RoadMode::kSmooth:
+      return +1;
+    case RoadMode::kLeavingSmooth:
+      return -1;
+    case RoadMode::kRough:
+      return -1;
+    case RoadMode::kCalming:
+      return +1;
+    case RoadMode::kBackToSmooth:
+      return 0;
   }
   return 0;
 }
@@ -60,11 +69,20 @@ bool RoadAdaptation::on_threshold_crossed(double travel_m, double t_s) noexcept 
   if (!params_.enabled) return false;
   const RoadMode before = mode_;
   switch (mode_) {
-    case RoadMode::kSmooth: enter(RoadMode::kLeavingSmooth, t_s); break;
-    case RoadMode::kLeavingSmooth: enter(RoadMode::kRough, t_s); break;
-    case RoadMode::kRough: enter(RoadMode::kCalming, t_s); break;
-    case RoadMode::kCalming: enter(RoadMode::kRough, t_s); break;
-    case RoadMode::kBackToSmooth: break;
+    case RoadMode::kSmooth:
+      enter(RoadMode::kLeavingSmooth, t_s);
+      break;
+    case RoadMode::kLeavingSmooth:
+      enter(RoadMode::kRough, t_s);
+      break;
+    case RoadMode::kRough:
+      enter(RoadMode::kCalming, t_s);
+      break;
+    case RoadMode::kCalming:
+      enter(RoadMode::kRough, t_s);
+      break;
+    case RoadMode::kBackToSmooth:
+      break;
   }
   // A crossing lands exactly on the threshold: only transitions that hold strictly follow.
   if (mode_ == RoadMode::kLeavingSmooth && std::fabs(travel_m) < params_.smooth.m1_m) {
@@ -106,7 +124,8 @@ bool RoadAdaptation::update(double travel_m, double t_s) noexcept {
         enter(RoadMode::kBackToSmooth, t_s);
       }
       break;
-    case RoadMode::kBackToSmooth: break;
+    case RoadMode::kBackToSmooth:
+      break;
   }
   settle(travel_m, t_s);
   return mode_ != before;

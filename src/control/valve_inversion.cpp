@@ -23,9 +23,9 @@ InvertedCommand invert_valve(const physics::ValveParams& valve, const physics::G
   return out;
 }
 
-double mass_flow_for_pressure_rate(const physics::GasParams& gas, double area_m2,
-                                   double volume_m3, double pressure_Pa,
-                                   double pressure_rate_Pa_s, double travel_rate_m_s) noexcept {
+double mass_flow_for_pressure_rate(const physics::GasParams& gas, double area_m2, double volume_m3,
+                                   double pressure_Pa, double pressure_rate_Pa_s,
+                                   double travel_rate_m_s) noexcept {
   const double k = gas.polytropic_exponent;
   return (volume_m3 * pressure_rate_Pa_s + k * pressure_Pa * area_m2 * travel_rate_m_s) /
          (k * gas.gas_constant_J_kgK * gas.temperature_K);

@@ -97,11 +97,13 @@ CompareReport compare(const CompareOptions& options, const ProgressFn& progress)
                       "peak dynamic tyre load, and the command range.",
                       options.preset));
   add(md, "");
-  add(md, "| road | controller | end | peak accel [m/s²] | a_w [m/s²] | max travel [m] | "
-          "travel vs passive | peak tyre load [N] | u range [V] |");
+  add(md,
+      "| road | controller | end | peak accel [m/s²] | a_w [m/s²] | max travel [m] | "
+      "travel vs passive | peak tyre load [N] | u range [V] |");
   add(md, "|---|---|---|---|---|---|---|---|---|");
-  add(csv, "road,controller,status,t_end_s,max_abs_body_accel_m_s2,weighted_rms_body_accel_m_s2,"
-           "max_abs_travel_m,travel_vs_passive,max_abs_tyre_force_N,u_min_V,u_max_V");
+  add(csv,
+      "road,controller,status,t_end_s,max_abs_body_accel_m_s2,weighted_rms_body_accel_m_s2,"
+      "max_abs_travel_m,travel_vs_passive,max_abs_tyre_force_N,u_min_V,u_max_V");
   struct Point {
     double travel;
     double a_w;
@@ -110,7 +112,8 @@ CompareReport compare(const CompareOptions& options, const ProgressFn& progress)
   for (const CompareRoad& road : roads) {
     double passive_travel = 0.0;
     if (const auto it = by_name.find(cell_name(road.name, "passive")); it != by_name.end()) {
-      passive_travel = std::max(it->second->metrics.max_travel_m, -it->second->metrics.min_travel_m);
+      passive_travel =
+          std::max(it->second->metrics.max_travel_m, -it->second->metrics.min_travel_m);
     }
     for (const std::string& controller : options.controllers) {
       const auto it = by_name.find(cell_name(road.name, controller));
@@ -141,12 +144,14 @@ CompareReport compare(const CompareOptions& options, const ProgressFn& progress)
   if (options.figures) {
     io::Figure figure{"comfort_vs_travel.svg",
                       fmt::format("Comfort against travel, {} preset (every road)", options.preset),
-                      "max |suspension travel| [m]", "Wk-weighted RMS body acceleration a_w [m/s^2]",
+                      "max |suspension travel| [m]",
+                      "Wk-weighted RMS body acceleration a_w [m/s^2]",
                       {}};
     for (const std::string& controller : options.controllers) {
       fmt::memory_buffer data;
       add(data, "travel_m,a_w_m_s2");
-      for (const Point& p : points[controller]) add(data, fmt::format("{:.10g},{:.10g}", p.travel, p.a_w));
+      for (const Point& p : points[controller])
+        add(data, fmt::format("{:.10g},{:.10g}", p.travel, p.a_w));
       const auto file = options.out_dir / ("comfort_vs_travel_" + controller + ".csv");
       io::write_file_atomically(file, fmt::to_string(data));
       io::Series s;
@@ -193,11 +198,12 @@ double test2_peak(const std::string& preset, const std::string& controller, doub
 SizingReport size_valve(const SizingOptions& options, const ProgressFn& progress) {
   constexpr double kThesisArea_m2 = 3.0e-5;
   SizingReport report;
-  report.passive_peak_m_s2 = test2_peak(options.preset, "passive", kThesisArea_m2,
-                                        options.overrides, nullptr);
+  report.passive_peak_m_s2 =
+      test2_peak(options.preset, "passive", kThesisArea_m2, options.overrides, nullptr);
   const double target = (1.0 - options.target_reduction) * report.passive_peak_m_s2;
   const int n = std::max(options.points, 2);
-  const double total = static_cast<double>(options.controllers.size() * static_cast<std::size_t>(n));
+  const double total =
+      static_cast<double>(options.controllers.size() * static_cast<std::size_t>(n));
   double done = 0.0;
   for (const std::string& controller : options.controllers) {
     SizingResult r;
@@ -274,8 +280,11 @@ SizingReport size_valve(const SizingOptions& options, const ProgressFn& progress
   io::write_file_atomically(options.out_dir / "sizing.md", report.table_markdown);
   io::write_file_atomically(options.out_dir / "sizing.csv", fmt::to_string(csv));
   if (options.figures) {
-    io::Figure figure{"valve_sizing.svg", "Test 2: peak body acceleration against valve size",
-                      "maximum valve area Amax [m^2]", "peak |body acceleration| [m/s^2]", {}};
+    io::Figure figure{"valve_sizing.svg",
+                      "Test 2: peak body acceleration against valve size",
+                      "maximum valve area Amax [m^2]",
+                      "peak |body acceleration| [m/s^2]",
+                      {}};
     for (const SizingResult& r : report.results) {
       fmt::memory_buffer data;
       add(data, "max_area_m2,peak_body_accel_m_s2");
@@ -291,8 +300,12 @@ SizingReport size_valve(const SizingOptions& options, const ProgressFn& progress
     }
     fmt::memory_buffer line;
     add(line, "max_area_m2,target_m_s2");
-    add(line, fmt::format("{:.10g},{:.10g}", report.results.empty() ? 3e-5 : report.results[0].area_m2.front(), target));
-    add(line, fmt::format("{:.10g},{:.10g}", report.results.empty() ? 5e-4 : report.results[0].area_m2.back(), target));
+    add(line,
+        fmt::format("{:.10g},{:.10g}",
+                    report.results.empty() ? 3e-5 : report.results[0].area_m2.front(), target));
+    add(line,
+        fmt::format("{:.10g},{:.10g}",
+                    report.results.empty() ? 5e-4 : report.results[0].area_m2.back(), target));
     const auto file = options.out_dir / "sizing_target.csv";
     io::write_file_atomically(file, fmt::to_string(line));
     io::Series t;

@@ -2,7 +2,6 @@
 
 #include <fmt/format.h>
 
-
 namespace airsusp::experiments {
 
 namespace {
@@ -60,15 +59,18 @@ std::vector<io::Figure> thesis_figures(const std::filesystem::path& out_dir) {
   std::vector<io::Figure> figures;
   figures.push_back({"fig5_4_roll.svg", "Fig. 5.4 - roll angle in a bend (test 1)", t,
                      "roll angle [deg]", both("test1_roll", "roll_deg")});
-  figures.push_back({"fig5_8_travel_5cm.svg", "Fig. 5.8 - suspension travel, 5 cm bump (test 2)",
-                     t, "suspension travel [m]", both("test2_bump_5cm", "travel_m")});
+  figures.push_back({"fig5_8_travel_5cm.svg", "Fig. 5.8 - suspension travel, 5 cm bump (test 2)", t,
+                     "suspension travel [m]", both("test2_bump_5cm", "travel_m")});
   figures.push_back({"fig5_9_accel_5cm.svg", "Fig. 5.9 - body acceleration, 5 cm bump (test 2)", t,
                      "body acceleration [m/s^2]", both("test2_bump_5cm", "body_accel_m_s2")});
-  figures.push_back({"fig5_10a_command_5cm.svg", "Fig. 5.10a - valve command, 5 cm bump (test 2)",
-                     t, "command u [V]",
+  figures.push_back({"fig5_10a_command_5cm.svg",
+                     "Fig. 5.10a - valve command, 5 cm bump (test 2)",
+                     t,
+                     "command u [V]",
                      {series("test2_bump_5cm", active, "u_V", "active")}});
   figures.push_back({"fig5_10b_pressure_5cm.svg",
-                     "Fig. 5.10b - air-spring pressure, 5 cm bump (test 2)", t,
+                     "Fig. 5.10b - air-spring pressure, 5 cm bump (test 2)",
+                     t,
                      "pressure, absolute [bar]",
                      {series("test2_bump_5cm", active, "pressure_Pa_abs", "active", 1e-5)}});
   const std::vector<std::pair<std::string, std::string>> variants = {
@@ -77,28 +79,35 @@ std::vector<io::Figure> thesis_figures(const std::filesystem::path& out_dir) {
       {bump10_scaled, "A = 0.021 m^2, V0 scaled"}};
   auto ten_cm = [&](const std::string& column) {
     std::vector<io::Series> list = {series(bump10, passive, column, "passive")};
-    for (const auto& [test, label] : variants) list.push_back(series(test, active, column, "active, " + label));
+    for (const auto& [test, label] : variants)
+      list.push_back(series(test, active, column, "active, " + label));
     return list;
   };
-  figures.push_back({"fig5_12_travel_10cm.svg", "Fig. 5.12 - suspension travel, 10 cm bump (test 3a)",
-                     t, "suspension travel [m]", ten_cm("travel_m")});
+  figures.push_back({"fig5_12_travel_10cm.svg",
+                     "Fig. 5.12 - suspension travel, 10 cm bump (test 3a)", t,
+                     "suspension travel [m]", ten_cm("travel_m")});
   figures.push_back({"fig5_13_accel_10cm.svg",
                      "Fig. 5.13 - body acceleration, 10 cm bump (test 3a)", t,
                      "body acceleration [m/s^2]", ten_cm("body_accel_m_s2")});
   auto rough_travel = both(rough, "travel_m");
   rough_travel.push_back(series(rough, active, "m1_m", "m1 (road adaptation)", 1.0, true));
   rough_travel.push_back(series(rough, active, "m1_m", "-m1", -1.0, true));
-  figures.push_back({"fig5_14_travel_rough.svg", "Fig. 5.14 - suspension travel and m1, rough road (test 3b)",
-                     t, "suspension travel, m1 [m]", rough_travel});
+  figures.push_back({"fig5_14_travel_rough.svg",
+                     "Fig. 5.14 - suspension travel and m1, rough road (test 3b)", t,
+                     "suspension travel, m1 [m]", rough_travel});
   figures.push_back({"fig5_15_accel_rough.svg",
                      "Fig. 5.15 - body acceleration, rough road (test 3b)", t,
                      "body acceleration [m/s^2]", both(rough, "body_accel_m_s2")});
   std::vector<io::Series> command10;
-  for (const auto& [test, label] : variants) command10.push_back(series(test, active, "u_V", label));
-  figures.push_back({"fig5_16a_command_10cm.svg", "Fig. 5.16a - valve command, 10 cm bump (test 3a)",
-                     t, "command u [V]", command10});
+  for (const auto& [test, label] : variants)
+    command10.push_back(series(test, active, "u_V", label));
+  figures.push_back({"fig5_16a_command_10cm.svg",
+                     "Fig. 5.16a - valve command, 10 cm bump (test 3a)", t, "command u [V]",
+                     command10});
   figures.push_back({"fig5_16b_command_rough.svg",
-                     "Fig. 5.16b - valve command, rough road (test 3b)", t, "command u [V]",
+                     "Fig. 5.16b - valve command, rough road (test 3b)",
+                     t,
+                     "command u [V]",
                      {series(rough, active, "u_V", "active")}});
   return figures;
 }

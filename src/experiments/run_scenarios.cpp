@@ -39,7 +39,8 @@ RunReport run_scenarios(const std::vector<sim::Scenario>& scenarios, const Progr
   RunReport report;
   const auto start = std::chrono::steady_clock::now();
   double total = 0.0;
-  for (const auto& s : scenarios) total += s.setup.duration_s * static_cast<double>(s.systems.size());
+  for (const auto& s : scenarios)
+    total += s.setup.duration_s * static_cast<double>(s.systems.size());
   double done = 0.0;
   for (const sim::Scenario& scenario : scenarios) {
     // Passive first, as in the thesis' tables.
@@ -79,10 +80,10 @@ void write_outputs(RunReport& report, const std::vector<sim::Scenario>& scenario
   const auto start = std::chrono::steady_clock::now();
   std::filesystem::create_directories(options.out_dir);
   for (const ScenarioRun& run : report.runs) {
-    const std::string comment = fmt::format(
-        "airsusp {} run of {}: status {}, t_end {:.6f} s; SI units, pressure absolute",
-        sim::to_string(run.result.system), run.scenario, sim::to_string(run.result.status),
-        run.result.t_end_s);
+    const std::string comment =
+        fmt::format("airsusp {} run of {}: status {}, t_end {:.6f} s; SI units, pressure absolute",
+                    sim::to_string(run.result.system), run.scenario,
+                    sim::to_string(run.result.status), run.result.t_end_s);
     io::write_trace_csv(options.out_dir / run_csv_name(run.scenario, run.result.system),
                         run.result.trace, comment);
   }
@@ -101,7 +102,8 @@ void write_outputs(RunReport& report, const std::vector<sim::Scenario>& scenario
         csvs.push_back({sim::to_string(run.result.system), run.result.system,
                         options.out_dir / run_csv_name(run.scenario, run.result.system)});
       }
-      const auto list = io::scenario_figures(scenario.name, csvs, !scenario.setup.body_force.empty());
+      const auto list =
+          io::scenario_figures(scenario.name, csvs, !scenario.setup.body_force.empty());
       figures.insert(figures.end(), list.begin(), list.end());
     }
   }

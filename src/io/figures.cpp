@@ -79,7 +79,8 @@ std::string gnuplot_script(const std::vector<Figure>& figures,
 void render_figures(const std::vector<Figure>& figures, const std::filesystem::path& folder) {
   std::filesystem::create_directories(folder);
   std::vector<std::filesystem::path> temporaries;
-  for (const Figure& fig : figures) temporaries.push_back(temporary_sibling(folder / fig.file_name));
+  for (const Figure& fig : figures)
+    temporaries.push_back(temporary_sibling(folder / fig.file_name));
   // Two gnuplot processes, each drawing every other figure: the figures do not depend on
   // each other, so the bytes are the same whichever finishes first.
   const std::size_t processes = std::min<std::size_t>(2, figures.size());
@@ -106,8 +107,8 @@ void render_figures(const std::vector<Figure>& figures, const std::filesystem::p
       std::ofstream script(scripts[p]);
       script << gnuplot_script(share, outputs);
     }
-    const std::string command = "gnuplot " + shell_quoted(scripts[p].string()) + " 2>" +
-                                shell_quoted(errors[p].string());
+    const std::string command =
+        "gnuplot " + shell_quoted(scripts[p].string()) + " 2>" + shell_quoted(errors[p].string());
     running.push_back(::popen(command.c_str(), "r"));
   }
   std::string failure;
@@ -117,8 +118,8 @@ void render_figures(const std::vector<Figure>& figures, const std::filesystem::p
       std::ifstream e(errors[p]);
       std::stringstream message;
       message << e.rdbuf();
-      failure = message.str().empty() ? std::string(" (is gnuplot installed?)")
-                                      : ": " + message.str();
+      failure =
+          message.str().empty() ? std::string(" (is gnuplot installed?)") : ": " + message.str();
     }
   }
   if (!failure.empty()) {

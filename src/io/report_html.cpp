@@ -64,7 +64,6 @@ std::string quantity_caption(const std::string& suffix) {
   return words;
 }
 
-
 constexpr const char* kStyle = R"(
 :root { --ink: #1d232b; --muted: #5b6672; --rule: #d5dbe1; --head: #eef2f6;
         --warn-bg: #fff4d6; --warn-ink: #7a5200; --bad-bg: #fde2e1; --bad-ink: #9b1c1c;

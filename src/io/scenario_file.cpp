@@ -55,7 +55,8 @@ std::string number_text(double v) {
 }
 
 std::string range_text(const Range& r, const std::string& unit) {
-  if (std::isinf(r.lo) && std::isinf(r.hi)) return unit.empty() ? "any value" : "any value, " + unit;
+  if (std::isinf(r.lo) && std::isinf(r.hi))
+    return unit.empty() ? "any value" : "any value, " + unit;
   std::string text = fmt::format("{}{}, {}{}", r.lo_open ? "(" : "[", number_text(r.lo),
                                  number_text(r.hi), r.hi_open ? ")" : "]");
   if (!unit.empty()) text += " " + unit;
@@ -205,9 +206,8 @@ struct ForceSpec {
 // Function-local, so that loading a scenario during static initialisation (a benchmark's
 // registration, say) never meets an unconstructed list.
 const std::vector<std::string>& road_types() {
-  static const std::vector<std::string> types = {"flat", "bump",       "bumps",   "step",
-                                                 "pothole", "sine", "swept_sine", "iso8608",
-                                                 "profile"};
+  static const std::vector<std::string> types = {
+      "flat", "bump", "bumps", "step", "pothole", "sine", "swept_sine", "iso8608", "profile"};
   return types;
 }
 const std::vector<std::string>& force_types() {
@@ -225,10 +225,11 @@ std::vector<Field<RoadSpec>> road_fields(const std::string& type) {
   };
   if (type == "bump" || type == "bumps") {
     f.push_back(start("time the (first) bump starts"));
-    f.push_back(number<RoadSpec>("height_m", "m", "bump height 2a of r = a (1 - cos(2 pi f t)) [5.2]",
-                                 non_negative(), [](RoadSpec& r) -> double& { return r.height_m; }));
-    f.push_back(number<RoadSpec>("frequency_Hz", "Hz", "f of [5.2]; the bump lasts 1/f",
-                                 positive(), [](RoadSpec& r) -> double& { return r.frequency_Hz; }));
+    f.push_back(
+        number<RoadSpec>("height_m", "m", "bump height 2a of r = a (1 - cos(2 pi f t)) [5.2]",
+                         non_negative(), [](RoadSpec& r) -> double& { return r.height_m; }));
+    f.push_back(number<RoadSpec>("frequency_Hz", "Hz", "f of [5.2]; the bump lasts 1/f", positive(),
+                                 [](RoadSpec& r) -> double& { return r.frequency_Hz; }));
     if (type == "bumps") {
       f.push_back(integer<RoadSpec>("count", "", "number of bumps", closed(1, 100000),
                                     [](RoadSpec& r) -> int& { return r.count; }));
@@ -237,8 +238,8 @@ std::vector<Field<RoadSpec>> road_fields(const std::string& type) {
     }
   } else if (type == "step") {
     f.push_back(start("time the step starts"));
-    f.push_back(number<RoadSpec>("height_m", "m", "step height (negative: a step down)",
-                                 Range{}, [](RoadSpec& r) -> double& { return r.height_m; }));
+    f.push_back(number<RoadSpec>("height_m", "m", "step height (negative: a step down)", Range{},
+                                 [](RoadSpec& r) -> double& { return r.height_m; }));
     f.push_back(number<RoadSpec>("rise_time_s", "s", "half-cosine rise; 0 for a sharp step",
                                  non_negative(),
                                  [](RoadSpec& r) -> double& { return r.rise_time_s; }));
@@ -282,14 +283,18 @@ std::vector<Field<RoadSpec>> road_fields(const std::string& type) {
                                   closed(0, 9007199254740992.0),
                                   [](RoadSpec& r) -> double& { return r.seed; }));
     f.push_back(number<RoadSpec>("n_min_cycles_m", "cycles/m", "lowest spatial frequency",
-                                 positive(), [](RoadSpec& r) -> double& { return r.n_min_cycles_m; }));
+                                 positive(),
+                                 [](RoadSpec& r) -> double& { return r.n_min_cycles_m; }));
     f.push_back(number<RoadSpec>("n_max_cycles_m", "cycles/m", "highest spatial frequency",
-                                 positive(), [](RoadSpec& r) -> double& { return r.n_max_cycles_m; }));
+                                 positive(),
+                                 [](RoadSpec& r) -> double& { return r.n_max_cycles_m; }));
     f.push_back(integer<RoadSpec>("wave_count", "", "number of sinusoids in the sum",
-                                  closed(1, 100000), [](RoadSpec& r) -> int& { return r.wave_count; }));
+                                  closed(1, 100000),
+                                  [](RoadSpec& r) -> int& { return r.wave_count; }));
     f.push_back(start("time the road starts"));
     f.push_back(number<RoadSpec>("fade_in_s", "s", "half-cosine fade-in from a flat road",
-                                 non_negative(), [](RoadSpec& r) -> double& { return r.fade_in_s; }));
+                                 non_negative(),
+                                 [](RoadSpec& r) -> double& { return r.fade_in_s; }));
   } else if (type == "profile") {
     f.push_back(text<RoadSpec>("file", "CSV file, relative to this scenario's folder",
                                [](RoadSpec& r) -> std::string& { return r.file; }));
@@ -365,8 +370,8 @@ std::vector<Field<ForceSpec>> force_fields(const std::string& type) {
 // ---------------------------------------------------------------------------------------
 // The schema of a scenario.
 
-using sim::Scenario;
 using sim::RunStatus;
+using sim::Scenario;
 using sim::SuspensionSystem;
 
 const std::vector<std::string>& statuses() {
@@ -442,14 +447,16 @@ Section<Scenario> scenario_schema() {
   spring.fields = {
       number<S>("effective_area_m2", "m^2", "A_eff", positive(),
                 [](S& s) -> double& { return s.setup.active.spring.effective_area_m2; }),
-      number<S>("static_volume_m3", "m^3", "V0 at the static height; V = V0 + A zeta",
-                positive(), [](S& s) -> double& { return s.setup.active.spring.static_volume_m3; }),
+      number<S>("static_volume_m3", "m^3", "V0 at the static height; V = V0 + A zeta", positive(),
+                [](S& s) -> double& { return s.setup.active.spring.static_volume_m3; }),
       number<S>("stiffness_N_m", "N/m", "Ka, elastic stiffness beside A (P - P0)", non_negative(),
                 [](S& s) -> double& { return s.setup.active.spring.stiffness_N_m; }),
-      number<S>("min_pressure_bar", "bar", "lower end of the working range, absolute", positive(),
-                [](S& s) -> double& { return s.setup.active.spring.min_pressure_Pa; }, 1e5),
-      number<S>("max_pressure_bar", "bar", "upper end of the working range, absolute", positive(),
-                [](S& s) -> double& { return s.setup.active.spring.max_pressure_Pa; }, 1e5),
+      number<S>(
+          "min_pressure_bar", "bar", "lower end of the working range, absolute", positive(),
+          [](S& s) -> double& { return s.setup.active.spring.min_pressure_Pa; }, 1e5),
+      number<S>(
+          "max_pressure_bar", "bar", "upper end of the working range, absolute", positive(),
+          [](S& s) -> double& { return s.setup.active.spring.max_pressure_Pa; }, 1e5),
       choice<S>(
           "characteristic",
           "constant: A and V = V0 + A zeta (thesis); double_convoluted: an illustrative "
@@ -487,8 +494,9 @@ Section<Scenario> scenario_schema() {
                 [](S& s) -> double& { return s.setup.active.gas.gas_constant_J_kgK; }),
       number<S>("temperature_K", "K", "T", positive(),
                 [](S& s) -> double& { return s.setup.active.gas.temperature_K; }),
-      number<S>("atmospheric_pressure_bar", "bar", "Patm, absolute", positive(),
-                [](S& s) -> double& { return s.setup.active.gas.atmospheric_pressure_Pa; }, 1e5),
+      number<S>(
+          "atmospheric_pressure_bar", "bar", "Patm, absolute", positive(),
+          [](S& s) -> double& { return s.setup.active.gas.atmospheric_pressure_Pa; }, 1e5),
   };
 
   Section<S> valve{"valve", "3/3 proportional valve (thesis 3.4)", {}, {}};
@@ -497,20 +505,23 @@ Section<Scenario> scenario_schema() {
                 [](S& s) -> double& { return s.setup.active.valve.max_area_m2; }),
       number<S>("max_command_V", "V", "umax, the command of full opening", positive(),
                 [](S& s) -> double& { return s.setup.active.valve.max_command_V; }),
-      number<S>("supply_pressure_bar", "bar", "Ps, absolute; must exceed Patm", positive(),
-                [](S& s) -> double& { return s.setup.active.valve.supply_pressure_Pa; }, 1e5),
+      number<S>(
+          "supply_pressure_bar", "bar", "Ps, absolute; must exceed Patm", positive(),
+          [](S& s) -> double& { return s.setup.active.valve.supply_pressure_Pa; }, 1e5),
       choice<S>(
           "flow_model",
           "orifice: the thesis' [3.13-3.16]; iso6358: sonic conductance C, critical ratio b and "
           "a laminar region near sigma = 1",
           {"orifice", "iso6358"},
-          [](const S& s) { return std::string(s.setup.active.valve.iso6358 ? "iso6358" : "orifice"); },
+          [](const S& s) {
+            return std::string(s.setup.active.valve.iso6358 ? "iso6358" : "orifice");
+          },
           [](S& s, const std::string& v) { s.setup.active.valve.iso6358 = v == "iso6358"; }),
-      number<S>("sonic_conductance_dm3_s_bar", "dm^3/(s bar)",
-                "ISO 6358 C at full opening; 0: the C whose choked flow equals the orifice's",
-                non_negative(),
-                [](S& s) -> double& { return s.setup.active.valve.iso.sonic_conductance_m3_sPa; },
-                1e-8),
+      number<S>(
+          "sonic_conductance_dm3_s_bar", "dm^3/(s bar)",
+          "ISO 6358 C at full opening; 0: the C whose choked flow equals the orifice's",
+          non_negative(),
+          [](S& s) -> double& { return s.setup.active.valve.iso.sonic_conductance_m3_sPa; }, 1e-8),
       number<S>("critical_ratio", "", "ISO 6358 b", open(0, 1),
                 [](S& s) -> double& { return s.setup.active.valve.iso.critical_ratio; }),
       flag<S>("saturate", "limit the command to +-max_command_V (the thesis does not)",
@@ -520,7 +531,8 @@ Section<Scenario> scenario_schema() {
       flag<S>("spool_dynamics", "second-order spool lag (needs ecu.sampled)",
               [](S& s) -> bool& { return s.setup.spool_dynamics; }),
       number<S>("spool_natural_frequency_Hz", "Hz", "natural frequency of the spool lag",
-                positive(), [](S& s) -> double& { return s.setup.valve_drive.natural_frequency_Hz; }),
+                positive(),
+                [](S& s) -> double& { return s.setup.valve_drive.natural_frequency_Hz; }),
       number<S>("spool_damping_ratio", "", "damping ratio of the spool lag", positive(),
                 [](S& s) -> double& { return s.setup.valve_drive.damping_ratio; }),
   };
@@ -553,8 +565,8 @@ Section<Scenario> scenario_schema() {
                 positive(), [](S& s) -> double& { return s.setup.inversion_limit_V; }),
   };
 
-  Section<S> limited{"limited_backstepping", "command-limited backstepping (docs/controllers.md)",
-                     {}, {}};
+  Section<S> limited{
+      "limited_backstepping", "command-limited backstepping (docs/controllers.md)", {}, {}};
   limited.fields = {
       number<S>("c1_1_s", "1/s", "rate of the body-position error", positive(),
                 [](S& s) -> double& { return s.setup.controller.limited.c1_1_s; }),
@@ -573,14 +585,12 @@ Section<Scenario> scenario_schema() {
                 [](S& s) -> double& {
                   return s.setup.controller.limited.filter_natural_frequency_rad_s;
                 }),
-      number<S>("min_desired_pressure_bar", "bar", "lowest pressure the law plans for",
-                positive(),
-                [](S& s) -> double& { return s.setup.controller.limited.min_desired_pressure_Pa; },
-                1e5),
-      number<S>("max_desired_pressure_bar", "bar", "highest pressure the law plans for",
-                positive(),
-                [](S& s) -> double& { return s.setup.controller.limited.max_desired_pressure_Pa; },
-                1e5),
+      number<S>(
+          "min_desired_pressure_bar", "bar", "lowest pressure the law plans for", positive(),
+          [](S& s) -> double& { return s.setup.controller.limited.min_desired_pressure_Pa; }, 1e5),
+      number<S>(
+          "max_desired_pressure_bar", "bar", "highest pressure the law plans for", positive(),
+          [](S& s) -> double& { return s.setup.controller.limited.max_desired_pressure_Pa; }, 1e5),
       number<S>("max_command_V", "V", "the law keeps |u| within this", positive(),
                 [](S& s) -> double& { return s.setup.controller.limited.max_command_V; }),
   };
@@ -590,15 +600,15 @@ Section<Scenario> scenario_schema() {
                 [](S& s) -> double& { return s.setup.controller.skyhook.sky_damping_N_s_m; }),
       number<S>("pressure_loop_1_s", "1/s", "bandwidth of the pressure-tracking loop", positive(),
                 [](S& s) -> double& { return s.setup.controller.skyhook.pressure_loop_1_s; }),
-      number<S>("pressure_margin_bar", "bar", "margin from both ends of the pressure range",
-                non_negative(),
-                [](S& s) -> double& { return s.setup.controller.skyhook.pressure_margin_Pa; },
-                1e5),
+      number<S>(
+          "pressure_margin_bar", "bar", "margin from both ends of the pressure range",
+          non_negative(),
+          [](S& s) -> double& { return s.setup.controller.skyhook.pressure_margin_Pa; }, 1e5),
       number<S>("max_command_V", "V", "the command is clipped to +-this", positive(),
                 [](S& s) -> double& { return s.setup.controller.skyhook.max_command_V; }),
   };
-  Section<S> lqr{"lqr", "LQR on the linearised plant, weights of its cost (docs/controllers.md)",
-                 {}, {}};
+  Section<S> lqr{
+      "lqr", "LQR on the linearised plant, weights of its cost (docs/controllers.md)", {}, {}};
   lqr.fields = {
       number<S>("body_accel", "1/(m/s^2)^2", "weight of the body acceleration", non_negative(),
                 [](S& s) -> double& { return s.setup.controller.lqr.body_accel; }),
@@ -618,9 +628,10 @@ Section<Scenario> scenario_schema() {
   auto band = [](std::string key, bool rough) {
     Section<S> b{std::move(key), rough ? "comfort band on rough roads" : "on smooth roads", {}, {}};
     b.fields = {
-        number<S>("m1_m", "m", "half-width of the band", non_negative(), [rough](S& s) -> double& {
-          return rough ? s.setup.adaptation.rough.m1_m : s.setup.adaptation.smooth.m1_m;
-        }),
+        number<S>("m1_m", "m", "half-width of the band", non_negative(),
+                  [rough](S& s) -> double& {
+                    return rough ? s.setup.adaptation.rough.m1_m : s.setup.adaptation.smooth.m1_m;
+                  }),
         number<S>("m2_m", "m", "travel beyond m1 where phi_m = 1", positive(),
                   [rough](S& s) -> double& {
                     return rough ? s.setup.adaptation.rough.m2_m : s.setup.adaptation.smooth.m2_m;
@@ -641,8 +652,8 @@ Section<Scenario> scenario_schema() {
   };
   adaptation.children = {band("smooth", false), band("rough", true)};
 
-  Section<S> ecu{"ecu", "the controller in discrete time (false: continuous, as the thesis)",
-                 {}, {}};
+  Section<S> ecu{
+      "ecu", "the controller in discrete time (false: continuous, as the thesis)", {}, {}};
   ecu.fields = {
       flag<S>("sampled", "run the law at sample_rate_Hz with a zero-order hold",
               [](S& s) -> bool& { return s.setup.ecu.sampled; }),
@@ -654,16 +665,17 @@ Section<Scenario> scenario_schema() {
                 non_negative(), [](S& s) -> double& { return s.setup.ecu.noise_position_m; }),
       number<S>("noise_velocity_m_s", "m/s", "sensor noise on x2, x4", non_negative(),
                 [](S& s) -> double& { return s.setup.ecu.noise_velocity_m_s; }),
-      number<S>("noise_pressure_bar", "bar", "sensor noise on P", non_negative(),
-                [](S& s) -> double& { return s.setup.ecu.noise_pressure_Pa; }, 1e5),
+      number<S>(
+          "noise_pressure_bar", "bar", "sensor noise on P", non_negative(),
+          [](S& s) -> double& { return s.setup.ecu.noise_pressure_Pa; }, 1e5),
       integer<S>("noise_seed", "", "same seed, same noise", closed(0, 9007199254740992.0),
                  [](S& s) -> std::uint64_t& { return s.setup.ecu.noise_seed; }),
   };
 
   Section<S> passive{"passive", "the passive reference (2.1, 2.2)", {}, {}};
   passive.fields = {
-      number<S>("spring_stiffness_N_m", "N/m", "K_pas; damper and masses from vehicle",
-                positive(), [](S& s) -> double& { return s.setup.passive.spring_stiffness_N_m; }),
+      number<S>("spring_stiffness_N_m", "N/m", "K_pas; damper and masses from vehicle", positive(),
+                [](S& s) -> double& { return s.setup.passive.spring_stiffness_N_m; }),
   };
 
   Section<S> solver{"solver", "CVODE BDF and the run's budget", {}, {}};
@@ -694,8 +706,8 @@ Section<Scenario> scenario_schema() {
               [](S& s) -> bool& { return s.figures; }),
   };
 
-  root.children = {expected, vehicle, spring, stops,   gas,    valve,  controller,
-                   adaptation, ecu, passive, solver, output};
+  root.children = {expected,   vehicle,    spring, stops,   gas,    valve,
+                   controller, adaptation, ecu,    passive, solver, output};
   return root;
 }
 
@@ -719,7 +731,8 @@ std::size_t edit_distance(const std::string& a, const std::string& b) {
 }
 
 /// The closest of `options` to `word`, if it is close enough to be a likely typo.
-std::optional<std::string> closest(const std::string& word, const std::vector<std::string>& options) {
+std::optional<std::string> closest(const std::string& word,
+                                   const std::vector<std::string>& options) {
   auto lower = [](std::string s) {
     for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
     return s;
@@ -738,8 +751,9 @@ std::optional<std::string> closest(const std::string& word, const std::vector<st
       best = o;
     }
   }
-  const std::size_t allowed =
-      word.size() <= 1 ? 0 : word.size() < 4 ? 1 : std::max<std::size_t>(2, word.size() / 3);
+  const std::size_t allowed = word.size() <= 1  ? 0
+                              : word.size() < 4 ? 1
+                                                : std::max<std::size_t>(2, word.size() / 3);
   if (best && best_distance <= allowed) return best;
   return std::nullopt;
 }
@@ -833,7 +847,8 @@ void read_field(Reader& reader, const Field<T>& field, const YAML::Node& node,
                     fmt::format("value {} is not a whole number; accepted {}", value, accepted));
       }
       if (!field.range.contains(*v)) {
-        reader.fail(path, node, fmt::format("value {} is out of range; accepted {}", value, accepted));
+        reader.fail(path, node,
+                    fmt::format("value {} is out of range; accepted {}", value, accepted));
       }
       field.set_number(target, *v);
       break;
@@ -854,7 +869,9 @@ void read_field(Reader& reader, const Field<T>& field, const YAML::Node& node,
       field.set_text(target, value);
       break;
     }
-    case Kind::kText: field.set_text(target, value); break;
+    case Kind::kText:
+      field.set_text(target, value);
+      break;
   }
 }
 
@@ -867,7 +884,7 @@ std::string child_path(const std::string& prefix, const std::string& key) {
   const auto near = closest(key.Scalar(), known);
   reader.fail(path, key,
               fmt::format("unknown key{}", near ? fmt::format("; did you mean '{}'?", *near)
-                                               : "; known keys here: " + join(known)));
+                                                : "; known keys here: " + join(known)));
 }
 
 /// Reads a mapping into fields of T; `extra` handles keys outside the schema (returns
@@ -927,9 +944,9 @@ RoadSpec read_road(Reader& reader, const YAML::Node& node) {
   }
   RoadSpec road = road_defaults(type);
   Section<RoadSpec> section{"road", "", road_fields(type), {}};
-  read_section<RoadSpec>(
-      reader, section, node, "road", road,
-      [](const std::string& key, const YAML::Node&) { return key == "type"; }, {"type"});
+  read_section<RoadSpec>(reader, section, node, "road", road,
+                         [](const std::string& key, const YAML::Node&) { return key == "type"; },
+                         {"type"});
   return road;
 }
 
@@ -950,9 +967,9 @@ ForceSpec read_force(Reader& reader, const YAML::Node& node, const std::string& 
   ForceSpec force;
   force.type = type;
   Section<ForceSpec> section{path, "", force_fields(type), {}};
-  read_section<ForceSpec>(
-      reader, section, node, path, force,
-      [](const std::string& key, const YAML::Node&) { return key == "type"; }, {"type"});
+  read_section<ForceSpec>(reader, section, node, path, force,
+                          [](const std::string& key, const YAML::Node&) { return key == "type"; },
+                          {"type"});
   if (type != "table" && force.end_s < force.start_s) {
     reader.fail_at(path + ".end_s", fmt::format("value {} is before start_s = {}; accepted "
                                                 "[start_s, inf) s",
@@ -966,9 +983,8 @@ std::filesystem::path resolve(const std::filesystem::path& base, const std::stri
   return p.is_absolute() ? p : base / p;
 }
 
-ProfileTable read_table(Reader& reader, const std::string& path,
-                                 const std::filesystem::path& file, const std::string& x,
-                                 const std::string& y) {
+ProfileTable read_table(Reader& reader, const std::string& path, const std::filesystem::path& file,
+                        const std::string& x, const std::string& y) {
   std::error_code ec;
   if (std::filesystem::exists(file, ec) && !std::filesystem::is_regular_file(file, ec)) {
     reader.fail_at(path, fmt::format("{} is not a regular file", file.string()));
@@ -1034,9 +1050,8 @@ std::shared_ptr<const physics::Road> build_road(Reader& reader, const RoadSpec& 
   // profile
   if (r.file.empty()) reader.fail_at("road", "a profile road needs 'file', a CSV of the profile");
   const bool by_distance = !r.distance_column.empty();
-  ProfileTable table =
-      read_table(reader, "road.file", resolve(base, r.file),
-                 by_distance ? r.distance_column : r.time_column, r.height_column);
+  ProfileTable table = read_table(reader, "road.file", resolve(base, r.file),
+                                  by_distance ? r.distance_column : r.time_column, r.height_column);
   for (double& x : table.x) x = by_distance ? r.start_s + x / r.speed_m_s : x;
   for (double& y : table.y) y *= r.height_scale;
   return std::make_shared<physics::TabulatedRoad>(std::move(table.x), std::move(table.y));
@@ -1228,10 +1243,11 @@ Scenario read_scenario(YAML::Node root, const std::string& origin,
                                        scenario.name));
   }
   if (a.valve.supply_pressure_Pa <= a.gas.atmospheric_pressure_Pa) {
-    reader.fail_at("valve.supply_pressure_bar",
-                   fmt::format("value {} is not above gas.atmospheric_pressure_bar = {}; "
-                               "accepted (Patm, inf) bar",
-                               a.valve.supply_pressure_Pa / 1e5, a.gas.atmospheric_pressure_Pa / 1e5));
+    reader.fail_at(
+        "valve.supply_pressure_bar",
+        fmt::format("value {} is not above gas.atmospheric_pressure_bar = {}; "
+                    "accepted (Patm, inf) bar",
+                    a.valve.supply_pressure_Pa / 1e5, a.gas.atmospheric_pressure_Pa / 1e5));
   }
   if (a.spring.min_pressure_Pa >= a.spring.max_pressure_Pa) {
     reader.fail_at("air_spring.max_pressure_bar",
@@ -1254,10 +1270,9 @@ Scenario read_scenario(YAML::Node root, const std::string& origin,
   }
 
   if (scenario.spring_characteristic == "double_convoluted") {
-    a.spring_table = std::make_shared<physics::TabulatedAirSpring>(
-        physics::default_double_convoluted_table(a.spring.effective_area_m2,
-                                                 a.spring.static_volume_m3,
-                                                 scenario.spring_table_stroke_m));
+    a.spring_table =
+        std::make_shared<physics::TabulatedAirSpring>(physics::default_double_convoluted_table(
+            a.spring.effective_area_m2, a.spring.static_volume_m3, scenario.spring_table_stroke_m));
   } else if (scenario.spring_characteristic == "table") {
     if (scenario.spring_table_file.empty()) {
       reader.fail_at("air_spring.characteristic",
@@ -1267,7 +1282,8 @@ Scenario read_scenario(YAML::Node root, const std::string& origin,
     const auto file = resolve(base_dir, scenario.spring_table_file);
     ProfileTable area =
         read_table(reader, "air_spring.table_file", file, "travel_m", "effective_area_m2");
-    ProfileTable volume = read_table(reader, "air_spring.table_file", file, "travel_m", "volume_m3");
+    ProfileTable volume =
+        read_table(reader, "air_spring.table_file", file, "travel_m", "volume_m3");
     try {
       a.spring_table = std::make_shared<physics::TabulatedAirSpring>(
           physics::AirSpringTable{area.x, area.y, volume.y});
@@ -1307,9 +1323,10 @@ Scenario read_scenario(YAML::Node root, const std::string& origin,
 Override parse_override(const std::string& text) {
   const auto eq = text.find('=');
   if (eq == std::string::npos || eq == 0) {
-    throw ScenarioError(fmt::format("--set {}: expected key.path=value, e.g. "
-                                    "vehicle.sprung_mass_kg=320",
-                                    text));
+    throw ScenarioError(
+        fmt::format("--set {}: expected key.path=value, e.g. "
+                    "vehicle.sprung_mass_kg=320",
+                    text));
   }
   return {text.substr(0, eq), text.substr(eq + 1)};
 }
@@ -1325,9 +1342,10 @@ sim::Scenario load_scenario_text(const std::string& yaml, const std::string& ori
                                     e.mark.column + 1, e.msg));
   }
   if (root && !root.IsNull() && !root.IsMap()) {
-    throw ScenarioError(fmt::format("{}:1:1: (top level): expects a mapping of keys, e.g. "
-                                    "'vehicle: {{sprung_mass_kg: 290}}'",
-                                    origin));
+    throw ScenarioError(
+        fmt::format("{}:1:1: (top level): expects a mapping of keys, e.g. "
+                    "'vehicle: {{sprung_mass_kg: 290}}'",
+                    origin));
   }
   return read_scenario(root, origin, base_dir, overrides);
 }
@@ -1336,9 +1354,9 @@ sim::Scenario load_scenario_file(const std::filesystem::path& path,
                                  const std::vector<Override>& overrides) {
   std::ifstream in(path, std::ios::binary);
   if (!in) {
-    throw ScenarioError(fmt::format("{}: cannot read the scenario file: {}", path.string(),
-                                    std::filesystem::exists(path) ? "permission denied"
-                                                                  : "no such file"));
+    throw ScenarioError(
+        fmt::format("{}: cannot read the scenario file: {}", path.string(),
+                    std::filesystem::exists(path) ? "permission denied" : "no such file"));
   }
   std::stringstream text;
   text << in.rdbuf();

@@ -162,19 +162,19 @@ std::vector<SummaryTable> summary_tables(const std::vector<SummaryEntry>& entrie
                             std::nullopt});
     }
     if (a && a->metrics.u_min_V) {
-      table.rows.push_back({"command u range", "–",
-                            fmt::format("{:.2f} … {:.2f} V", *a->metrics.u_min_V,
-                                        *a->metrics.u_max_V),
-                            "", std::nullopt});
-      table.rows.push_back({"pressure range (absolute)", "–",
-                            fmt::format("{:.3f} … {:.3f} bar", *a->metrics.p_min_bar,
-                                        *a->metrics.p_max_bar),
-                            "", std::nullopt});
+      table.rows.push_back(
+          {"command u range", "–",
+           fmt::format("{:.2f} … {:.2f} V", *a->metrics.u_min_V, *a->metrics.u_max_V), "",
+           std::nullopt});
+      table.rows.push_back(
+          {"pressure range (absolute)", "–",
+           fmt::format("{:.3f} … {:.3f} bar", *a->metrics.p_min_bar, *a->metrics.p_max_bar), "",
+           std::nullopt});
     }
     for (const SummaryEntry* e : {p, a}) {
       if (e && !e->metrics.reason.empty()) {
-        table.notes.push_back(fmt::format("{} run: {}.", e->system == "active" ? "Active" : "Passive",
-                                          e->metrics.reason));
+        table.notes.push_back(fmt::format(
+            "{} run: {}.", e->system == "active" ? "Active" : "Passive", e->metrics.reason));
       }
     }
     if (a && !a->metrics.mode_switches.empty()) {
@@ -185,16 +185,14 @@ std::vector<SummaryTable> summary_tables(const std::vector<SummaryEntry>& entrie
       table.notes.push_back(fmt::format("Road-adaptation states entered: {}.", modes));
     }
     if (a && a->metrics.pressure_range.first_above_s) {
-      table.notes.push_back(
-          fmt::format("Pressure above the spring's working range from {:.4f} s, {:.4f} s in all.",
-                      *a->metrics.pressure_range.first_above_s,
-                      a->metrics.pressure_range.time_above_s));
+      table.notes.push_back(fmt::format(
+          "Pressure above the spring's working range from {:.4f} s, {:.4f} s in all.",
+          *a->metrics.pressure_range.first_above_s, a->metrics.pressure_range.time_above_s));
     }
     if (a && a->metrics.pressure_range.first_below_s) {
-      table.notes.push_back(
-          fmt::format("Pressure below the spring's working range from {:.4f} s, {:.4f} s in all.",
-                      *a->metrics.pressure_range.first_below_s,
-                      a->metrics.pressure_range.time_below_s));
+      table.notes.push_back(fmt::format(
+          "Pressure below the spring's working range from {:.4f} s, {:.4f} s in all.",
+          *a->metrics.pressure_range.first_below_s, a->metrics.pressure_range.time_below_s));
     }
   }
   return tables;

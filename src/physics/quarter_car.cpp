@@ -32,15 +32,16 @@ ActiveState ActivePlant::derivatives(const ActiveState& x, double command_V,
   const double travel_rate = x[kBodyVelocity] - x[kWheelVelocity];
   const double suspension = suspension_force_N(x);
   const double tyre = car.tyre_stiffness_N_m * (x[kWheelPosition] - in.road_m);
-  const double mass_flow = valve_mass_flow_kg_s(params_.valve, params_.gas, command_V, x[kPressure]);
+  const double mass_flow =
+      valve_mass_flow_kg_s(params_.valve, params_.gas, command_V, x[kPressure]);
   return {
       x[kBodyVelocity],
       (suspension + in.body_force_N) / car.sprung_mass_kg,
       x[kWheelVelocity],
       (-suspension - tyre) / car.unsprung_mass_kg,
       params_.spring_table
-          ? params_.spring_table->pressure_rate_Pa_s(params_.gas, x[kPressure], travel,
-                                                     travel_rate, mass_flow)
+          ? params_.spring_table->pressure_rate_Pa_s(params_.gas, x[kPressure], travel, travel_rate,
+                                                     mass_flow)
           : air_spring_pressure_rate_Pa_s(params_.spring, params_.gas, x[kPressure], travel,
                                           travel_rate, mass_flow),
   };

@@ -38,9 +38,8 @@ double valve_mass_flow_kg_s(const ValveParams& valve, const GasParams& gas, doub
     const ValvePath path = valve_path(valve, gas, command_V, spring_pressure_Pa);
     if (path.direction == 0.0) return 0.0;
     const double opening = std::fabs(command_V) / valve.max_command_V;
-    return path.direction * iso6358_mass_flow_kg_s(valve.iso, path.upstream_Pa,
-                                                   path.downstream_Pa, gas.temperature_K,
-                                                   opening);
+    return path.direction * iso6358_mass_flow_kg_s(valve.iso, path.upstream_Pa, path.downstream_Pa,
+                                                   gas.temperature_K, opening);
   }
   return valve_flow_gain_kg_sV(valve, gas, command_V, spring_pressure_Pa) * command_V;
 }

@@ -23,8 +23,7 @@ int root_callback(sunrealtype t, N_Vector y, sunrealtype* g, void* user_data) {
   return system->roots(t, N_VGetArrayPointer(y), g);
 }
 
-void error_callback(int /*code*/, const char* module, const char* function, char* msg,
-                    void* data) {
+void error_callback(int /*code*/, const char* module, const char* function, char* msg, void* data) {
   auto* message = static_cast<std::string*>(data);
   *message = std::string(module) + "/" + function + ": " + msg;
 }
@@ -115,7 +114,8 @@ void CvodeIntegrator::start(double t0, std::span<const double> y0,
     check(CVodeSetLinearSolver(m.memory, m.solver, m.matrix), "CVodeSetLinearSolver");
     check(CVodeSetMaxNumSteps(m.memory, m.options.max_steps_per_advance), "CVodeSetMaxNumSteps");
     check(CVodeSetMaxOrd(m.memory, m.options.max_order), "CVodeSetMaxOrd");
-    if (m.options.max_step_s > 0.0) check(CVodeSetMaxStep(m.memory, m.options.max_step_s), "max step");
+    if (m.options.max_step_s > 0.0)
+      check(CVodeSetMaxStep(m.memory, m.options.max_step_s), "max step");
     if (m.system.root_count() > 0) {
       check(CVodeRootInit(m.memory, m.system.root_count(), root_callback), "CVodeRootInit");
       check(CVodeSetNoInactiveRootWarn(m.memory), "CVodeSetNoInactiveRootWarn");

@@ -28,19 +28,22 @@ const char* to_string(SuspensionSystem system) {
 
 const char* to_string(RunStatus status) {
   switch (status) {
-    case RunStatus::kOk: return "ok";
-    case RunStatus::kActuatorLimit: return "actuator_limit";
-    case RunStatus::kNonPhysicalState: return "non_physical_state";
-    case RunStatus::kSolverFailure: return "solver_failure";
+    case RunStatus::kOk:
+      return "ok";
+    case RunStatus::kActuatorLimit:
+      return "actuator_limit";
+    case RunStatus::kNonPhysicalState:
+      return "non_physical_state";
+    case RunStatus::kSolverFailure:
+      return "solver_failure";
   }
   return "unknown";
 }
 
 std::vector<std::string> trace_columns(SuspensionSystem system) {
-  std::vector<std::string> names = {"t_s",        "road_m",        "body_m",
-                                    "body_vel_m_s", "wheel_m",     "wheel_vel_m_s",
-                                    "travel_m",   "body_accel_m_s2", "tyre_force_N",
-                                    "body_force_N", "roll_deg"};
+  std::vector<std::string> names = {"t_s",          "road_m",        "body_m",   "body_vel_m_s",
+                                    "wheel_m",      "wheel_vel_m_s", "travel_m", "body_accel_m_s2",
+                                    "tyre_force_N", "body_force_N",  "roll_deg"};
   if (system == SuspensionSystem::kActive) {
     for (const char* n : {"pressure_Pa_abs", "u_V", "valve_V", "u_request_V", "mass_flow_kg_s",
                           "filter_m", "road_mode", "m1_m", "m2_m"}) {
@@ -118,7 +121,8 @@ class ActiveClosedLoop final : public OdeSystem {
   double valve_command(const double* y) const {
     if (spool_) return physics::clip_opening_V(drive_, y[kSpoolSlot]);
     if (sampled_) return physics::effective_command_V(drive_, held_command_V);
-    const control::BacksteppingOutput law = law_.evaluate(plant_state(y), y[kFilter], adaptation_.band());
+    const control::BacksteppingOutput law =
+        law_.evaluate(plant_state(y), y[kFilter], adaptation_.band());
     if (!law.feasible || !std::isfinite(law.command_V)) {
       if (!drive_.saturate) return std::numeric_limits<double>::quiet_NaN();
       return physics::effective_command_V(drive_, law.command_V > 0 ? HUGE_VAL : -HUGE_VAL);
@@ -131,8 +135,7 @@ class ActiveClosedLoop final : public OdeSystem {
     if (!all_finite(y, n)) return 1;
     const ActiveState x = plant_state(y);
     const double travel = x[kBodyPosition] - x[kWheelPosition];
-    if (x[kPressure] <= 0.0 ||
-        plant_.volume_m3(travel) <= 0.0) {
+    if (x[kPressure] <= 0.0 || plant_.volume_m3(travel) <= 0.0) {
       return 1;
     }
     const double command = valve_command(y);
@@ -142,8 +145,8 @@ class ActiveClosedLoop final : public OdeSystem {
     if (!sampled_) {
       ydot[kFilter] = law_.evaluate(x, y[kFilter], adaptation_.band()).filter_rate_m_s;
     } else if (spool_) {
-      const auto ds = physics::spool_derivatives(drive_, y[kSpoolSlot], y[kSpoolRateSlot],
-                                                 held_command_V);
+      const auto ds =
+          physics::spool_derivatives(drive_, y[kSpoolSlot], y[kSpoolRateSlot], held_command_V);
       ydot[kSpoolSlot] = ds[0];
       ydot[kSpoolRateSlot] = ds[1];
     }
@@ -317,8 +320,8 @@ class Runner {
       if (step.outcome == AdvanceOutcome::kFailure) {
         const IntegratorStats s = integrator_->stats();
         return fail(RunStatus::kSolverFailure, t,
-                    fmt::format("integrator failed at t = {:.6f} s (last step {:.3g} s) {}: {}",
-                                t, s.last_step_s, describe_state(y), step.message));
+                    fmt::format("integrator failed at t = {:.6f} s (last step {:.3g} s) {}: {}", t,
+                                s.last_step_s, describe_state(y), step.message));
       }
       if (!within_budget(t)) return finish(t);
 
@@ -448,11 +451,11 @@ class Runner {
     const double u = decision.command_V;
     const bool limited = setup_.valve_drive.saturate;
     if (std::isnan(u) || (!limited && !(std::fabs(u) < setup_.inversion_limit_V))) {
-      fail(RunStatus::kActuatorLimit, t,
-           fmt::format("the {} controller asked for u = {:.4g} V at t = {:.6f} s with P = {:.4f} "
-                       "bar, beyond the inversion limit of {:.4g} V and with no valve saturation",
-                       controller_->name(), u, t, truth[kPressure] / 1e5,
-                       setup_.inversion_limit_V));
+      fail(
+          RunStatus::kActuatorLimit, t,
+          fmt::format("the {} controller asked for u = {:.4g} V at t = {:.6f} s with P = {:.4f} "
+                      "bar, beyond the inversion limit of {:.4g} V and with no valve saturation",
+                      controller_->name(), u, t, truth[kPressure] / 1e5, setup_.inversion_limit_V));
       return false;
     }
     active_->held_command_V = std::isfinite(u) ? u : (u > 0 ? HUGE_VAL : -HUGE_VAL);
@@ -477,8 +480,7 @@ class Runner {
     const auto& spring = setup_.active.spring;
     return fmt::format("with travel {:.4f} m, P = {:.4f} bar, V = {:.3g} % of V0", travel,
                        y[kPressure] / 1e5,
-                       100.0 * active_->plant().volume_m3(travel) /
-                           spring.static_volume_m3);
+                       100.0 * active_->plant().volume_m3(travel) / spring.static_volume_m3);
   }
 
   void enter_low(double t) {
@@ -512,7 +514,8 @@ class Runner {
     std::array<double, 20> row{};
     row[0] = t;
     row[1] = road;
-    for (int i = 0; i < 4; ++i) row[2 + static_cast<std::size_t>(i)] = y[static_cast<std::size_t>(i)];
+    for (int i = 0; i < 4; ++i)
+      row[2 + static_cast<std::size_t>(i)] = y[static_cast<std::size_t>(i)];
     row[6] = y[kBodyPosition] - y[kWheelPosition];
     const double tyre_stiffness = setup_.system == SuspensionSystem::kActive
                                       ? setup_.active.car.tyre_stiffness_N_m
@@ -570,8 +573,7 @@ class Runner {
       row[7] = passive_->plant().derivatives(x, inputs)[kBodyVelocity];
     }
     if (!all_finite(row.data(), static_cast<int>(width))) {
-      fail(RunStatus::kSolverFailure, t,
-           fmt::format("a signal is not finite at t = {:.6f} s", t));
+      fail(RunStatus::kSolverFailure, t, fmt::format("a signal is not finite at t = {:.6f} s", t));
       return false;
     }
     result_.trace.append(std::span<const double>(row.data(), width));

@@ -2,12 +2,12 @@
 // input gets one clear message and exit status 2, and nothing is written then.
 
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 #include <sys/wait.h>
 
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 
@@ -51,7 +51,8 @@ class Cli : public ::testing::Test {
  protected:
   void SetUp() override {
     dir_ = fs::temp_directory_path() /
-           ("airsusp_cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+           ("airsusp_cli_" +
+            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
@@ -63,7 +64,8 @@ class Cli : public ::testing::Test {
     const Outcome o = cli("run bad.yaml --out out --no-figures " + extra_arguments, dir_);
     EXPECT_EQ(o.status, 2) << o.output;
     for (const auto& part : expected) {
-      EXPECT_NE(o.output.find(part), std::string::npos) << "missing '" << part << "' in: " << o.output;
+      EXPECT_NE(o.output.find(part), std::string::npos)
+          << "missing '" << part << "' in: " << o.output;
     }
     EXPECT_EQ(std::count(o.output.begin(), o.output.end(), '\n'), 1) << "one message: " << o.output;
     EXPECT_FALSE(fs::exists(dir_ / "out")) << "something was written";
@@ -102,24 +104,23 @@ TEST_F(Cli, SetOverridesAKeyOfTheFile) {
   EXPECT_GT(std::fabs(heavy - 4.0747), 0.05) << "the override changed nothing";
 }
 
-TEST_F(Cli, MalformedYaml) {
-  expect_refused("vehicle: [1, 2\n", {"bad.yaml:", "malformed YAML"});
-}
+TEST_F(Cli, MalformedYaml) { expect_refused("vehicle: [1, 2\n", {"bad.yaml:", "malformed YAML"}); }
 
 TEST_F(Cli, UnknownKeyWithDidYouMean) {
-  expect_refused("vehicle:\n  sprung_mass: 300\n",
-                 {"bad.yaml:2:3:", "vehicle.sprung_mass", "unknown key", "did you mean 'sprung_mass_kg'"});
+  expect_refused(
+      "vehicle:\n  sprung_mass: 300\n",
+      {"bad.yaml:2:3:", "vehicle.sprung_mass", "unknown key", "did you mean 'sprung_mass_kg'"});
 }
 
 TEST_F(Cli, WrongType) {
-  expect_refused("vehicle:\n  sprung_mass_kg: heavy\n",
-                 {"bad.yaml:2:19:", "vehicle.sprung_mass_kg", "'heavy'", "not a number", "(0, inf) kg"});
+  expect_refused("vehicle:\n  sprung_mass_kg: heavy\n", {"bad.yaml:2:19:", "vehicle.sprung_mass_kg",
+                                                         "'heavy'", "not a number", "(0, inf) kg"});
   expect_refused("air_spring: 3\n", {"bad.yaml:1:13:", "air_spring", "expects a mapping"});
 }
 
 TEST_F(Cli, MassNotPositive) {
-  expect_refused("vehicle:\n  sprung_mass_kg: 0\n",
-                 {"bad.yaml:2:19:", "vehicle.sprung_mass_kg", "value 0", "out of range", "(0, inf) kg"});
+  expect_refused("vehicle:\n  sprung_mass_kg: 0\n", {"bad.yaml:2:19:", "vehicle.sprung_mass_kg",
+                                                     "value 0", "out of range", "(0, inf) kg"});
 }
 
 TEST_F(Cli, VolumeNotPositive) {
@@ -183,7 +184,8 @@ TEST_F(Cli, CheckValidatesWithoutRunning) {
   EXPECT_NE(good.output.find("ok.yaml: ok"), std::string::npos);
   const Outcome bad = cli("check ok.yaml bad.yaml", dir_);
   EXPECT_EQ(bad.status, 2);
-  EXPECT_NE(bad.output.find("bad.yaml:1:13: duration_s: value -3 is out of range"), std::string::npos)
+  EXPECT_NE(bad.output.find("bad.yaml:1:13: duration_s: value -3 is out of range"),
+            std::string::npos)
       << bad.output;
   EXPECT_FALSE(fs::exists(dir_ / "results"));
 }

@@ -44,11 +44,12 @@ double max_abs_travel(const metrics::RunMetrics& m) {
 }
 
 TEST(Realistic, TheBestControllerBeatsPassiveOnTest2WithinTheCommandAndStrokeLimits) {
-  const auto passive = metrics::compute_metrics(run("test2_bump_5cm.yaml", SuspensionSystem::kPassive, {}));
+  const auto passive =
+      metrics::compute_metrics(run("test2_bump_5cm.yaml", SuspensionSystem::kPassive, {}));
   for (const char* controller : {"lqr", "limited_backstepping"}) {
     SCOPED_TRACE(controller);
-    const auto r = run("test2_bump_5cm.yaml", SuspensionSystem::kActive,
-                       {{"controller.type", controller}});
+    const auto r =
+        run("test2_bump_5cm.yaml", SuspensionSystem::kActive, {{"controller.type", controller}});
     ASSERT_EQ(r.status, sim::RunStatus::kOk) << r.reason;
     // The command never leaves ±5 V: neither what the ECU sends nor what opens the valve.
     EXPECT_LE(max_abs(r.trace.column("u_V")), 5.0 + 1e-12);
@@ -110,7 +111,8 @@ TEST(Realistic, NoiseAndDelayAreDeterministic) {
   auto other = noisy;
   other.push_back({"ecu.noise_seed", "2"});
   const auto c = run("test2_bump_5cm.yaml", SuspensionSystem::kActive, other);
-  const auto clean = run("test2_bump_5cm.yaml", SuspensionSystem::kActive, {{"controller.type", "lqr"}});
+  const auto clean =
+      run("test2_bump_5cm.yaml", SuspensionSystem::kActive, {{"controller.type", "lqr"}});
   ASSERT_EQ(a.status, sim::RunStatus::kOk);
   EXPECT_EQ(a.trace.column("u_V"), b.trace.column("u_V"));
   EXPECT_NE(a.trace.column("u_V"), c.trace.column("u_V"));

@@ -82,7 +82,8 @@ TEST_F(ReferenceTraces, PassiveTest2MatchesAtEverySample) {
   const auto& t = run.trace.column("t_s");
   ASSERT_EQ(t.size(), ref.at("t_s").size());
   for (std::size_t i = 0; i < t.size(); ++i) ASSERT_NEAR(t[i], ref.at("t_s")[i], 1e-12);
-  const Deviation accel = compare(t, run.trace.column("body_accel_m_s2"), ref.at("body_accel_m_s2"));
+  const Deviation accel =
+      compare(t, run.trace.column("body_accel_m_s2"), ref.at("body_accel_m_s2"));
   const Deviation travel = compare(t, run.trace.column("travel_m"), ref.at("travel_m"));
   EXPECT_LT(accel.max_abs, 0.05) << "at t = " << accel.at_t;
   EXPECT_LT(travel.max_abs, 0.5e-3) << "at t = " << travel.at_t;
@@ -97,7 +98,8 @@ TEST_F(ReferenceTraces, ActiveTest2MatchesAtEverySample) {
   ASSERT_EQ(run.status, sim::RunStatus::kOk);
   const auto& t = run.trace.column("t_s");
   ASSERT_EQ(t.size(), ref.at("t_s").size());
-  const Deviation accel = compare(t, run.trace.column("body_accel_m_s2"), ref.at("body_accel_m_s2"));
+  const Deviation accel =
+      compare(t, run.trace.column("body_accel_m_s2"), ref.at("body_accel_m_s2"));
   const Deviation travel = compare(t, run.trace.column("travel_m"), ref.at("travel_m"));
   const Deviation pressure =
       compare(t, run.trace.column("pressure_Pa_abs"), ref.at("pressure_bar_abs"), 1e-5);
@@ -107,10 +109,11 @@ TEST_F(ReferenceTraces, ActiveTest2MatchesAtEverySample) {
   EXPECT_LT(travel.max_abs, 0.5e-3) << "at t = " << travel.at_t;
   RecordProperty("max_accel_deviation_m_s2", std::to_string(accel.max_abs));
   RecordProperty("max_travel_deviation_m", std::to_string(travel.max_abs));
-  std::printf("deviation from the reference: accel %.3g m/s2 (t=%.3f), travel %.3g m (t=%.3f), "
-              "pressure %.3g bar (t=%.3f), u %.3g V (t=%.3f), filter %.3g m\n",
-              accel.max_abs, accel.at_t, travel.max_abs, travel.at_t, pressure.max_abs,
-              pressure.at_t, command.max_abs, command.at_t, filter.max_abs);
+  std::printf(
+      "deviation from the reference: accel %.3g m/s2 (t=%.3f), travel %.3g m (t=%.3f), "
+      "pressure %.3g bar (t=%.3f), u %.3g V (t=%.3f), filter %.3g m\n",
+      accel.max_abs, accel.at_t, travel.max_abs, travel.at_t, pressure.max_abs, pressure.at_t,
+      command.max_abs, command.at_t, filter.max_abs);
   // The same law integrated independently agrees far inside the SPEC's tolerance; these
   // bounds catch a changed derivative or event that the SPEC's would let through.
   EXPECT_LT(accel.max_abs, 1e-4) << "at t = " << accel.at_t;

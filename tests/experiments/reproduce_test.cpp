@@ -1,13 +1,14 @@
 // `reproduce` writes what it promises, the same bytes every time, and whole files only.
 
+#include "airsusp/experiments/reproduce.hpp"
+
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "airsusp/experiments/reproduce.hpp"
 #include "airsusp/io/atomic_file.hpp"
 
 namespace airsusp {
@@ -63,9 +64,9 @@ TEST(Reproduce, SummaryJsonHoldsEveryRunWithItsStatusAndFigures) {
   const auto report = experiments::reproduce({dir, false});
   EXPECT_TRUE(report.all_as_expected);
   const auto j = nlohmann::json::parse(slurp(dir / "summary.json"));
-  for (const char* test : {"test1_roll", "test2_bump_5cm", "test3a_bump_10cm",
-                           "test3a_bump_10cm_area_0.021", "test3a_bump_10cm_area_0.021_v0_scaled",
-                           "test3b_rough_road"}) {
+  for (const char* test :
+       {"test1_roll", "test2_bump_5cm", "test3a_bump_10cm", "test3a_bump_10cm_area_0.021",
+        "test3a_bump_10cm_area_0.021_v0_scaled", "test3b_rough_road"}) {
     for (const char* system : {"active", "passive"}) {
       const std::string key = std::string(test) + "/" + system;
       ASSERT_TRUE(j.contains(key)) << key;

@@ -1,13 +1,14 @@
 // The thesis' tests end to end: Table 5.2, the roll test, the diagnosed limits of test 3a
 // and the road adaptation of test 3b (SPEC §3, §4, §5).
 
+#include "airsusp/experiments/thesis_tests.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <map>
 #include <string>
 
-#include "airsusp/experiments/thesis_tests.hpp"
 #include "airsusp/metrics/run_metrics.hpp"
 
 namespace airsusp {

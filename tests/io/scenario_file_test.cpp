@@ -1,6 +1,8 @@
 // The scenario loader: the thesis files, the defaults, every road type, the examples of
 // docs/scenarios.md, and the messages of bad input (file:line:column, key, value, range).
 
+#include "airsusp/io/scenario_file.hpp"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -9,7 +11,6 @@
 #include <sstream>
 
 #include "airsusp/experiments/thesis_tests.hpp"
-#include "airsusp/io/scenario_file.hpp"
 
 namespace airsusp {
 namespace {
@@ -67,10 +68,9 @@ TEST(ScenarioFile, DefaultsNameEveryKeyAndReadBackAsTheDefaults) {
 }
 
 TEST(ScenarioFile, EveryRoadTypeLoadsFromItsTypeAlone) {
-  for (const char* type : {"flat", "bump", "bumps", "step", "pothole", "sine", "swept_sine",
-                           "iso8608"}) {
-    const auto s = io::load_scenario_text("name: x\n", "x.yaml", ".",
-                                          {{"road.type", type}});
+  for (const char* type :
+       {"flat", "bump", "bumps", "step", "pothole", "sine", "swept_sine", "iso8608"}) {
+    const auto s = io::load_scenario_text("name: x\n", "x.yaml", ".", {{"road.type", type}});
     ASSERT_NE(s.setup.road, nullptr) << type;
     for (double t = 0.0; t < 3.0; t += 0.05) {
       ASSERT_TRUE(std::isfinite(s.setup.road->height_m(t))) << type;

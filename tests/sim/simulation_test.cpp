@@ -1,6 +1,8 @@
 // The simulator's contract: restarts at discontinuities, budgets that end a run with a
 // diagnosis, and an integrator that converges at its tolerance.
 
+#include "airsusp/sim/simulation.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -10,7 +12,6 @@
 #include "airsusp/experiments/thesis_tests.hpp"
 #include "airsusp/metrics/run_metrics.hpp"
 #include "airsusp/sim/cvode_integrator.hpp"
-#include "airsusp/sim/simulation.hpp"
 
 namespace airsusp {
 namespace {
@@ -124,7 +125,8 @@ TEST(Simulation, ThesisB3InPascalUnitsIsDiagnosedNotCrashed) {
   if (r.status != sim::RunStatus::kOk) {
     EXPECT_FALSE(r.reason.empty());
   }
-  std::printf("b3 = 0.01 in Pa: %s at t = %.4f s %s\n", sim::to_string(r.status), r.t_end_s, r.reason.c_str());
+  std::printf("b3 = 0.01 in Pa: %s at t = %.4f s %s\n", sim::to_string(r.status), r.t_end_s,
+              r.reason.c_str());
   for (std::size_t c = 0; c < r.trace.column_count(); ++c) {
     for (double v : r.trace.column(c)) ASSERT_TRUE(std::isfinite(v));
   }

@@ -10,32 +10,32 @@ namespace airsusp::control {
 
 /// Gains of the law (Table B.1), in SI.
 struct BacksteppingGains {
-  double c1_1_s = 500.0;   ///< c1 [1/s]
-  double c2_1_s = 500.0;   ///< c2 [1/s]
-  double c3_1_s = 500.0;   ///< c3 [1/s]
+  double c1_1_s = 500.0;  ///< c1 [1/s]
+  double c2_1_s = 500.0;  ///< c2 [1/s]
+  double c3_1_s = 500.0;  ///< c3 [1/s]
   /// b3 [m² s / Pa²], weight of the road-robustness term b3 h3² e3. Table B.1's 0.01 is
   /// for pressure in bar; in Pa it is 0.01 · (1e-5)² = 1e-12 (SPEC §2).
   double b3 = 1.0e-12;
-  double epsilon0_1_s = 1.5;  ///< ε0, filter rate inside the comfort band [1/s]
-  double kappa1_1_s = 0.0125; ///< κ1, gain of φ_m on the filter rate [1/s]
+  double epsilon0_1_s = 1.5;   ///< ε0, filter rate inside the comfort band [1/s]
+  double kappa1_1_s = 0.0125;  ///< κ1, gain of φ_m on the filter rate [1/s]
 };
 
 /// Everything the law computes at one instant.
 struct BacksteppingOutput {
-  double command_V = 0.0;              ///< valve command u [V], not saturated
-  bool feasible = true;                ///< false where no valve command can give the flow
-  double filter_rate_m_s = 0.0;        ///< x̄3' = −ρ (x̄3 − x3) [4.2]
-  double mass_flow_demand_kg_s = 0.0;  ///< ṁ_des [4.21]
+  double command_V = 0.0;                  ///< valve command u [V], not saturated
+  bool feasible = true;                    ///< false where no valve command can give the flow
+  double filter_rate_m_s = 0.0;            ///< x̄3' = −ρ (x̄3 − x3) [4.2]
+  double mass_flow_demand_kg_s = 0.0;      ///< ṁ_des [4.21]
   double pressure_rate_demand_Pa_s = 0.0;  ///< P'_des [4.20]
-  double e1_m = 0.0;                   ///< e1 = x1 − x̄3 [4.10]
-  double e2_m_s = 0.0;                 ///< e2 = x2 − α1 [4.12]
-  double e3_Pa = 0.0;                  ///< e3 = (P − P0) − α2 [4.15]
-  double alpha1_m_s = 0.0;             ///< α1 [4.13]
-  double alpha1_rate_m_s2 = 0.0;       ///< α̇1
-  double alpha2_Pa = 0.0;              ///< α2 [4.15], gauge pressure relative to P0
-  double alpha2_rate_Pa_s = 0.0;       ///< α̇2 with r = 0
-  double h3 = 0.0;                     ///< h3 = (∂α2/∂x4) Kt/Mus [Pa/(m s)], α̇2 = α̇2|r=0 + h3 r
-  double rho_1_s = 0.0;                ///< ρ = ε0 + κ1 φ_m(ζ) [4.4]
+  double e1_m = 0.0;                       ///< e1 = x1 − x̄3 [4.10]
+  double e2_m_s = 0.0;                     ///< e2 = x2 − α1 [4.12]
+  double e3_Pa = 0.0;                      ///< e3 = (P − P0) − α2 [4.15]
+  double alpha1_m_s = 0.0;                 ///< α1 [4.13]
+  double alpha1_rate_m_s2 = 0.0;           ///< α̇1
+  double alpha2_Pa = 0.0;                  ///< α2 [4.15], gauge pressure relative to P0
+  double alpha2_rate_Pa_s = 0.0;           ///< α̇2 with r = 0
+  double h3 = 0.0;       ///< h3 = (∂α2/∂x4) Kt/Mus [Pa/(m s)], α̇2 = α̇2|r=0 + h3 r
+  double rho_1_s = 0.0;  ///< ρ = ε0 + κ1 φ_m(ζ) [4.4]
 };
 
 /// The backstepping law for the air-spring quarter car, model-based on nominal plant

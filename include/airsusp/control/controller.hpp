@@ -17,16 +17,17 @@ namespace airsusp::control {
 /// equilibrium (SI, z up); the pressure is absolute [Pa].
 struct Measurement {
   double t_s = 0.0;
-  physics::ActiveState x{};  ///< x1 body [m], x2 body velocity [m/s], x3 wheel [m], x4 [m/s], P [Pa]
+  physics::ActiveState
+      x{};  ///< x1 body [m], x2 body velocity [m/s], x3 wheel [m], x4 [m/s], P [Pa]
 };
 
 /// What a controller decided at one sample.
 struct ControlDecision {
-  double command_V = 0.0;              ///< valve command to hold, within ±max_command_V of the valve
-  double desired_mass_flow_kg_s = 0.0; ///< the flow the law asked for (before any limit)
-  bool saturated = false;              ///< the command was limited
-  int road_mode = 1;                   ///< road-adaptation state, where the law has one
-  double comfort_band_m1_m = 0.0;      ///< m1 in force, where the law has one
+  double command_V = 0.0;  ///< valve command to hold, within ±max_command_V of the valve
+  double desired_mass_flow_kg_s = 0.0;  ///< the flow the law asked for (before any limit)
+  bool saturated = false;               ///< the command was limited
+  int road_mode = 1;                    ///< road-adaptation state, where the law has one
+  double comfort_band_m1_m = 0.0;       ///< m1 in force, where the law has one
 };
 
 class Controller {

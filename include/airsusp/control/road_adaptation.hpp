@@ -22,15 +22,15 @@ enum class RoadMode : std::uint8_t {
 
 struct RoadAdaptationParams {
   bool enabled = true;
-  ComfortBand smooth{0.055, 0.005};          ///< (m1, m2) on smooth roads (Table B.1)
-  ComfortBand rough{0.005, 0.055};           ///< (m1, m2) on rough roads (SPEC §2 default)
+  ComfortBand smooth{0.055, 0.005};  ///< (m1, m2) on smooth roads (Table B.1)
+  ComfortBand rough{0.005, 0.055};   ///< (m1, m2) on rough roads (SPEC §2 default)
   /// t_SR. SPEC §2 proposes 0.055 m (= m1_smooth); we take m1 + m2 of the smooth band, where
   /// the travel weight φ_m reaches 1: test 2's compression peak (55.5 mm) grazes 55 mm, and
   /// a 5 cm bump, the thesis' smooth-road case, must not switch the road to rough (the
   /// reference of SPEC §4 stays smooth). See docs/model.md, "Road adaptation".
   double smooth_to_rough_travel_m = 0.060;
-  double rough_to_smooth_travel_m = 0.01;    ///< t_RS
-  double dwell_s = 1.0;                      ///< T_dwell below t_RS before smooth again
+  double rough_to_smooth_travel_m = 0.01;  ///< t_RS
+  double dwell_s = 1.0;                    ///< T_dwell below t_RS before smooth again
 };
 
 /// The state machine. It can be driven in two ways that agree: continuously, by an
@@ -46,7 +46,7 @@ class RoadAdaptation {
   /// The comfort band of the current mode.
   const ComfortBand& band() const noexcept {
     return (mode_ == RoadMode::kRough || mode_ == RoadMode::kCalming) ? params_.rough
-                                                                       : params_.smooth;
+                                                                      : params_.smooth;
   }
 
   /// g(ζ) = |ζ| − threshold of the current mode; the transition is due when g crosses zero

@@ -18,8 +18,8 @@ InvertedCommand invert_valve(const physics::ValveParams& valve, const physics::G
 
 /// The mass flow into a spring of volume V that gives the pressure rate P' at travel rate ζ':
 /// ṁ = (V P' + k P A ζ') / (k R T) [3.7 solved for ṁ].
-double mass_flow_for_pressure_rate(const physics::GasParams& gas, double area_m2,
-                                   double volume_m3, double pressure_Pa,
-                                   double pressure_rate_Pa_s, double travel_rate_m_s) noexcept;
+double mass_flow_for_pressure_rate(const physics::GasParams& gas, double area_m2, double volume_m3,
+                                   double pressure_Pa, double pressure_rate_Pa_s,
+                                   double travel_rate_m_s) noexcept;
 
 }  // namespace airsusp::control

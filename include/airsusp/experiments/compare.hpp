@@ -73,8 +73,8 @@ struct SizingResult {
 struct SizingReport {
   double passive_peak_m_s2 = 0.0;
   std::vector<SizingResult> results;
-  std::string best_controller;   ///< the one with the smallest area reaching the target
-  double best_area_m2 = 0.0;     ///< 0 when no controller reaches it on the grid
+  std::string best_controller;  ///< the one with the smallest area reaching the target
+  double best_area_m2 = 0.0;    ///< 0 when no controller reaches it on the grid
   std::string table_markdown;
 };
 

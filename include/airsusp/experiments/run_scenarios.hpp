@@ -37,8 +37,8 @@ RunReport run_scenarios(const std::vector<sim::Scenario>& scenarios,
 
 struct OutputOptions {
   std::filesystem::path out_dir = "results";
-  bool figures = true;                   ///< per-scenario figures (each scenario may opt out)
-  std::vector<io::Figure> extra_figures; ///< drawn into figures/ as well (e.g. the thesis')
+  bool figures = true;                    ///< per-scenario figures (each scenario may opt out)
+  std::vector<io::Figure> extra_figures;  ///< drawn into figures/ as well (e.g. the thesis')
   std::string title = "airsusp results";
 };
 

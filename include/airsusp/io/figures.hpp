@@ -21,8 +21,8 @@ struct Series {
 struct Figure {
   std::string file_name;  ///< e.g. "fig5_8_travel_5cm.svg"
   std::string title;
-  std::string x_label;    ///< with unit, e.g. "time [s]"
-  std::string y_label;    ///< with unit
+  std::string x_label;  ///< with unit, e.g. "time [s]"
+  std::string y_label;  ///< with unit
   std::vector<Series> series;
   bool log_x = false;  ///< logarithmic x axis
 };

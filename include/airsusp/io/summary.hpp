@@ -44,7 +44,7 @@ inline constexpr const char* kSummaryIntroduction =
 /// One row of a test's table, as display text.
 struct SummaryRow {
   std::string quantity;
-  std::string passive;      ///< "–" where it does not apply
+  std::string passive;  ///< "–" where it does not apply
   std::string active;
   std::string improvement;  ///< "" where it means nothing, "n/a" where runs differ in length
   std::optional<double> improvement_percent;

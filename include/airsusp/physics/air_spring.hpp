@@ -7,11 +7,11 @@ namespace airsusp::physics {
 
 /// A double-convoluted air spring with constant effective area (thesis §3.3, Table A.1).
 struct AirSpringParams {
-  double effective_area_m2 = 0.0075;   ///< A_eff [m²]
-  double static_volume_m3 = 0.0011;    ///< V0 at the static height [m³]
-  double stiffness_N_m = 20000.0;      ///< Ka, elastic stiffness kept apart from A (P − P0) [N/m]
-  double min_pressure_Pa = 1.0e5;      ///< lower end of the datasheet working range, absolute [Pa]
-  double max_pressure_Pa = 8.0e5;      ///< upper end of the datasheet working range, absolute [Pa]
+  double effective_area_m2 = 0.0075;  ///< A_eff [m²]
+  double static_volume_m3 = 0.0011;   ///< V0 at the static height [m³]
+  double stiffness_N_m = 20000.0;     ///< Ka, elastic stiffness kept apart from A (P − P0) [N/m]
+  double min_pressure_Pa = 1.0e5;     ///< lower end of the datasheet working range, absolute [Pa]
+  double max_pressure_Pa = 8.0e5;     ///< upper end of the datasheet working range, absolute [Pa]
 };
 
 /// Volume at suspension travel ζ [m] (positive = extension): V = V0 + A ζ [3.5], in m³.

@@ -44,17 +44,17 @@ struct ActivePlantParams {
 /// The passive reference: linear spring and damper with the same masses and tyre [2.1, 2.2].
 struct PassivePlantParams {
   QuarterCarParams car;
-  double spring_stiffness_N_m = 16812.0;  ///< K_pas
+  double spring_stiffness_N_m = 16812.0;     ///< K_pas
   std::optional<BumpStopParams> bump_stops;  ///< the same stops as the active car, if any
 };
 
 /// Named indices of the plant state vectors.
 enum StateIndex : int {
-  kBodyPosition = 0,  ///< x1 [m]
-  kBodyVelocity = 1,  ///< x2 [m/s]
-  kWheelPosition = 2, ///< x3 [m]
-  kWheelVelocity = 3, ///< x4 [m/s]
-  kPressure = 4,      ///< P, absolute air-spring pressure [Pa] (active plant only)
+  kBodyPosition = 0,   ///< x1 [m]
+  kBodyVelocity = 1,   ///< x2 [m/s]
+  kWheelPosition = 2,  ///< x3 [m]
+  kWheelVelocity = 3,  ///< x4 [m/s]
+  kPressure = 4,       ///< P, absolute air-spring pressure [Pa] (active plant only)
 };
 
 using ActiveState = std::array<double, 5>;

@@ -8,8 +8,8 @@ namespace airsusp::physics {
 
 /// Zero-lapped 3/3 proportional valve, spool dynamics neglected (Table A.1).
 struct ValveParams {
-  double max_area_m2 = 3.0e-5;        ///< Amax, orifice area at |u| = umax [m²]
-  double max_command_V = 5.0;         ///< umax, the command of full opening [V]
+  double max_area_m2 = 3.0e-5;         ///< Amax, orifice area at |u| = umax [m²]
+  double max_command_V = 5.0;          ///< umax, the command of full opening [V]
   double supply_pressure_Pa = 10.0e5;  ///< Ps, supply pressure, absolute [Pa]
   /// false: the thesis' orifice [3.13–3.16]; true: ISO 6358 with `iso`, the opening
   /// |u| / umax (limited to 1) scaling its sonic conductance.

@@ -14,10 +14,10 @@ namespace airsusp::sim {
 
 struct IntegratorOptions {
   double rel_tol = 1.0e-8;
-  std::vector<double> abs_tol;        ///< one per state component
-  long max_steps_per_advance = 20000; ///< CVODE's mxstep for one `advance` call
-  int max_order = 5;                  ///< BDF order limit (1..5)
-  double max_step_s = 0.0;            ///< 0: no limit
+  std::vector<double> abs_tol;         ///< one per state component
+  long max_steps_per_advance = 20000;  ///< CVODE's mxstep for one `advance` call
+  int max_order = 5;                   ///< BDF order limit (1..5)
+  double max_step_s = 0.0;             ///< 0: no limit
 };
 
 /// Counters of one integrator, summed over restarts.
@@ -35,9 +35,9 @@ enum class AdvanceOutcome { kReached, kRoot, kFailure };
 
 struct AdvanceResult {
   AdvanceOutcome outcome = AdvanceOutcome::kReached;
-  double t = 0.0;      ///< time reached
-  int flag = 0;        ///< CVODE's return flag
-  std::string message; ///< CVODE's message on failure
+  double t = 0.0;       ///< time reached
+  int flag = 0;         ///< CVODE's return flag
+  std::string message;  ///< CVODE's message on failure
 };
 
 class CvodeIntegrator {

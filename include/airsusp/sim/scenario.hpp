@@ -11,19 +11,17 @@ namespace airsusp::sim {
 
 struct Scenario {
   std::string preset = "thesis";  ///< "thesis" or "realistic": the defaults the file starts from
-  std::string name;         ///< names the outputs; [A-Za-z0-9_.-]+
-  std::string description;  ///< one line for tables
-  std::string source;       ///< the file (or "<text>") it was read from
-  std::vector<SuspensionSystem> systems{SuspensionSystem::kActive,
-                                             SuspensionSystem::kPassive};
+  std::string name;               ///< names the outputs; [A-Za-z0-9_.-]+
+  std::string description;        ///< one line for tables
+  std::string source;             ///< the file (or "<text>") it was read from
+  std::vector<SuspensionSystem> systems{SuspensionSystem::kActive, SuspensionSystem::kPassive};
   /// The end each run is expected to reach; a diagnosed limit can be expected.
-  std::map<SuspensionSystem, RunStatus> expected{
-      {SuspensionSystem::kActive, RunStatus::kOk},
-      {SuspensionSystem::kPassive, RunStatus::kOk}};
-  RunSetup setup;      ///< `system` is set per run
+  std::map<SuspensionSystem, RunStatus> expected{{SuspensionSystem::kActive, RunStatus::kOk},
+                                                 {SuspensionSystem::kPassive, RunStatus::kOk}};
+  RunSetup setup;                     ///< `system` is set per run
   double stroke_extension_m = 0.1;    ///< available stroke in extension, for metrics
   double stroke_compression_m = 0.1;  ///< available stroke in compression, for metrics
-  bool figures = true;      ///< draw per-run figures
+  bool figures = true;                ///< draw per-run figures
   // What the file said of the air spring's characteristic and the bump stops; the plant's
   // parameters in `setup` are built from these.
   std::string spring_characteristic = "constant";

@@ -30,8 +30,8 @@ struct SolverOptions {
   double abs_tol_velocity_m_s = 1.0e-9;
   double abs_tol_pressure_Pa = 1.0e-4;
   int max_order = 5;
-  long max_steps = 2'000'000;      ///< over the whole run
-  double max_wall_time_s = 60.0;   ///< backstop on the whole run
+  long max_steps = 2'000'000;     ///< over the whole run
+  double max_wall_time_s = 60.0;  ///< backstop on the whole run
 };
 
 /// The ECU that runs a controller in discrete time (SPEC §7): rate, zero-order hold on the
@@ -104,10 +104,10 @@ struct RunResult {
   std::string name;
   SuspensionSystem system = SuspensionSystem::kActive;
   RunStatus status = RunStatus::kOk;
-  std::string reason;             ///< empty when ok
-  double t_end_s = 0.0;           ///< time reached
+  std::string reason;               ///< empty when ok
+  double t_end_s = 0.0;             ///< time reached
   std::vector<double> final_state;  ///< x1, x2, x3, x4 [, P, x̄3] at t_end
-  Trace trace;                    ///< samples on the fixed grid up to t_end
+  Trace trace;                      ///< samples on the fixed grid up to t_end
   std::vector<ModeSwitch> mode_switches;
   PressureRangeRecord pressure_range;
   IntegratorStats solver_stats;
