@@ -18,35 +18,13 @@
 #include <random>
 #include <stdexcept>
 
+#include "../support/counting_allocator.hpp"
 #include "airsusp/control/valve_inversion.hpp"
 #include "airsusp/physics/air_spring.hpp"
 #include "airsusp/physics/air_spring_table.hpp"
 #include "airsusp/physics/quarter_car.hpp"
 #include "airsusp/physics/valve.hpp"
 #include "bump_harness.hpp"
-
-// Every heap allocation in this program is counted, so that a test can show that `step`
-// makes none.
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-// GCC sees the replaced operator new's malloc meet its operator delete's free once both are
-// inlined and warns of a mismatch that is not one (they are the replacements of each other).
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-#endif
-void* operator new(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic pop
-#endif
 
 namespace airsusp::control {
 namespace {
