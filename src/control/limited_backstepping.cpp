@@ -231,6 +231,7 @@ LimitedBacksteppingOutput LimitedBacksteppingController::evaluate(
 
 ControlDecision LimitedBacksteppingController::step(const Measurement& measured, double dt_s) {
   const physics::ActiveState& x = measured.x;
+  follow_supply_pressure(model_.valve, measured);
   const double zeta = x[kBodyPosition] - x[kWheelPosition];
   road_.update(zeta, measured.t_s);
   const ComfortBand& band = road_.band();

@@ -215,6 +215,7 @@ LqrController::LqrController(const physics::ActivePlantParams& model, const LqrW
 
 ControlDecision LqrController::step(const Measurement& measured, double /*dt_s*/) {
   const physics::ActiveState& x = measured.x;
+  follow_supply_pressure(model_.valve, measured);
   const double mass_flow =
       -(design_.k(kBodyPosition) * x[kBodyPosition] + design_.k(kBodyVelocity) * x[kBodyVelocity] +
         design_.k(kWheelPosition) * x[kWheelPosition] +

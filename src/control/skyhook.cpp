@@ -106,6 +106,7 @@ SkyhookOutput SkyhookController::evaluate(const physics::ActiveState& x) const n
 }
 
 ControlDecision SkyhookController::step(const Measurement& measured, double /*dt_s*/) {
+  follow_supply_pressure(model_.valve, measured);
   const SkyhookOutput out = evaluate(measured.x);
   ControlDecision decision;
   decision.command_V = out.command_V;

@@ -486,6 +486,30 @@ Section<Scenario> scenario_schema() {
                 [](S& s) -> double& { return s.bump_stops.damping_N_s_m; }),
   };
 
+  Section<S> supply{"supply",
+                    "what feeds the valve: the thesis' infinite supply at "
+                    "valve.supply_pressure_bar, or a finite reservoir with a compressor",
+                    {},
+                    {}};
+  supply.fields = {
+      flag<S>("reservoir", "a finite reservoir refilled by a compressor (active system)",
+              [](S& s) -> bool& { return s.reservoir_enabled; }),
+      number<S>("volume_m3", "m^3", "reservoir volume V_r", positive(),
+                [](S& s) -> double& { return s.reservoir.volume_m3; }),
+      number<S>(
+          "initial_pressure_bar", "bar", "reservoir pressure at t = 0, absolute", positive(),
+          [](S& s) -> double& { return s.reservoir.initial_pressure_Pa; }, 1e5),
+      number<S>(
+          "compressor_flow_g_s", "g/s", "compressor mass flow while it runs", non_negative(),
+          [](S& s) -> double& { return s.reservoir.compressor_flow_kg_s; }, 1e-3),
+      number<S>(
+          "cut_in_bar", "bar", "the compressor starts at or below this pressure, absolute",
+          positive(), [](S& s) -> double& { return s.reservoir.cut_in_Pa; }, 1e5),
+      number<S>(
+          "cut_out_bar", "bar", "it stops at or above this pressure (> cut_in_bar), absolute",
+          positive(), [](S& s) -> double& { return s.reservoir.cut_out_Pa; }, 1e5),
+  };
+
   Section<S> gas{"gas", "air as an ideal gas", {}, {}};
   gas.fields = {
       number<S>("polytropic_exponent", "", "k", open_closed(1, 2),
@@ -706,7 +730,7 @@ Section<Scenario> scenario_schema() {
               [](S& s) -> bool& { return s.figures; }),
   };
 
-  root.children = {expected,   vehicle,    spring, stops,   gas,    valve,
+  root.children = {expected,   vehicle,    spring, stops,   supply, gas,   valve,
                    controller, adaptation, ecu,    passive, solver, output};
   return root;
 }
@@ -1299,6 +1323,17 @@ Scenario read_scenario(YAML::Node root, const std::string& origin,
     }
     a.bump_stops = scenario.bump_stops;
     scenario.setup.passive.bump_stops = scenario.bump_stops;
+  }
+
+  if (scenario.reservoir_enabled) {
+    const auto& r = scenario.reservoir;
+    if (!(r.cut_out_Pa > r.cut_in_Pa)) {
+      reader.fail_at("supply.cut_out_bar",
+                     fmt::format("value {} is not above supply.cut_in_bar = {}; accepted: "
+                                 "cut_out_bar > cut_in_bar [bar]",
+                                 r.cut_out_Pa / 1e5, r.cut_in_Pa / 1e5));
+    }
+    scenario.setup.reservoir = r;
   }
 
   if (a.valve.iso6358 && a.valve.iso.sonic_conductance_m3_sPa == 0.0) {

@@ -47,6 +47,10 @@ nlohmann::ordered_json run_json(const SummaryEntry& e) {
   j["time_saturated_s"] = optional_number(m.time_saturated_s);
   j["air_mass_used_kg"] = optional_number(m.air_mass_used_kg);
   j["air_mass_vented_kg"] = optional_number(m.air_mass_vented_kg);
+  if (m.supply_min_bar) {
+    j["supply_min_bar"] = *m.supply_min_bar;
+    j["compressor_on_s"] = optional_number(m.compressor_on_s);
+  }
   if (e.system == "active") {
     const auto& r = m.pressure_range;
     j["pressure_range"] = {{"first_below_min_s", optional_number(r.first_below_s)},
@@ -154,6 +158,14 @@ std::vector<SummaryTable> summary_tables(const std::vector<SummaryEntry>& entrie
                             std::nullopt});
       table.rows.push_back({"air mass vented", "–",
                             fmt::format("{:.3f} g", *a->metrics.air_mass_vented_kg * 1e3), "",
+                            std::nullopt});
+    }
+    if (a && a->metrics.supply_min_bar) {
+      table.rows.push_back({"lowest reservoir pressure (absolute)", "–",
+                            fmt::format("{:.3f} bar", *a->metrics.supply_min_bar), "",
+                            std::nullopt});
+      table.rows.push_back({"compressor running", "–",
+                            fmt::format("{:.3f} s", *a->metrics.compressor_on_s), "",
                             std::nullopt});
     }
     if (a && a->metrics.time_saturated_s) {

@@ -188,6 +188,22 @@ RunMetrics compute_metrics(const sim::RunResult& result, const MetricsContext& c
                          time_above(t, negated(request), context.max_command_V);
     m.air_mass_used_kg = positive_part_integral(t, flow);
     m.air_mass_vented_kg = positive_part_integral(t, negated(flow));
+    if (trace.has("supply_Pa_abs")) {
+      const auto& supply = trace.column("supply_Pa_abs");
+      m.supply_min_bar = *std::min_element(supply.begin(), supply.end()) / 1e5;
+      // From the switch events, exact rather than on the output grid.
+      double on_s = 0.0;
+      std::optional<double> since;
+      for (const auto& s : result.compressor_switches) {
+        if (s.on && !since) since = s.t_s;
+        if (!s.on && since) {
+          on_s += s.t_s - *since;
+          since.reset();
+        }
+      }
+      if (since) on_s += result.t_end_s - *since;
+      m.compressor_on_s = on_s;
+    }
   }
   return m;
 }

@@ -1,5 +1,7 @@
 #include "airsusp/physics/quarter_car.hpp"
 
+#include <cmath>
+
 namespace airsusp::physics {
 
 ActivePlant::ActivePlant(const ActivePlantParams& params)
@@ -32,8 +34,7 @@ ActiveState ActivePlant::derivatives(const ActiveState& x, double command_V,
   const double travel_rate = x[kBodyVelocity] - x[kWheelVelocity];
   const double suspension = suspension_force_N(x);
   const double tyre = car.tyre_stiffness_N_m * (x[kWheelPosition] - in.road_m);
-  const double mass_flow =
-      valve_mass_flow_kg_s(params_.valve, params_.gas, command_V, x[kPressure]);
+  const double mass_flow = mass_flow_kg_s(x, command_V, in);
   return {
       x[kBodyVelocity],
       (suspension + in.body_force_N) / car.sprung_mass_kg,
@@ -45,6 +46,16 @@ ActiveState ActivePlant::derivatives(const ActiveState& x, double command_V,
           : air_spring_pressure_rate_Pa_s(params_.spring, params_.gas, x[kPressure], travel,
                                           travel_rate, mass_flow),
   };
+}
+
+double ActivePlant::mass_flow_kg_s(const ActiveState& x, double command_V,
+                                   const PlantInputs& in) const {
+  if (std::isnan(in.supply_pressure_Pa)) {
+    return valve_mass_flow_kg_s(params_.valve, params_.gas, command_V, x[kPressure]);
+  }
+  ValveParams valve = params_.valve;
+  valve.supply_pressure_Pa = in.supply_pressure_Pa;
+  return valve_mass_flow_kg_s(valve, params_.gas, command_V, x[kPressure]);
 }
 
 PassiveState PassivePlant::derivatives(const PassiveState& x, const PlantInputs& in) const {

@@ -40,7 +40,7 @@ const char* to_string(RunStatus status) {
   return "unknown";
 }
 
-std::vector<std::string> trace_columns(SuspensionSystem system) {
+std::vector<std::string> trace_columns(SuspensionSystem system, bool with_reservoir) {
   std::vector<std::string> names = {"t_s",          "road_m",        "body_m",   "body_vel_m_s",
                                     "wheel_m",      "wheel_vel_m_s", "travel_m", "body_accel_m_s2",
                                     "tyre_force_N", "body_force_N",  "roll_deg"};
@@ -48,6 +48,10 @@ std::vector<std::string> trace_columns(SuspensionSystem system) {
     for (const char* n : {"pressure_Pa_abs", "u_V", "valve_V", "u_request_V", "mass_flow_kg_s",
                           "filter_m", "road_mode", "m1_m", "m2_m"}) {
       names.emplace_back(n);
+    }
+    if (with_reservoir) {
+      names.emplace_back("supply_Pa_abs");
+      names.emplace_back("compressor_on");
     }
   }
   return names;
@@ -67,7 +71,8 @@ enum ActiveRoot : int {
   kRootInversion = 3,
   kRootVolume = 4,
   kRootPressureZero = 5,
-  kActiveRootCount = 6,
+  kRootCompressor = 6,  // the reservoir's pressure switch
+  kActiveRootCount = 7,
 };
 
 bool all_finite(const double* y, int n) {
@@ -95,6 +100,7 @@ struct SegmentInputs {
 /// The active plant with its command source. Continuous (the thesis preset): law and filter
 /// in closed loop, y = (x1, x2, x3, x4, P, x̄3). Sampled: the command is held between ECU
 /// samples, y = (x1, x2, x3, x4, P[, s, s']) with the spool's position s [V] and rate.
+/// With a finite reservoir its pressure P_r is the last state.
 class ActiveClosedLoop final : public OdeSystem {
  public:
   ActiveClosedLoop(const RunSetup& setup, const control::RoadAdaptation& adaptation)
@@ -102,18 +108,40 @@ class ActiveClosedLoop final : public OdeSystem {
         law_(setup.active, setup.gains),
         adaptation_(adaptation),
         drive_(setup.valve_drive),
+        reservoir_(setup.reservoir),
         sampled_(setup.ecu.sampled),
         spool_(setup.ecu.sampled && setup.spool_dynamics),
+        supply_slot_(sampled_ ? (spool_ ? 7 : 5) : kActiveStates),
         inversion_limit_V_(setup.inversion_limit_V),
         min_volume_m3_(setup.min_volume_fraction * setup.active.spring.static_volume_m3) {
     inputs.road = setup.road.get();
     inputs.force = &setup.body_force;
   }
 
-  int size() const override { return sampled_ ? (spool_ ? 7 : 5) : kActiveStates; }
+  int size() const override { return supply_slot_ + (reservoir_ ? 1 : 0); }
   int root_count() const override { return kActiveRootCount; }
   bool sampled() const { return sampled_; }
   bool spool() const { return spool_; }
+  bool has_reservoir() const { return reservoir_.has_value(); }
+  int supply_slot() const { return supply_slot_; }
+
+  /// The pressure at the valve's supply port [Pa]: the reservoir's, or NaN (fixed Ps).
+  double supply_pressure(const double* y) const {
+    return reservoir_ ? y[supply_slot_] : std::numeric_limits<double>::quiet_NaN();
+  }
+
+  /// The plant's inputs at t and state y.
+  physics::PlantInputs plant_inputs(double t, const double* y) const {
+    physics::PlantInputs in = inputs.at(t);
+    in.supply_pressure_Pa = supply_pressure(y);
+    return in;
+  }
+
+  /// The continuous law, inverting its valve at the supply pressure of state y.
+  const control::BacksteppingController& law_at(const double* y) const {
+    if (reservoir_) law_.set_supply_pressure_Pa(y[supply_slot_]);
+    return law_;
+  }
 
   /// The command that reaches the valve's orifice at state y [V]: the law's (continuous) or
   /// the held one (sampled), through saturation and dead band, or the spool's position.
@@ -122,7 +150,7 @@ class ActiveClosedLoop final : public OdeSystem {
     if (spool_) return physics::clip_opening_V(drive_, y[kSpoolSlot]);
     if (sampled_) return physics::effective_command_V(drive_, held_command_V);
     const control::BacksteppingOutput law =
-        law_.evaluate(plant_state(y), y[kFilter], adaptation_.band());
+        law_at(y).evaluate(plant_state(y), y[kFilter], adaptation_.band());
     if (!law.feasible || !std::isfinite(law.command_V)) {
       if (!drive_.saturate) return std::numeric_limits<double>::quiet_NaN();
       return physics::effective_command_V(drive_, law.command_V > 0 ? HUGE_VAL : -HUGE_VAL);
@@ -140,10 +168,18 @@ class ActiveClosedLoop final : public OdeSystem {
     }
     const double command = valve_command(y);
     if (!std::isfinite(command)) return 1;
-    const ActiveState dx = plant_.derivatives(x, command, inputs.at(t));
+    const physics::PlantInputs in = plant_inputs(t, y);
+    const ActiveState dx = plant_.derivatives(x, command, in);
     for (int i = 0; i < 5; ++i) ydot[i] = dx[static_cast<std::size_t>(i)];
+    if (reservoir_) {
+      // Only a positive command connects the spring with the reservoir (u < 0 vents to the
+      // atmosphere); air flows back into it when the spring's pressure is the higher.
+      const double drawn = command > 0.0 ? plant_.mass_flow_kg_s(x, command, in) : 0.0;
+      ydot[supply_slot_] = physics::reservoir_pressure_rate_Pa_s(
+          *reservoir_, plant_.params().gas, y[supply_slot_], drawn, compressor_on);
+    }
     if (!sampled_) {
-      ydot[kFilter] = law_.evaluate(x, y[kFilter], adaptation_.band()).filter_rate_m_s;
+      ydot[kFilter] = law_at(y).evaluate(x, y[kFilter], adaptation_.band()).filter_rate_m_s;
     } else if (spool_) {
       const auto ds =
           physics::spool_derivatives(drive_, y[kSpoolSlot], y[kSpoolRateSlot], held_command_V);
@@ -163,30 +199,39 @@ class ActiveClosedLoop final : public OdeSystem {
     g[kRootInversion] = 1.0;
     if (!sampled_ && !drive_.saturate) {
       // Unlimited, the law's command runs away where its flow has no pressure drop.
-      const control::BacksteppingOutput law = law_.evaluate(x, y[kFilter], adaptation_.band());
+      const control::BacksteppingOutput law = law_at(y).evaluate(x, y[kFilter], adaptation_.band());
       const double command = law.feasible ? std::fabs(law.command_V) : HUGE_VAL;
       g[kRootInversion] = inversion_limit_V_ - command;
     }
     g[kRootVolume] = plant_.volume_m3(travel) - min_volume_m3_;
     g[kRootPressureZero] = x[kPressure];
+    g[kRootCompressor] = 1.0;
+    if (reservoir_) {
+      // Off: it starts when P_r falls to cut-in; on: it stops when P_r reaches cut-out.
+      const double threshold = compressor_on ? reservoir_->cut_out_Pa : reservoir_->cut_in_Pa;
+      g[kRootCompressor] = y[supply_slot_] - threshold;
+    }
     return 0;
   }
 
   static ActiveState plant_state(const double* y) { return {y[0], y[1], y[2], y[3], y[4]}; }
 
   const physics::ActivePlant& plant() const { return plant_; }
-  const control::BacksteppingController& law() const { return law_; }
 
   SegmentInputs inputs;
   double held_command_V = 0.0;  ///< sampled: the command the ECU holds [V]
+  bool compressor_on = false;   ///< the reservoir's compressor runs (between switch events)
 
  private:
   physics::ActivePlant plant_;
-  control::BacksteppingController law_;
+  // Mutable only for the supply pressure its inversion uses, set from the state evaluated.
+  mutable control::BacksteppingController law_;
   const control::RoadAdaptation& adaptation_;
   physics::SpoolParams drive_;
+  std::optional<physics::ReservoirParams> reservoir_;
   bool sampled_;
   bool spool_;
+  int supply_slot_;
   double inversion_limit_V_;
   double min_volume_m3_;
 };
@@ -226,18 +271,21 @@ std::vector<double> input_breakpoints(const RunSetup& setup) {
   return times;
 }
 
-IntegratorOptions integrator_options(const SolverOptions& s, const OdeSystem& system) {
+IntegratorOptions integrator_options(const SolverOptions& s, const ActiveClosedLoop* active) {
   IntegratorOptions o;
   o.rel_tol = s.rel_tol;
   o.max_order = s.max_order;
   o.abs_tol = {s.abs_tol_position_m, s.abs_tol_velocity_m_s, s.abs_tol_position_m,
                s.abs_tol_velocity_m_s};
-  if (system.size() >= 5) o.abs_tol.push_back(s.abs_tol_pressure_Pa);
-  if (system.size() == 6) o.abs_tol.push_back(s.abs_tol_position_m);  // filter
-  if (system.size() == 7) {
+  if (!active) return o;
+  o.abs_tol.push_back(s.abs_tol_pressure_Pa);
+  if (!active->sampled()) {
+    o.abs_tol.push_back(s.abs_tol_position_m);  // filter
+  } else if (active->spool()) {
     o.abs_tol.push_back(1e-6);  // spool position [V]
     o.abs_tol.push_back(1e-3);  // spool rate [V/s]
   }
+  if (active->has_reservoir()) o.abs_tol.push_back(s.abs_tol_pressure_Pa);
   return o;
 }
 
@@ -252,7 +300,8 @@ class Runner {
         started_(std::chrono::steady_clock::now()) {
     result_.name = setup.name;
     result_.system = setup.system;
-    result_.trace = Trace(trace_columns(setup.system));
+    const bool reservoir = setup.system == SuspensionSystem::kActive && setup.reservoir;
+    result_.trace = Trace(trace_columns(setup.system, reservoir));
     if (setup.system == SuspensionSystem::kActive) {
       active_ = std::make_unique<ActiveClosedLoop>(setup, adaptation_);
       system_ = active_.get();
@@ -260,8 +309,8 @@ class Runner {
       passive_ = std::make_unique<PassiveLoop>(setup);
       system_ = passive_.get();
     }
-    integrator_ =
-        std::make_unique<CvodeIntegrator>(*system_, integrator_options(setup.solver, *system_));
+    integrator_ = std::make_unique<CvodeIntegrator>(
+        *system_, integrator_options(setup.solver, active_.get()));
     if (active_ && active_->sampled()) {
       controller_ = control::make_controller(setup.controller, setup.active, setup.gains,
                                              setup.adaptation, setup.ecu.sample_rate_Hz);
@@ -285,6 +334,12 @@ class Runner {
       const auto& spring = setup_.active.spring;
       if (p < spring.min_pressure_Pa) enter_low(0.0);
       if (p > spring.max_pressure_Pa) enter_high(0.0);
+      if (active_->has_reservoir()) {
+        const double supply = setup_.reservoir->initial_pressure_Pa;
+        y[static_cast<std::size_t>(active_->supply_slot())] = supply;
+        active_->compressor_on = physics::compressor_state(*setup_.reservoir, supply, false);
+        if (active_->compressor_on) result_.compressor_switches.push_back({0.0, true, supply});
+      }
     }
 
     double t = 0.0;
@@ -407,6 +462,12 @@ class Runner {
       fail(RunStatus::kActuatorLimit, t, inversion_reason(t, y));
       return false;
     }
+    if (info[kRootCompressor] != 0) {
+      active_->compressor_on = !active_->compressor_on;
+      result_.compressor_switches.push_back(
+          {t, active_->compressor_on, active_->supply_pressure(y.data())});
+      restart(t, y);
+    }
     if (info[kRootPressureLow] < 0) enter_low(t);
     if (info[kRootPressureLow] > 0) leave_low(t);
     if (info[kRootPressureHigh] > 0) enter_high(t);
@@ -422,11 +483,13 @@ class Runner {
 
   std::string inversion_reason(double t, const std::vector<double>& y) const {
     const ActiveState x = ActiveClosedLoop::plant_state(y.data());
-    const auto law = active_->law().evaluate(x, y[kFilter], adaptation_.band());
+    const auto law = active_->law_at(y.data()).evaluate(x, y[kFilter], adaptation_.band());
     const bool charging = law.mass_flow_demand_kg_s > 0.0;
     const double p_bar = x[kPressure] / 1e5;
-    const double other_bar = charging ? setup_.active.valve.supply_pressure_Pa / 1e5
-                                      : setup_.active.gas.atmospheric_pressure_Pa / 1e5;
+    const double supply_Pa = active_->has_reservoir() ? active_->supply_pressure(y.data())
+                                                      : setup_.active.valve.supply_pressure_Pa;
+    const double other_bar =
+        charging ? supply_Pa / 1e5 : setup_.active.gas.atmospheric_pressure_Pa / 1e5;
     return fmt::format(
         "valve inversion singular at t = {:.6f} s: {} needs {:.4g} g/s but the spring is at "
         "{:.4f} bar against {} {:.4g} bar, so |u| reached the limit of {:.4g} V",
@@ -441,6 +504,8 @@ class Runner {
     delayed_[delay_head_] = truth;
     delay_head_ = (delay_head_ + 1) % delayed_.size();
     control::Measurement measured{t, delayed_[delay_head_]};
+    // A reservoir's pressure sensor, read without delay or noise.
+    measured.supply_pressure_Pa = active_->supply_pressure(y.data());
     const EcuSettings& ecu = setup_.ecu;
     const double sigma[5] = {ecu.noise_position_m, ecu.noise_velocity_m_s, ecu.noise_position_m,
                              ecu.noise_velocity_m_s, ecu.noise_pressure_Pa};
@@ -511,7 +576,7 @@ class Runner {
   bool record_sample(double t, const std::vector<double>& y) {
     const double road = setup_.road->height_m(t);
     const double force = setup_.body_force.force_N(t);
-    std::array<double, 20> row{};
+    std::array<double, 22> row{};
     row[0] = t;
     row[1] = road;
     for (int i = 0; i < 4; ++i)
@@ -524,9 +589,10 @@ class Runner {
     row[9] = force;
     row[10] = roll_deg(y[kBodyPosition], setup_.track_width_m);
     std::size_t width = 11;
-    const physics::PlantInputs inputs{road, force};
+    physics::PlantInputs inputs{road, force};
     if (active_) {
       const ActiveState x = ActiveClosedLoop::plant_state(y.data());
+      inputs.supply_pressure_Pa = active_->supply_pressure(y.data());
       const double valve = active_->valve_command(y.data());
       if (!std::isfinite(valve)) {
         fail(RunStatus::kActuatorLimit, t, inversion_reason(t, y));
@@ -549,7 +615,7 @@ class Runner {
           m2 = ecu->adaptation().band().m2_m;
         }
       } else {
-        const auto law = active_->law().evaluate(x, y[kFilter], adaptation_.band());
+        const auto law = active_->law_at(y.data()).evaluate(x, y[kFilter], adaptation_.band());
         request = law.feasible ? law.command_V : (law.command_V > 0 ? HUGE_VAL : -HUGE_VAL);
         filter = y[kFilter];
       }
@@ -561,13 +627,17 @@ class Runner {
       row[12] = std::isfinite(driven) ? driven : valve;
       row[13] = valve;
       row[14] = std::clamp(request, -cap, cap);
-      row[15] = physics::valve_mass_flow_kg_s(setup_.active.valve, setup_.active.gas, valve,
-                                              x[kPressure]);
+      row[15] = active_->plant().mass_flow_kg_s(x, valve, inputs);
       row[16] = filter;
       row[17] = static_cast<double>(mode);
       row[18] = m1;
       row[19] = m2;
       width = 20;
+      if (active_->has_reservoir()) {
+        row[20] = inputs.supply_pressure_Pa;
+        row[21] = active_->compressor_on ? 1.0 : 0.0;
+        width = 22;
+      }
     } else {
       const physics::PassiveState x{y[0], y[1], y[2], y[3]};
       row[7] = passive_->plant().derivatives(x, inputs)[kBodyVelocity];

@@ -58,6 +58,12 @@ class BacksteppingController {
                           const ComfortBand& band) noexcept;
 
   void reset(double filter_m = 0.0) noexcept { filter_m_ = filter_m; }
+
+  /// The supply pressure the valve inversion works with from now on [Pa, absolute] (a
+  /// finite reservoir's, measured); the model's Ps until called.
+  void set_supply_pressure_Pa(double pressure_Pa) noexcept {
+    model_.valve.supply_pressure_Pa = pressure_Pa;
+  }
   double filter_m() const noexcept { return filter_m_; }
 
  private:

@@ -23,6 +23,9 @@ class BacksteppingEcu final : public Controller {
   ControlDecision step(const Measurement& measured, double dt_s) override {
     const double travel = measured.x[physics::kBodyPosition] - measured.x[physics::kWheelPosition];
     adaptation_.update(travel, measured.t_s);
+    if (!std::isnan(measured.supply_pressure_Pa)) {
+      law_.set_supply_pressure_Pa(measured.supply_pressure_Pa);
+    }
     const BacksteppingOutput out = law_.step(measured.x, dt_s, adaptation_.band());
     ControlDecision d;
     d.command_V = out.command_V;

@@ -6,6 +6,8 @@
 /// `step` is called once per sample period with the measured state; the command it returns
 /// is held (zero-order hold) until the next call. `step` must not allocate.
 
+#include <cmath>
+#include <limits>
 #include <string>
 
 #include "airsusp/physics/quarter_car.hpp"
@@ -19,7 +21,17 @@ struct Measurement {
   double t_s = 0.0;
   physics::ActiveState
       x{};  ///< x1 body [m], x2 body velocity [m/s], x3 wheel [m], x4 [m/s], P [Pa]
+  /// The supply (reservoir) pressure where the ECU measures it [Pa, absolute]; NaN: not
+  /// measured, the controller inverts its valve at the model's fixed Ps.
+  double supply_pressure_Pa = std::numeric_limits<double>::quiet_NaN();
 };
+
+/// Makes `valve` (a controller's copy of the model's) invert at the measured supply
+/// pressure, where there is one; leaves it unchanged otherwise.
+inline void follow_supply_pressure(physics::ValveParams& valve, const Measurement& measured) {
+  if (!std::isnan(measured.supply_pressure_Pa))
+    valve.supply_pressure_Pa = measured.supply_pressure_Pa;
+}
 
 /// What a controller decided at one sample.
 struct ControlDecision {

@@ -73,6 +73,10 @@ struct RunMetrics {
   std::optional<double> time_saturated_s;    ///< time with |u| > umax [s]
   std::optional<double> air_mass_used_kg;    ///< ∫ max(ṁ, 0) dt, taken from the supply [kg]
   std::optional<double> air_mass_vented_kg;  ///< ∫ max(−ṁ, 0) dt, let out to atmosphere [kg]
+
+  // Finite supply, active with a reservoir only.
+  std::optional<double> supply_min_bar;   ///< lowest reservoir pressure, absolute [bar]
+  std::optional<double> compressor_on_s;  ///< time the compressor ran [s]
 };
 
 /// The figures of one run. Throws std::invalid_argument when the context is out of range

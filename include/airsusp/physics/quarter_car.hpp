@@ -6,6 +6,7 @@
 /// body are the inputs besides the valve command.
 
 #include <array>
+#include <limits>
 #include <memory>
 #include <optional>
 
@@ -64,6 +65,9 @@ using PassiveState = std::array<double, 4>;
 struct PlantInputs {
   double road_m = 0.0;        ///< road height r under the tyre [m]
   double body_force_N = 0.0;  ///< external vertical force F_d on the body, positive up [N]
+  /// Pressure upstream of the valve's supply port [Pa, absolute]: a finite reservoir's.
+  /// NaN (the default): the valve's fixed supply pressure Ps.
+  double supply_pressure_Pa = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// Effective area at the static height [m²]: the table's A(0), or the constant A.
@@ -89,6 +93,9 @@ class ActivePlant {
   /// Mb x2' = −Ka ζ − Ca ζ' + A (P − P0) + F_d; Mus x4' = Ka ζ + Ca ζ' − Kt (x3 − r) − A (P − P0);
   /// P' = (k R T / V) ṁ(u, P) − (k P / V) A ζ'.
   ActiveState derivatives(const ActiveState& x, double command_V, const PlantInputs& in) const;
+
+  /// Mass flow into the air spring [kg/s] at command u and the inputs' supply pressure.
+  double mass_flow_kg_s(const ActiveState& x, double command_V, const PlantInputs& in) const;
 
   /// Suspension force on the body [N] (spring, damper, pressure and bump stops, without F_d):
   /// −Ka ζ − Ca ζ' + (P − Patm) A(ζ) − (P0 − Patm) A(0) + F_stop; with a constant area the

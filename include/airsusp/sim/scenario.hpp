@@ -29,6 +29,9 @@ struct Scenario {
   double spring_table_stroke_m = 0.1;
   bool bump_stops_enabled = false;
   physics::BumpStopParams bump_stops;
+  // What the file said of the supply; setup.reservoir is set from these when enabled.
+  bool reservoir_enabled = false;
+  physics::ReservoirParams reservoir;
 
   RunSetup setup_for(SuspensionSystem system) const {
     RunSetup s = setup;

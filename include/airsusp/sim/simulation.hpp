@@ -13,6 +13,7 @@
 #include "airsusp/control/road_adaptation.hpp"
 #include "airsusp/physics/body_force.hpp"
 #include "airsusp/physics/quarter_car.hpp"
+#include "airsusp/physics/reservoir.hpp"
 #include "airsusp/physics/road.hpp"
 #include "airsusp/physics/spool.hpp"
 #include "airsusp/sim/cvode_integrator.hpp"
@@ -82,6 +83,10 @@ struct RunSetup {
   EcuSettings ecu;
   /// The sampled controller (ecu.sampled); the thesis backstepping by default.
   control::ControllerChoice controller;
+  /// A finite supply reservoir with its compressor (active system); none: the thesis'
+  /// infinite supply at active.valve.supply_pressure_Pa. Its pressure is a state of the
+  /// run, measured by the ECU and used by the controller's valve inversion.
+  std::optional<physics::ReservoirParams> reservoir;
 };
 
 enum class RunStatus { kOk, kActuatorLimit, kNonPhysicalState, kSolverFailure };
@@ -90,6 +95,13 @@ const char* to_string(RunStatus status);
 struct ModeSwitch {
   double t_s;
   int mode;  ///< RoadMode entered, 1..4
+};
+
+/// The reservoir's compressor switched on or off (pressure switch with hysteresis).
+struct CompressorSwitch {
+  double t_s;
+  bool on;
+  double supply_pressure_Pa;  ///< the reservoir pressure at the switch [Pa, absolute]
 };
 
 /// When and for how long the air-spring pressure left its working range (run goes on).
@@ -109,13 +121,15 @@ struct RunResult {
   std::vector<double> final_state;  ///< x1, x2, x3, x4 [, P, x̄3] at t_end
   Trace trace;                      ///< samples on the fixed grid up to t_end
   std::vector<ModeSwitch> mode_switches;
+  std::vector<CompressorSwitch> compressor_switches;  ///< with a reservoir only
   PressureRangeRecord pressure_range;
   IntegratorStats solver_stats;
   double wall_time_s = 0.0;
 };
 
-/// Column names of the trace, with units.
-std::vector<std::string> trace_columns(SuspensionSystem system);
+/// Column names of the trace, with units; with a reservoir the active trace ends with
+/// supply_Pa_abs and compressor_on (1 while running).
+std::vector<std::string> trace_columns(SuspensionSystem system, bool with_reservoir = false);
 
 /// Called with the simulated time now and then (every 100 output samples).
 using SampleFn = std::function<void(double t_s)>;
