@@ -8,3 +8,9 @@ if(AIRSUSP_BUILD_TESTS)
   add_test(NAME bench.smoke COMMAND airsusp_bench --benchmark_filter=run/test2_bump_5cm/active
                                     --benchmark_min_time=0.01)
 endif()
+
+# An independent implementation of test 2 in SciPy agrees with ours on figures and traces
+# (bench/peers; the timing against SciPy and Octave is bench/peers/run, not a test).
+if(AIRSUSP_BUILD_TESTS)
+  add_test(NAME bench.peers_agree COMMAND ${PROJECT_SOURCE_DIR}/bench/peers/check ${PROJECT_BINARY_DIR})
+endif()

@@ -374,9 +374,10 @@ class Runner {
 
       if (step.outcome == AdvanceOutcome::kFailure) {
         const IntegratorStats s = integrator_->stats();
-        return fail(RunStatus::kSolverFailure, t,
-                    fmt::format("integrator failed at t = {:.6f} s (last step {:.3g} s) {}: {}", t,
-                                s.last_step_s, describe_state(y), step.message));
+        fail(RunStatus::kSolverFailure, t,
+             fmt::format("integrator failed at t = {:.6f} s (last step {:.3g} s) {}: {}", t,
+                         s.last_step_s, describe_state(y), step.message));
+        return finish(t);
       }
       if (!within_budget(t)) return finish(t);
 
@@ -650,14 +651,21 @@ class Runner {
     return true;
   }
 
-  RunResult fail(RunStatus status, double t, std::string reason) {
+  /// Ends the run at t with a diagnosis.
+  void fail(RunStatus status, double t, std::string reason) {
     result_.status = status;
     result_.reason = std::move(reason);
-    return finish(t);
+    close(t);
   }
 
+  /// Closes the run at t and hands its result over (the trace is moved, not copied).
   RunResult finish(double t) {
-    if (finished_) return result_;
+    close(t);
+    return std::move(result_);
+  }
+
+  void close(double t) {
+    if (finished_) return;
     finished_ = true;
     leave_low(t);
     leave_high(t);
@@ -676,7 +684,6 @@ class Runner {
     }
     result_.solver_stats = integrator_->stats();
     result_.wall_time_s = seconds_since_start();
-    return result_;
   }
 
   double seconds_since_start() const {
