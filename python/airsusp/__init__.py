@@ -1,0 +1,234 @@
+"""airsusp for Python: the C++ engine that simulates and controls active pneumatic
+(air-spring) vehicle suspensions, for notebooks, scripts and optimisers.
+
+Everything runs in the engine of the ``airsusp`` command line (``airsusp._core``): the same
+scenario loader and its messages, the same CVODE closed loop, the same metrics as
+summary.json. The GIL is released while a simulation runs, so simulations in threads run
+in parallel.
+
+    >>> import airsusp
+    >>> s = airsusp.load_scenario("scenarios/test2_bump_5cm.yaml")
+    >>> r = airsusp.simulate(s, "active")
+    >>> r.status, r.metrics["max_abs_body_accel_m_s2"]        # ('ok', 1.396...)
+    >>> r["body_accel_m_s2"]                                  # numpy array, 1 kHz
+    >>> airsusp.reproduce()["test2_bump_5cm/active"]          # as in summary.json
+    >>> airsusp.plot(r)                                       # the CLI's figures
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Iterable, Mapping
+from typing import Any, Optional, Sequence, Union
+
+from . import _core
+from ._core import (
+    Controller,
+    Decision,
+    Measurement,
+    Result,
+    Scenario,
+    __version__,
+    defaults,
+    key_paths,
+    scenario_yaml,
+    thesis_scenarios,
+)
+
+__all__ = [
+    "Controller",
+    "Decision",
+    "Measurement",
+    "Report",
+    "Result",
+    "Scenario",
+    "__version__",
+    "defaults",
+    "key_paths",
+    "load_scenario",
+    "plot",
+    "reproduce",
+    "run",
+    "scenario_yaml",
+    "simulate",
+    "thesis_scenarios",
+]
+
+ScenarioSource = Union[Scenario, Mapping[str, Any], str, "os.PathLike[str]"]
+Overrides = Union[Mapping[str, Any], Sequence[str], None]
+
+
+def load_scenario(
+    source: ScenarioSource,
+    overrides: Overrides = None,
+    *,
+    base_dir: Union[str, "os.PathLike[str]", None] = None,
+) -> Scenario:
+    """Loads and validates a scenario, from whichever source it is given.
+
+    Args:
+        source: a path to a scenario file (str or os.PathLike); YAML text (a str with a
+            line break; ``Scenario.from_yaml`` for one-line text); a nested dict with the
+            keys of a scenario file; or a Scenario (then only the overrides are applied).
+        overrides: {"key.path": value} or ["key.path=value", ...], applied in order after
+            the source, as the command line's ``--set``.
+        base_dir: folder that relative paths in YAML text or a dict start from (a file's
+            paths start from its own folder); the working folder by default.
+
+    Returns:
+        The validated Scenario.
+
+    Raises:
+        ValueError: not a valid scenario, with the message ``airsusp check`` prints
+            (``origin:line:column: key.path: what is wrong, the accepted range and unit``).
+    """
+    if isinstance(source, Scenario):
+        return source.with_overrides(overrides) if overrides else source
+    if isinstance(source, Mapping):
+        return Scenario.from_dict(source, base_dir=_folder(base_dir), overrides=overrides)
+    if isinstance(source, str) and ("\n" in source or "\r" in source):
+        return Scenario.from_yaml(source, base_dir=_folder(base_dir), overrides=overrides)
+    if isinstance(source, (str, os.PathLike)):
+        return Scenario.from_file(os.fspath(source), overrides=overrides)
+    raise TypeError(
+        "load_scenario: expected a path, YAML text, a dict or a Scenario, not "
+        f"{type(source).__name__}"
+    )
+
+
+def simulate(scenario: ScenarioSource, system: str = "active") -> Result:
+    """Simulates one system of a scenario, as ``airsusp run`` does: the same engine, the same
+    metrics. The GIL is released while the engine runs, so simulations in threads run in
+    parallel (and give the same results as one after another).
+
+    Args:
+        scenario: a Scenario, or anything ``load_scenario`` takes (path, YAML text, dict).
+        system: 'active' or 'passive'; the scenario must run it.
+
+    Returns:
+        A Result. A run that reaches a physical limit or fails numerically raises nothing:
+        its ``status``, ``reason`` and ``t_end_s`` say what happened.
+
+    Raises:
+        ValueError: a bad scenario, or a system it does not run.
+    """
+    return _core.simulate(load_scenario(scenario), system)
+
+
+class Report(dict):
+    """The summary of a set of runs: a dict of summary.json's objects by run key
+    ("<scenario>/<system>", e.g. "test2_bump_5cm/active"), equal to what the command line
+    writes to summary.json, with the runs themselves besides.
+
+    Attributes:
+        results: the Result of each run by the same keys, in the order they ran (for each
+            scenario the passive system first, as the thesis' tables).
+        markdown: summary.md: one Table 5.2 per scenario.
+        all_as_expected: whether every run ended as its scenario expected.
+        simulation_seconds: wall time of the simulations [s].
+    """
+
+    results: dict[str, Result]
+    markdown: str
+    all_as_expected: bool
+    simulation_seconds: float
+
+    def __init__(
+        self,
+        summary: Mapping[str, Any],
+        results: Iterable[Result],
+        markdown: str,
+        all_as_expected: bool,
+        simulation_seconds: float,
+    ) -> None:
+        super().__init__(summary)
+        self.results = {r.key: r for r in results}
+        self.markdown = markdown
+        self.all_as_expected = all_as_expected
+        self.simulation_seconds = simulation_seconds
+
+    def __repr__(self) -> str:
+        return (
+            f"<airsusp.Report of {len(self)} runs, "
+            f"{'all' if self.all_as_expected else 'not all'} as expected>"
+        )
+
+
+def run(scenarios: Union[ScenarioSource, Iterable[ScenarioSource]]) -> Report:
+    """Runs every system of every scenario, as ``airsusp run`` does, without writing files.
+
+    Args:
+        scenarios: one scenario or several (each anything ``load_scenario`` takes); their
+            names must differ, as they key the runs.
+
+    Returns:
+        A Report: summary.json's objects by "<scenario>/<system>", with ``results``.
+    """
+    if isinstance(scenarios, (Scenario, Mapping, str, os.PathLike)):
+        scenarios = [scenarios]
+    loaded = [load_scenario(s) for s in scenarios]
+    return Report(*_core._run(loaded))
+
+
+def reproduce(
+    out_dir: Union[str, "os.PathLike[str]", None] = None, *, figures: bool = True
+) -> Report:
+    """Runs the thesis' tests 1, 2, 3a and 3b, active and passive, as ``airsusp reproduce``.
+
+    Args:
+        out_dir: when given, writes there what the command line writes (one CSV per run,
+            summary.json, summary.md, index.html and, with ``figures``, the SVG figures
+            drawn by gnuplot); nothing is written when None.
+        figures: draw the figures into out_dir/figures (needs gnuplot).
+
+    Returns:
+        A Report: ``reproduce()["test2_bump_5cm/active"]`` is that run's object of
+        summary.json (status, t_end_s, max_abs_body_accel_m_s2, max_travel_m, ...).
+    """
+    folder = None if out_dir is None else os.fspath(out_dir)
+    return Report(*_core._reproduce(folder, figures))
+
+
+def plot(
+    results: Any,
+    which: Optional[Iterable[str]] = None,
+    *,
+    thesis: Optional[bool] = None,
+    out_dir: Union[str, "os.PathLike[str]", None] = None,
+    format: str = "svg",
+    figsize: tuple[float, float] = (8.0, 4.5),
+) -> "dict[str, Any]":
+    """Draws, with matplotlib, the figures the command line draws of the same runs.
+
+    For each scenario among the results: body acceleration, travel, dynamic tyre load and
+    road height of every run, pressure and valve command of the active one, and the roll
+    angle where a force acts on the body, passive and active in one plot (as
+    ``airsusp run`` writes into figures/); for the thesis' runs (``reproduce()``) also the
+    thesis' figures 5.4, 5.8-5.10 and 5.12-5.16. Titles, labels, scales and legends are the
+    command line's.
+
+    Args:
+        results: a Result, several (a list, a Report, or a dict of Results).
+        which: names of the figures to draw, as the CLI's file names without ".svg"
+            (e.g. "test2_bump_5cm_travel", "fig5_9_accel_5cm") or by quantity ("travel",
+            "body_accel", "tyre_load", "road", "pressure", "command", "roll"); all when None.
+        thesis: draw the thesis' figures; None: when every run they need is among the
+            results.
+        out_dir: when given, saves each figure there as "<name>.<format>".
+        format: file format of the saved figures ("svg", "png", "pdf", ...).
+        figsize: size of each figure [inch].
+
+    Returns:
+        The matplotlib Figures by name, in the command line's order.
+
+    Raises:
+        ValueError: ``thesis=True`` without the thesis' runs, a name in ``which`` that is no
+            figure, or two results with the same key.
+    """
+    from .plotting import plot as draw
+
+    return draw(results, which, thesis=thesis, out_dir=out_dir, format=format, figsize=figsize)
+
+
+def _folder(base_dir: Union[str, "os.PathLike[str]", None]) -> str:
+    return "." if base_dir is None else os.fspath(base_dir)
