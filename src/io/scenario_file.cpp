@@ -718,6 +718,10 @@ Section<Scenario> scenario_schema() {
                  [](S& s) -> long& { return s.setup.solver.max_steps; }),
       number<S>("max_wall_time_s", "s", "wall-time budget of the run", positive(),
                 [](S& s) -> double& { return s.setup.solver.max_wall_time_s; }),
+      flag<S>("analytic_jacobian",
+              "hand-derived Jacobian where the system has one (passive, sampled active); "
+              "false: CVODE's difference quotients",
+              [](S& s) -> bool& { return s.setup.solver.analytic_jacobian; }),
       number<S>("min_volume_fraction", "", "V / V0 below which the spring has collapsed",
                 open(0, 1), [](S& s) -> double& { return s.setup.min_volume_fraction; }),
   };

@@ -43,6 +43,13 @@ double extrapolated_derivative(const MonotoneCubic& curve, double x) {
   return curve.derivative(x);
 }
 
+/// Value, slope and curvature of extrapolated_value outside (x_0, x_{n−1}).
+MonotoneCubic::Point extrapolated_point(const MonotoneCubic& curve, double x) {
+  if (x == curve.x_front()) return {curve.y().front(), curve.slopes().front(), 0.0};
+  if (x == curve.x_back()) return {curve.y().back(), curve.slopes().back(), 0.0};
+  return {extrapolated_value(curve, x), extrapolated_derivative(curve, x), 0.0};
+}
+
 void check_positive(const char* function, const char* name, double value, const char* unit) {
   if (!std::isfinite(value) || value <= 0.0) {
     throw std::invalid_argument(std::string(function) + ": " + name + " = " + format_number(value) +
@@ -109,6 +116,25 @@ double TabulatedAirSpring::volume_m3(double travel_m) const {
 
 double TabulatedAirSpring::volume_slope_m3_m(double travel_m) const {
   return extrapolated_derivative(volume_, travel_m);
+}
+
+double TabulatedAirSpring::volume_curvature_m3_m2(double travel_m) const {
+  return volume_.second_derivative(travel_m);
+}
+
+AirSpringGeometry TabulatedAirSpring::geometry(double travel_m) const {
+  MonotoneCubic::Point area{};
+  MonotoneCubic::Point volume{};
+  if (travel_m > area_.x_front() && travel_m < area_.x_back()) {
+    // Both curves are on the same travel samples: one interval search for the two.
+    const std::size_t k = area_.interval_of(travel_m);
+    area = area_.evaluate_in(k, travel_m);
+    volume = volume_.evaluate_in(k, travel_m);
+  } else {
+    area = extrapolated_point(area_, travel_m);
+    volume = extrapolated_point(volume_, travel_m);
+  }
+  return {area.value, area.first, volume.value, volume.first, volume.second};
 }
 
 double TabulatedAirSpring::force_N(const GasParams& gas, double pressure_Pa,

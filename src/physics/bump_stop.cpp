@@ -37,6 +37,13 @@ double engagement_fraction(const BumpStopParams& p, double delta) {
   return s * s * (3.0 - 2.0 * s);
 }
 
+/// dg/dδ: 6 s (1 − s) / w on the engagement, 0 elsewhere (the branches of engagement_fraction).
+double engagement_fraction_slope(const BumpStopParams& p, double delta) {
+  if (delta <= 0.0 || delta >= p.engagement_m) return 0.0;
+  const double s = delta / p.engagement_m;
+  return 6.0 * s * (1.0 - s) / p.engagement_m;
+}
+
 /// Penetrations into the extension and compression stops [m] (≤ 0: no contact).
 double extension_penetration(const BumpStopParams& p, double travel_m) {
   return travel_m - p.extension_clearance_m;
@@ -96,6 +103,34 @@ double bump_stop_force_N(const BumpStopParams& p, double travel_m, double travel
            p.damping_N_s_m * engagement_fraction(p, compression) * travel_rate_m_s;
   }
   return 0.0;
+}
+
+double bump_stop_elastic_stiffness_N_m(const BumpStopParams& p, double delta) {
+  if (delta <= 0.0) return 0.0;
+  if (delta < p.engagement_m) {
+    const EngagementCubic c = engagement_cubic(p);
+    return (2.0 * c.a + 3.0 * c.b * delta) * delta;
+  }
+  return p.stiffness_N_m + 3.0 * p.progressive_N_m3 * delta * delta;
+}
+
+BumpStopForceDerivatives bump_stop_force_derivatives(const BumpStopParams& p, double travel_m,
+                                                     double travel_rate_m_s) {
+  const double extension = extension_penetration(p, travel_m);
+  if (extension > 0.0) {
+    // dδ/dζ = +1.
+    return {-bump_stop_elastic_stiffness_N_m(p, extension) -
+                p.damping_N_s_m * engagement_fraction_slope(p, extension) * travel_rate_m_s,
+            -p.damping_N_s_m * engagement_fraction(p, extension)};
+  }
+  const double compression = compression_penetration(p, travel_m);
+  if (compression > 0.0) {
+    // dδ/dζ = −1.
+    return {-bump_stop_elastic_stiffness_N_m(p, compression) +
+                p.damping_N_s_m * engagement_fraction_slope(p, compression) * travel_rate_m_s,
+            -p.damping_N_s_m * engagement_fraction(p, compression)};
+  }
+  return {};
 }
 
 double bump_stop_energy_J(const BumpStopParams& p, double travel_m) {

@@ -85,6 +85,32 @@ double iso6358_mass_flow_kg_s(const Iso6358Params& p, double upstream_Pa, double
          iso6358_flow_function(sigma, p.critical_ratio, p.laminar_ratio);
 }
 
+Iso6358FlowDerivatives iso6358_mass_flow_derivatives(const Iso6358Params& p, double upstream_Pa,
+                                                     double downstream_Pa, double temperature_K,
+                                                     double opening_fraction) {
+  Iso6358FlowDerivatives d;
+  const double high_Pa = std::max(upstream_Pa, downstream_Pa);
+  const double low_Pa = std::min(upstream_Pa, downstream_Pa);
+  if (!(high_Pa > 0.0) || high_Pa == low_Pa) return d;
+  const double direction = upstream_Pa >= downstream_Pa ? 1.0 : -1.0;
+  const double sigma = std::max(low_Pa, 0.0) / high_Pa;
+  const double psi = iso6358_flow_function(sigma, p.critical_ratio, p.laminar_ratio);
+  // A negative lower pressure counts as σ = 0: the flow no longer depends on it.
+  const double psi_slope =
+      low_Pa > 0.0 ? iso6358_flow_function_derivative(sigma, p.critical_ratio, p.laminar_ratio)
+                   : 0.0;
+  const double full_open = choked_conductance_kg_sPa(p, temperature_K, 1.0);
+  const double opening = clipped_opening(opening_fraction);
+  const double d_high = opening * full_open * (psi - sigma * psi_slope);
+  const double d_low = opening * full_open * psi_slope;
+  const bool opening_free = opening_fraction >= 0.0 && opening_fraction <= 1.0;
+  d.d_opening_kg_s = opening_free ? direction * full_open * high_Pa * psi : 0.0;
+  // ṁ = direction · M(P_hi, P_lo): upstream is the higher port when direction = +1.
+  d.d_upstream_kg_sPa = direction * (direction > 0.0 ? d_high : d_low);
+  d.d_downstream_kg_sPa = direction * (direction > 0.0 ? d_low : d_high);
+  return d;
+}
+
 double iso6358_flow_derivative_dsigma(const Iso6358Params& p, double upstream_Pa,
                                       double downstream_Pa, double temperature_K,
                                       double opening_fraction) {

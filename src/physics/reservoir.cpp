@@ -46,6 +46,10 @@ double reservoir_pressure_rate_Pa_s(const ReservoirParams& p, const GasParams& g
          (compressor_kg_s - mass_flow_out_kg_s);
 }
 
+double reservoir_rate_per_flow_Pa_kg(const ReservoirParams& p, const GasParams& gas) {
+  return -gas.polytropic_exponent * gas.gas_constant_J_kgK * gas.temperature_K / p.volume_m3;
+}
+
 bool compressor_state(const ReservoirParams& p, double pressure_Pa, bool was_on) {
   if (pressure_Pa <= p.cut_in_Pa) return true;
   if (pressure_Pa >= p.cut_out_Pa) return false;

@@ -52,12 +52,21 @@ std::array<double, 2> spool_derivatives(const SpoolParams& p, double position_V,
           omega * omega * (target - position_V) - 2.0 * p.damping_ratio * omega * velocity_V_s};
 }
 
+std::array<std::array<double, 2>, 2> spool_jacobian(const SpoolParams& p) {
+  const double omega = 2.0 * std::numbers::pi * p.natural_frequency_Hz;
+  return {{{0.0, 1.0}, {-omega * omega, -2.0 * p.damping_ratio * omega}}};
+}
+
 double spool_opening_fraction(const SpoolParams& p, double position_V) {
   return std::clamp(std::fabs(position_V) / p.max_command_V, 0.0, 1.0);
 }
 
 double clip_opening_V(const SpoolParams& p, double position_V) {
   return std::clamp(position_V, -p.max_command_V, p.max_command_V);
+}
+
+double clip_opening_slope(const SpoolParams& p, double position_V) {
+  return position_V >= -p.max_command_V && position_V <= p.max_command_V ? 1.0 : 0.0;
 }
 
 }  // namespace airsusp::physics

@@ -9,6 +9,9 @@
 #include <stdexcept>
 #include <string>
 
+#include "airsusp/sim/dense_lu_solver.hpp"
+#include "airsusp/sim/fast_nvector.hpp"
+
 namespace airsusp::sim {
 
 namespace {
@@ -16,6 +19,13 @@ namespace {
 int rhs_callback(sunrealtype t, N_Vector y, N_Vector ydot, void* user_data) {
   const auto* system = static_cast<const OdeSystem*>(user_data);
   return system->rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
+}
+
+int jacobian_callback(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, void* user_data,
+                      N_Vector /*tmp1*/, N_Vector /*tmp2*/, N_Vector /*tmp3*/) {
+  const auto* system = static_cast<const OdeSystem*>(user_data);
+  // A dense SUNMatrix stores its columns contiguously: entry (i, j) at data[i + j n].
+  return system->jacobian(t, N_VGetArrayPointer(y), N_VGetArrayPointer(fy), SUNDenseMatrix_Data(J));
 }
 
 int root_callback(sunrealtype t, N_Vector y, sunrealtype* g, void* user_data) {
@@ -44,6 +54,7 @@ struct CvodeIntegrator::Impl {
   SUNMatrix matrix = nullptr;
   SUNLinearSolver solver = nullptr;
   bool initialised = false;
+  bool analytic_jacobian = false;
   std::vector<int> roots_found;
   std::string message;
   IntegratorStats accumulated;  // counters of finished segments
@@ -64,6 +75,10 @@ struct CvodeIntegrator::Impl {
     s.error_test_failures = value;
     CVodeGetNumNonlinSolvConvFails(memory, &value);
     s.nonlinear_failures = value;
+    CVodeGetNumLinRhsEvals(memory, &value);
+    s.jacobian_rhs_evaluations = value;
+    CVodeGetNumLinSolvSetups(memory, &value);
+    s.linear_setups = value;
     sunrealtype h = 0.0;
     CVodeGetLastStep(memory, &h);
     s.last_step_s = h;
@@ -79,8 +94,10 @@ CvodeIntegrator::CvodeIntegrator(const OdeSystem& system, IntegratorOptions opti
     throw std::invalid_argument("IntegratorOptions.abs_tol needs one tolerance per state");
   }
   check(SUNContext_Create(nullptr, &m.context), "SUNContext_Create");
-  m.y = N_VNew_Serial(n, m.context);
-  m.abs_tol = N_VNew_Serial(n, m.context);
+  // Serial vectors with kernels compiled here: Debian's SUNDIALS is built without
+  // optimisation (fast_nvector.hpp). CVODE's internal vectors are clones of y.
+  m.y = new_fast_serial_vector(n, m.context);
+  m.abs_tol = new_fast_serial_vector(n, m.context);
   for (sunindextype i = 0; i < n; ++i) {
     NV_Ith_S(m.y, i) = 0.0;
     NV_Ith_S(m.abs_tol, i) = m.options.abs_tol[static_cast<std::size_t>(i)];
@@ -89,7 +106,7 @@ CvodeIntegrator::CvodeIntegrator(const OdeSystem& system, IntegratorOptions opti
   if (m.memory == nullptr) throw std::runtime_error("CVodeCreate failed");
   check(CVodeSetErrHandlerFn(m.memory, error_callback, &m.message), "CVodeSetErrHandlerFn");
   m.matrix = SUNDenseMatrix(n, n, m.context);
-  m.solver = SUNLinSol_Dense(m.y, m.matrix, m.context);
+  m.solver = new_dense_lu_solver(m.y, m.matrix, m.context);  // dense_lu_solver.hpp
   m.roots_found.assign(static_cast<std::size_t>(system.root_count()), 0);
 }
 
@@ -112,6 +129,8 @@ void CvodeIntegrator::start(double t0, std::span<const double> y0,
     check(CVodeSVtolerances(m.memory, m.options.rel_tol, m.abs_tol), "CVodeSVtolerances");
     check(CVodeSetUserData(m.memory, const_cast<OdeSystem*>(&m.system)), "CVodeSetUserData");
     check(CVodeSetLinearSolver(m.memory, m.solver, m.matrix), "CVodeSetLinearSolver");
+    m.analytic_jacobian = m.options.analytic_jacobian && m.system.has_jacobian();
+    if (m.analytic_jacobian) check(CVodeSetJacFn(m.memory, jacobian_callback), "CVodeSetJacFn");
     check(CVodeSetMaxNumSteps(m.memory, m.options.max_steps_per_advance), "CVodeSetMaxNumSteps");
     check(CVodeSetMaxOrd(m.memory, m.options.max_order), "CVodeSetMaxOrd");
     if (m.options.max_step_s > 0.0)
@@ -128,6 +147,8 @@ void CvodeIntegrator::start(double t0, std::span<const double> y0,
     m.accumulated.jacobian_evaluations += s.jacobian_evaluations;
     m.accumulated.error_test_failures += s.error_test_failures;
     m.accumulated.nonlinear_failures += s.nonlinear_failures;
+    m.accumulated.jacobian_rhs_evaluations += s.jacobian_rhs_evaluations;
+    m.accumulated.linear_setups += s.linear_setups;
     m.accumulated.restarts += 1;
     check(CVodeReInit(m.memory, t0, m.y), "CVodeReInit");
   }
@@ -178,7 +199,10 @@ IntegratorStats CvodeIntegrator::stats() const {
   s.jacobian_evaluations += a.jacobian_evaluations;
   s.error_test_failures += a.error_test_failures;
   s.nonlinear_failures += a.nonlinear_failures;
+  s.jacobian_rhs_evaluations += a.jacobian_rhs_evaluations;
+  s.linear_setups += a.linear_setups;
   s.restarts = a.restarts;
+  s.analytic_jacobian = impl_->analytic_jacobian;
   return s;
 }
 

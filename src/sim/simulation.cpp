@@ -12,6 +12,7 @@
 
 #include "airsusp/control/backstepping_ecu.hpp"
 #include "airsusp/physics/air_spring.hpp"
+#include "airsusp/sim/detail/loop_system.hpp"
 
 namespace airsusp::sim {
 
@@ -149,8 +150,12 @@ class ActiveClosedLoop final : public OdeSystem {
   double valve_command(const double* y) const {
     if (spool_) return physics::clip_opening_V(drive_, y[kSpoolSlot]);
     if (sampled_) return physics::effective_command_V(drive_, held_command_V);
-    const control::BacksteppingOutput law =
-        law_at(y).evaluate(plant_state(y), y[kFilter], adaptation_.band());
+    return law_command(law_at(y).evaluate(plant_state(y), y[kFilter], adaptation_.band()));
+  }
+
+  /// The continuous law's command through the valve drive; NaN where it has none and
+  /// nothing limits it.
+  double law_command(const control::BacksteppingOutput& law) const {
     if (!law.feasible || !std::isfinite(law.command_V)) {
       if (!drive_.saturate) return std::numeric_limits<double>::quiet_NaN();
       return physics::effective_command_V(drive_, law.command_V > 0 ? HUGE_VAL : -HUGE_VAL);
@@ -158,18 +163,33 @@ class ActiveClosedLoop final : public OdeSystem {
     return physics::effective_command_V(drive_, law.command_V);
   }
 
+  /// The spring's geometry at state y; nothing (a recoverable error for the integrator) at a
+  /// non-physical or non-finite state.
+  std::optional<physics::AirSpringGeometry> admissible_geometry(const double* y) const {
+    if (!all_finite(y, size()) || !(y[kPressure] > 0.0)) return std::nullopt;
+    const physics::AirSpringGeometry g =
+        plant_.spring_geometry(y[kBodyPosition] - y[kWheelPosition]);
+    if (!(g.volume_m3 > 0.0)) return std::nullopt;
+    return g;
+  }
+
   int rhs(double t, const double* y, double* ydot) const override {
     const int n = size();
-    if (!all_finite(y, n)) return 1;
+    const std::optional<physics::AirSpringGeometry> geometry = admissible_geometry(y);
+    if (!geometry) return 1;
     const ActiveState x = plant_state(y);
-    const double travel = x[kBodyPosition] - x[kWheelPosition];
-    if (x[kPressure] <= 0.0 || plant_.volume_m3(travel) <= 0.0) {
-      return 1;
+    double command = 0.0;
+    if (sampled_) {
+      command = valve_command(y);
+    } else {
+      // The law once, for both its command and its filter rate.
+      const control::BacksteppingOutput law = law_at(y).evaluate(x, y[kFilter], adaptation_.band());
+      command = law_command(law);
+      ydot[kFilter] = law.filter_rate_m_s;
     }
-    const double command = valve_command(y);
     if (!std::isfinite(command)) return 1;
     const physics::PlantInputs in = plant_inputs(t, y);
-    const ActiveState dx = plant_.derivatives(x, command, in);
+    const ActiveState dx = plant_.derivatives(x, command, in, *geometry);
     for (int i = 0; i < 5; ++i) ydot[i] = dx[static_cast<std::size_t>(i)];
     if (reservoir_) {
       // Only a positive command connects the spring with the reservoir (u < 0 vents to the
@@ -178,15 +198,65 @@ class ActiveClosedLoop final : public OdeSystem {
       ydot[supply_slot_] = physics::reservoir_pressure_rate_Pa_s(
           *reservoir_, plant_.params().gas, y[supply_slot_], drawn, compressor_on);
     }
-    if (!sampled_) {
-      ydot[kFilter] = law_at(y).evaluate(x, y[kFilter], adaptation_.band()).filter_rate_m_s;
-    } else if (spool_) {
+    if (spool_) {
       const auto ds =
           physics::spool_derivatives(drive_, y[kSpoolSlot], y[kSpoolRateSlot], held_command_V);
       ydot[kSpoolSlot] = ds[0];
       ydot[kSpoolRateSlot] = ds[1];
     }
     return all_finite(ydot, n) ? 0 : 1;
+  }
+
+  /// Analytic for the sampled loop only: there the command is held (a constant) or the
+  /// spool's clipped position (a state). The continuous law's command depends on the state
+  /// through the backstepping law and its own derivatives; its Jacobian is left to
+  /// difference quotients (docs/model.md, "Speed").
+  bool has_jacobian() const override { return sampled_; }
+
+  /// The sampled loop's Jacobian: the plant's (ActivePlant::jacobian) in x1..x4, P; the
+  /// valve command's column through the spool's clip (∂u/∂s = clip_opening_slope: 1 inside
+  /// ±umax, 0 beyond); the spool's constant rows; the reservoir's column through the supply
+  /// pressure and its row −(k R T / V_r) ∂ṁ while u > 0 connects it.
+  int jacobian(double t, const double* y, const double* /*f*/, double* J) const override {
+    const int n = size();
+    std::fill(J, J + n * n, 0.0);
+    if (!sampled_) return -1;
+    if (!admissible_geometry(y)) return 1;
+    const ActiveState x = plant_state(y);
+    const double command = valve_command(y);
+    const physics::PlantInputs in = plant_inputs(t, y);
+    const physics::ActivePlantJacobian plant = plant_.jacobian(x, command, in);
+    const auto at = [&](int row, int column) -> double& { return J[row + column * n]; };
+    for (int i = 0; i < 5; ++i) {
+      for (int j = 0; j < 5; ++j) {
+        at(i, j) = plant.d_state[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)];
+      }
+    }
+    const double clip_slope = spool_ ? physics::clip_opening_slope(drive_, y[kSpoolSlot]) : 0.0;
+    if (spool_) {
+      for (int i = 0; i < 5; ++i) {
+        at(i, kSpoolSlot) = plant.d_command[static_cast<std::size_t>(i)] * clip_slope;
+      }
+      const auto ds = physics::spool_jacobian(drive_);
+      at(kSpoolSlot, kSpoolSlot) = ds[0][0];
+      at(kSpoolSlot, kSpoolRateSlot) = ds[0][1];
+      at(kSpoolRateSlot, kSpoolSlot) = ds[1][0];
+      at(kSpoolRateSlot, kSpoolRateSlot) = ds[1][1];
+    }
+    if (reservoir_) {
+      const int r = supply_slot_;
+      for (int i = 0; i < 5; ++i) {
+        at(i, r) = plant.d_supply_pressure[static_cast<std::size_t>(i)];
+      }
+      if (command > 0.0) {
+        const double per_flow =
+            physics::reservoir_rate_per_flow_Pa_kg(*reservoir_, plant_.params().gas);
+        at(r, kPressure) = per_flow * plant.mass_flow.d_spring_pressure_kg_sPa;
+        at(r, r) = per_flow * plant.mass_flow.d_supply_pressure_kg_sPa;
+        if (spool_) at(r, kSpoolSlot) = per_flow * plant.mass_flow.d_command_kg_sV * clip_slope;
+      }
+    }
+    return all_finite(J, n * n) ? 0 : 1;
   }
 
   int roots(double, const double* y, double* g) const override {
@@ -250,6 +320,15 @@ class PassiveLoop final : public OdeSystem {
     for (int i = 0; i < 4; ++i) ydot[i] = dx[static_cast<std::size_t>(i)];
     return all_finite(ydot, 4) ? 0 : 1;
   }
+  bool has_jacobian() const override { return true; }
+  /// PassivePlant::jacobian: constant, but for the bump stops' force while touched.
+  int jacobian(double, const double* y, const double*, double* J) const override {
+    const physics::PassivePlantJacobian j = plant_.jacobian({y[0], y[1], y[2], y[3]});
+    for (std::size_t row = 0; row < 4; ++row) {
+      for (std::size_t column = 0; column < 4; ++column) J[row + 4 * column] = j[row][column];
+    }
+    return all_finite(J, 16) ? 0 : 1;
+  }
   const physics::PassivePlant& plant() const { return plant_; }
   SegmentInputs inputs;
 
@@ -275,6 +354,7 @@ IntegratorOptions integrator_options(const SolverOptions& s, const ActiveClosedL
   IntegratorOptions o;
   o.rel_tol = s.rel_tol;
   o.max_order = s.max_order;
+  o.analytic_jacobian = s.analytic_jacobian;
   o.abs_tol = {s.abs_tol_position_m, s.abs_tol_velocity_m_s, s.abs_tol_position_m,
                s.abs_tol_velocity_m_s};
   if (!active) return o;
@@ -347,7 +427,8 @@ class Runner {
     long next_ecu = 0;
     if (sampled) {
       std::fill(delayed_.begin(), delayed_.end(), ActiveClosedLoop::plant_state(y.data()));
-      if (!ecu_update(t, y)) return finish(t);
+      bool changed = false;
+      if (!ecu_update(t, y, changed)) return finish(t);
       next_ecu = 1;
     }
     restart(t, y);
@@ -385,9 +466,10 @@ class Runner {
         if (!handle_roots(t, y)) return finish(t);
         continue;
       }
+      bool command_changed = false;
       if (t == t_ecu && t < duration) {
         // The new command holds from this instant: decide it before recording the sample.
-        if (!ecu_update(t, y)) return finish(t);
+        if (!ecu_update(t, y, command_changed)) return finish(t);
         ++next_ecu;
       }
       if (t == t_sample) {
@@ -396,12 +478,19 @@ class Runner {
         ++next_sample;
       }
       if (t == t_stop && t < duration) {
-        if (next_break < breakpoints.size() && t == breakpoints[next_break]) ++next_break;
+        // A stop that is only an ECU sample whose command reaches the valve unchanged (e.g.
+        // held at the saturation) is no discontinuity: integrate on without a restart.
+        bool discontinuity = t != t_ecu || command_changed;
+        if (next_break < breakpoints.size() && t == breakpoints[next_break]) {
+          ++next_break;
+          discontinuity = true;
+        }
         if (t == deadline) {
           const double travel = y[kBodyPosition] - y[kWheelPosition];
           if (adaptation_.on_deadline(travel, t)) log_mode(t);
+          discontinuity = true;
         }
-        restart(t, y);
+        if (discontinuity) restart(t, y);
       }
     }
     return finish(t);
@@ -499,8 +588,10 @@ class Runner {
   }
 
   /// One ECU sample at t: measure (late and noisy as set), run the controller, hold its
-  /// command. Returns false (and ends the run) when the command cannot be applied.
-  bool ecu_update(double t, const std::vector<double>& y) {
+  /// command. Returns false (and ends the run) when the command cannot be applied. Sets
+  /// `changed` when the command that reaches the valve (saturated, dead band) is not the one
+  /// held before, i.e. the right-hand side changes at t.
+  bool ecu_update(double t, const std::vector<double>& y, bool& changed) {
     const ActiveState truth = ActiveClosedLoop::plant_state(y.data());
     delayed_[delay_head_] = truth;
     delay_head_ = (delay_head_ + 1) % delayed_.size();
@@ -524,7 +615,10 @@ class Runner {
                       controller_->name(), u, t, truth[kPressure] / 1e5, setup_.inversion_limit_V));
       return false;
     }
-    active_->held_command_V = std::isfinite(u) ? u : (u > 0 ? HUGE_VAL : -HUGE_VAL);
+    const double held = std::isfinite(u) ? u : (u > 0 ? HUGE_VAL : -HUGE_VAL);
+    const double before = physics::effective_command_V(setup_.valve_drive, active_->held_command_V);
+    changed = physics::effective_command_V(setup_.valve_drive, held) != before;
+    active_->held_command_V = held;
     if (decision.road_mode != last_decision_.road_mode) {
       result_.mode_switches.push_back({t, decision.road_mode});
     }
@@ -710,11 +804,50 @@ class Runner {
   bool finished_ = false;
 };
 
+/// A loop system with the road adaptation it refers to (detail::make_loop_system).
+class ProbedLoop final : public OdeSystem {
+ public:
+  ProbedLoop(const RunSetup& setup, const detail::LoopConditions& conditions)
+      : adaptation_(setup.adaptation) {
+    if (setup.system == SuspensionSystem::kActive) {
+      auto active = std::make_unique<ActiveClosedLoop>(setup, adaptation_);
+      active->held_command_V = conditions.held_command_V;
+      active->compressor_on = conditions.compressor_on;
+      system_ = std::move(active);
+    } else {
+      system_ = std::make_unique<PassiveLoop>(setup);
+    }
+  }
+  int size() const override { return system_->size(); }
+  int root_count() const override { return system_->root_count(); }
+  int rhs(double t, const double* y, double* ydot) const override {
+    return system_->rhs(t, y, ydot);
+  }
+  int roots(double t, const double* y, double* g) const override { return system_->roots(t, y, g); }
+  bool has_jacobian() const override { return system_->has_jacobian(); }
+  int jacobian(double t, const double* y, const double* f, double* J) const override {
+    return system_->jacobian(t, y, f, J);
+  }
+
+ private:
+  control::RoadAdaptation adaptation_;
+  std::unique_ptr<OdeSystem> system_;
+};
+
 }  // namespace
 
 RunResult simulate(const RunSetup& setup, const SampleFn& on_sample) {
   Runner runner(setup, on_sample);
   return runner.run();
 }
+
+namespace detail {
+
+std::unique_ptr<OdeSystem> make_loop_system(const RunSetup& setup,
+                                            const LoopConditions& conditions) {
+  return std::make_unique<ProbedLoop>(setup, conditions);
+}
+
+}  // namespace detail
 
 }  // namespace airsusp::sim

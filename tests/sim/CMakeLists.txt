@@ -1,3 +1,6 @@
 # Tests of include/airsusp/sim
 airsusp_add_test(sim_simulation_test simulation_test.cpp)
 airsusp_add_test(sim_reservoir_run_test reservoir_run_test.cpp)
+airsusp_add_test(sim_fast_nvector_test fast_nvector_test.cpp)
+airsusp_add_test(sim_jacobian_test jacobian_test.cpp)
+airsusp_add_test(sim_ecu_restart_test ecu_restart_test.cpp)

@@ -14,6 +14,23 @@ struct AirSpringParams {
   double max_pressure_Pa = 8.0e5;     ///< upper end of the datasheet working range, absolute [Pa]
 };
 
+/// The shape of an air spring at one travel: effective area, volume and their slopes, what
+/// the plant's force, pressure rate and their derivatives need.
+struct AirSpringGeometry {
+  double area_m2 = 0.0;                 ///< A(ζ) [m²]
+  double area_slope_m2_m = 0.0;         ///< dA/dζ [m²/m]
+  double volume_m3 = 0.0;               ///< V(ζ) [m³]
+  double volume_slope_m3_m = 0.0;       ///< dV/dζ [m³/m]
+  double volume_curvature_m3_m2 = 0.0;  ///< d²V/dζ² [m³/m²]
+};
+
+/// The constant-area spring's geometry: A, 0, V0 + A ζ, A, 0.
+inline AirSpringGeometry air_spring_geometry(const AirSpringParams& spring, double travel_m) {
+  return {spring.effective_area_m2, 0.0,
+          spring.static_volume_m3 + spring.effective_area_m2 * travel_m, spring.effective_area_m2,
+          0.0};
+}
+
 /// Volume at suspension travel ζ [m] (positive = extension): V = V0 + A ζ [3.5], in m³.
 inline double air_spring_volume_m3(const AirSpringParams& spring, double travel_m) {
   return spring.static_volume_m3 + spring.effective_area_m2 * travel_m;

@@ -14,6 +14,7 @@
 
 #include <vector>
 
+#include "airsusp/physics/air_spring.hpp"
 #include "airsusp/physics/gas.hpp"
 #include "airsusp/physics/interpolation.hpp"
 
@@ -50,6 +51,15 @@ class TabulatedAirSpring {
   double volume_m3(double travel_m) const;
   /// dV/dζ [m³/m].
   double volume_slope_m3_m(double travel_m) const;
+
+  /// d²V/dζ² [m³/m²] of the cubic of the interval ζ lies in (the interpolant is C¹, so the
+  /// curvature jumps at the inner points, where this is the right-hand value); 0 outside the
+  /// table (linear extrapolation) and at its two ends.
+  double volume_curvature_m3_m2(double travel_m) const;
+
+  /// A, dA/dζ, V, dV/dζ and d²V/dζ² at travel ζ with one interval search per curve: the
+  /// values of the functions above.
+  AirSpringGeometry geometry(double travel_m) const;
 
   /// Force on the body [N], positive up: F = (P − Patm) A(ζ), P absolute [Pa], Patm =
   /// gas.atmospheric_pressure_Pa.

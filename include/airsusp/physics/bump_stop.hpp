@@ -52,6 +52,27 @@ double bump_stop_elastic_force_N(const BumpStopParams& params, double penetratio
 /// extension) and travel rate ζ' [m/s]; zero for −c_c ≤ ζ ≤ c_e. See the header comment.
 double bump_stop_force_N(const BumpStopParams& params, double travel_m, double travel_rate_m_s);
 
+/// Slope of the elastic force dF_el/dδ [N/m] at penetration δ [m]: 2 a δ + 3 b δ² on the
+/// engagement [0, w), k + 3 k3 δ² beyond, 0 for δ ≤ 0 (the branches of
+/// bump_stop_elastic_force_N; continuous, as F_el is C¹).
+double bump_stop_elastic_stiffness_N_m(const BumpStopParams& params, double penetration_m);
+
+/// Partial derivatives of bump_stop_force_N.
+struct BumpStopForceDerivatives {
+  double d_travel_N_m = 0.0;         ///< ∂F/∂ζ [N/m]
+  double d_travel_rate_N_s_m = 0.0;  ///< ∂F/∂ζ' [N·s/m]
+};
+
+/// The derivatives of bump_stop_force_N at travel ζ and rate ζ', on the branch it evaluates.
+/// With δ the penetration of the touched stop, F_el' = bump_stop_elastic_stiffness_N_m and
+/// g' = 6 s (1 − s) / w (s = δ/w, on the engagement; 0 beyond):
+///   extension (δ = ζ − c_e > 0):    ∂F/∂ζ = −F_el'(δ) − c g'(δ) ζ',   ∂F/∂ζ' = −c g(δ),
+///   compression (δ = −ζ − c_c > 0): ∂F/∂ζ = −F_el'(δ) + c g'(δ) ζ',   ∂F/∂ζ' = −c g(δ),
+/// and 0 without contact. Continuous in ζ wherever w > 0 (F is C¹); with w = 0 the slope
+/// jumps at contact and the one of the side evaluated (no contact at δ = 0) is returned.
+BumpStopForceDerivatives bump_stop_force_derivatives(const BumpStopParams& params, double travel_m,
+                                                     double travel_rate_m_s);
+
 /// Elastic energy stored in the stops [J] at travel ζ [m]: E = ∫₀^δ F_el, so that the
 /// elastic part of bump_stop_force_N is −dE/dζ. Zero inside the clearances.
 double bump_stop_energy_J(const BumpStopParams& params, double travel_m);

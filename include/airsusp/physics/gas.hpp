@@ -19,6 +19,14 @@ double critical_pressure_ratio(double polytropic_exponent);
 /// Continuous at σ = b, zero at σ = 1 (erratum 1 of SPEC §1). σ = P_down / P_up in [0, 1].
 double flow_function(double pressure_ratio, double polytropic_exponent);
 
+/// dφ/dσ [-] of flow_function, on the branch flow_function evaluates: 0 in choked flow
+/// (σ ≤ b, φ constant), and on b < σ < 1
+///   φ' = ((2/k) σ^(2/k − 1) − ((k+1)/k) σ^(1/k)) / (2 φ),
+/// which is 0 at σ = b too (b is where the isentropic flow peaks, so φ is C¹ there but not
+/// C²) and tends to −∞ as σ → 1 (the flow's infinite slope at zero pressure difference);
+/// −∞ at σ = 1 itself, 0 above it.
+double flow_function_derivative(double pressure_ratio, double polytropic_exponent);
+
 /// Value of the flow function in choked flow: sqrt((k−1)/2) (2/(k+1))^((k+1)/(2(k−1))).
 double choked_flow_function(double polytropic_exponent);
 

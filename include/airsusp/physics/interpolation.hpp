@@ -78,6 +78,48 @@ class MonotoneCubic {
            slope_[k] * (3.0 * s2 - 4.0 * s + 1.0) + slope_[k + 1] * (3.0 * s2 - 2.0 * s);
   }
 
+  /// d²p/dx² of the cubic of the interval x lies in (x_k ≤ x < x_{k+1}); 0 outside
+  /// (x_0, x_{n−1}). p is only C¹: p'' jumps at the inner samples, where this is the
+  /// right-hand value.
+  double second_derivative(double x) const {
+    if (x <= x_.front() || x >= x_.back()) return 0.0;
+    return evaluate(x).second;
+  }
+
+  /// p, dp/dx and d²p/dx² at x with one interval search: the values of value, derivative and
+  /// second_derivative.
+  struct Point {
+    double value;
+    double first;
+    double second;
+  };
+  Point evaluate(double x) const {
+    if (x <= x_.front()) return {y_.front(), 0.0, 0.0};
+    if (x >= x_.back()) return {y_.back(), 0.0, 0.0};
+    return evaluate_in(interval(x), x);
+  }
+
+  /// k with x_k ≤ x < x_{k+1}, for x_0 < x < x_{n−1}: the interval evaluate_in needs.
+  std::size_t interval_of(double x) const { return interval(x); }
+
+  /// evaluate(x) for x_0 < x < x_{n−1} in the known interval k (interval_of(x), or that of a
+  /// curve on the same samples): one search serves several curves.
+  Point evaluate_in(std::size_t k, double x) const {
+    const double h = x_[k + 1] - x_[k];
+    const double s = (x - x_[k]) / h;
+    const double s2 = s * s;
+    const double s3 = s2 * s;
+    return {
+        y_[k] * (2.0 * s3 - 3.0 * s2 + 1.0) + h * slope_[k] * (s3 - 2.0 * s2 + s) +
+            y_[k + 1] * (-2.0 * s3 + 3.0 * s2) + h * slope_[k + 1] * (s3 - s2),
+        (y_[k] * (6.0 * s2 - 6.0 * s) + y_[k + 1] * (-6.0 * s2 + 6.0 * s)) / h +
+            slope_[k] * (3.0 * s2 - 4.0 * s + 1.0) + slope_[k + 1] * (3.0 * s2 - 2.0 * s),
+        ((y_[k] - y_[k + 1]) * (12.0 * s - 6.0) / h + slope_[k] * (6.0 * s - 4.0) +
+         slope_[k + 1] * (6.0 * s - 2.0)) /
+            h,
+    };
+  }
+
   const std::vector<double>& x() const { return x_; }
   const std::vector<double>& y() const { return y_; }
   /// Slopes d_k at the samples.

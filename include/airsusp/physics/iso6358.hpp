@@ -68,6 +68,26 @@ double iso6358_flow_function_derivative(double pressure_ratio, double critical_r
 double iso6358_mass_flow_kg_s(const Iso6358Params& params, double upstream_Pa, double downstream_Pa,
                               double temperature_K, double opening_fraction);
 
+/// Partial derivatives of iso6358_mass_flow_kg_s, on the branch it evaluates.
+struct Iso6358FlowDerivatives {
+  double d_upstream_kg_sPa = 0.0;    ///< ∂ṁ/∂(upstream_Pa) [kg/(s·Pa)]
+  double d_downstream_kg_sPa = 0.0;  ///< ∂ṁ/∂(downstream_Pa) [kg/(s·Pa)]
+  double d_opening_kg_s = 0.0;       ///< ∂ṁ/∂(opening_fraction) [kg/s]; 0 outside [0, 1]
+};
+
+/// The derivatives of iso6358_mass_flow_kg_s in its pressures and opening. With the higher
+/// pressure P_hi, the lower P_lo, σ = P_lo / P_hi and the flow magnitude
+/// M = f G P_hi ψ(σ) (G = C ρ0 sqrt(T0/T)):
+///   ∂M/∂P_hi = f G (ψ − σ ψ'),   ∂M/∂P_lo = f G ψ',   ∂M/∂f = G P_hi ψ (0 where f is clipped),
+/// signed by the direction (ṁ = +M when upstream_Pa is the higher, else −M with the roles
+/// of the ports swapped). ψ' is iso6358_flow_function_derivative: 0 in choked flow, the
+/// ellipse's slope, and the laminar slope on [σ_lam, 1]. Zero for equal pressures (where the
+/// laminar region makes the flow C¹: the derivative is then ±G_lam, not returned) and when
+/// the higher pressure is not positive.
+Iso6358FlowDerivatives iso6358_mass_flow_derivatives(const Iso6358Params& params,
+                                                     double upstream_Pa, double downstream_Pa,
+                                                     double temperature_K, double opening_fraction);
+
 /// ∂|ṁ|/∂σ [kg/s] at a fixed higher pressure P_hi = max(upstream_Pa, downstream_Pa),
 /// temperature and opening, σ = P_lo / P_hi: f C ρ0 P_hi sqrt(T0/T) dψ/dσ (≤ 0). The chain
 /// rule gives ∂|ṁ|/∂P_lo = (∂|ṁ|/∂σ) / P_hi. At σ_lam it is the laminar side's slope.

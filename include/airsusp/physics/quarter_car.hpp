@@ -61,6 +61,18 @@ enum StateIndex : int {
 using ActiveState = std::array<double, 5>;
 using PassiveState = std::array<double, 4>;
 
+/// ∂ẋ/∂x of ActivePlant::derivatives, and its derivatives in the plant's two other
+/// variables: the valve command and the supply pressure (a reservoir's, a state of its own).
+struct ActivePlantJacobian {
+  std::array<ActiveState, 5> d_state{};  ///< d_state[i][j] = ∂ẋ_i/∂x_j
+  ActiveState d_command{};               ///< ∂ẋ/∂u [per V]
+  ActiveState d_supply_pressure{};       ///< ∂ẋ/∂Ps [per Pa]
+  ValveFlowDerivatives mass_flow;        ///< ∂ṁ/∂u, ∂ṁ/∂P, ∂ṁ/∂Ps
+};
+
+/// ∂ẋ/∂x of PassivePlant::derivatives: d_state[i][j] = ∂ẋ_i/∂x_j.
+using PassivePlantJacobian = std::array<PassiveState, 4>;
+
 /// Inputs from the environment at one instant.
 struct PlantInputs {
   double road_m = 0.0;        ///< road height r under the tyre [m]
@@ -94,8 +106,37 @@ class ActivePlant {
   /// P' = (k R T / V) ṁ(u, P) − (k P / V) A ζ'.
   ActiveState derivatives(const ActiveState& x, double command_V, const PlantInputs& in) const;
 
+  /// The same with the spring's geometry at x's travel given, spring_geometry(x1 − x3), for
+  /// a caller that needs it too (e.g. to check the volume first).
+  ActiveState derivatives(const ActiveState& x, double command_V, const PlantInputs& in,
+                          const AirSpringGeometry& geometry) const;
+
   /// Mass flow into the air spring [kg/s] at command u and the inputs' supply pressure.
   double mass_flow_kg_s(const ActiveState& x, double command_V, const PlantInputs& in) const;
+
+  /// The Jacobian of `derivatives` at (x, u, inputs), derived by hand. With ζ = x1 − x3,
+  /// ζ' = x2 − x4, the suspension force F(ζ, ζ', P) of suspension_force_N and its partials
+  ///   F_ζ = −Ka + (P − Patm) A'(ζ) + ∂F_stop/∂ζ,  F_ζ' = −Ca + ∂F_stop/∂ζ',  F_P = A(ζ)
+  /// (A' = 0 for the constant area), the rows are ẋ1: (0 1 0 0 0), ẋ3: (0 0 0 1 0),
+  ///   ẋ2 = (F + F_d)/Mb:            (F_ζ, F_ζ', −F_ζ, −F_ζ', F_P) / Mb,
+  ///   ẋ4 = (−F − Kt (x3 − r))/Mus:  (−F_ζ, −F_ζ', F_ζ − Kt, F_ζ', −F_P) / Mus,
+  /// and for P' = (k R T ṁ − k P V' ζ') / V, with ṁ_P = ∂ṁ/∂P (valve_mass_flow_derivatives),
+  ///   ∂P'/∂ζ = −(k P V'' ζ' + P' V') / V,  ∂P'/∂ζ' = −k P V' / V,
+  ///   ∂P'/∂P = (k R T ṁ_P − k V' ζ') / V,  ∂P'/∂u = k R T ṁ_u / V,  ∂P'/∂Ps = k R T ṁ_Ps / V
+  /// (V' = A, V'' = 0 for the constant area; the table's V'' is one-sided at its points).
+  /// Where a function has a kink — the bump stops' contact without engagement, the flow's
+  /// choked/subsonic boundary (C¹, but not C²) — it is the derivative of the branch the
+  /// right-hand side evaluates. The road and the body force enter additively: no
+  /// state dependence.
+  ActivePlantJacobian jacobian(const ActiveState& x, double command_V, const PlantInputs& in) const;
+
+  /// ∂ṁ of mass_flow_kg_s in u, P and the inputs' supply pressure (valve_mass_flow_derivatives).
+  ValveFlowDerivatives mass_flow_derivatives(const ActiveState& x, double command_V,
+                                             const PlantInputs& in) const;
+
+  /// The air spring's area, volume and their slopes at travel ζ [m]: the table's, or the
+  /// constant area's (air_spring_geometry).
+  AirSpringGeometry spring_geometry(double travel_m) const;
 
   /// Suspension force on the body [N] (spring, damper, pressure and bump stops, without F_d):
   /// −Ka ζ − Ca ζ' + (P − Patm) A(ζ) − (P0 − Patm) A(0) + F_stop; with a constant area the
@@ -106,8 +147,13 @@ class ActivePlant {
   double volume_m3(double travel_m) const;
 
  private:
+  /// suspension_force_N with the spring's geometry at the state's travel given.
+  double suspension_force_N(const ActiveState& x, const AirSpringGeometry& geometry) const;
+
   ActivePlantParams params_;
   double static_pressure_Pa_;
+  /// (P0 − Patm) A(0) [N]: the table's pressure force at rest, which gravity cancels.
+  double static_table_force_N_ = 0.0;
 };
 
 /// The passive reference plant [2.1, 2.2].
@@ -117,6 +163,13 @@ class PassivePlant {
   const PassivePlantParams& params() const { return params_; }
 
   PassiveState derivatives(const PassiveState& x, const PlantInputs& in) const;
+
+  /// The Jacobian of `derivatives` at x (the inputs enter additively). With the suspension
+  /// force F = −K_pas ζ − Ca ζ' + F_stop(ζ, ζ'), F_ζ = −K_pas + ∂F_stop/∂ζ and F_ζ' = −Ca +
+  /// ∂F_stop/∂ζ' (bump_stop_force_derivatives), the rows are (0 1 0 0),
+  /// (F_ζ, F_ζ', −F_ζ, −F_ζ') / Mb, (0 0 0 1), (−F_ζ, −F_ζ', F_ζ − Kt, F_ζ') / Mus: constant
+  /// (the model is linear) unless a bump stop is touched.
+  PassivePlantJacobian jacobian(const PassiveState& x) const;
 
   /// Mechanical energy of the deviation from equilibrium [J]: kinetic plus spring and tyre.
   double energy_J(const PassiveState& x, double road_m) const;

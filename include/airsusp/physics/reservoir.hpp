@@ -47,6 +47,10 @@ double reservoir_pressure_rate_Pa_s(const ReservoirParams& params, const GasPara
                                     double pressure_Pa, double mass_flow_out_kg_s,
                                     bool compressor_on);
 
+/// ∂P'/∂ṁ_out of reservoir_pressure_rate_Pa_s [Pa/kg]: −k R T / V_r. The rate is linear in
+/// the flow drawn and does not depend on the pressure, so this is its whole Jacobian.
+double reservoir_rate_per_flow_Pa_kg(const ReservoirParams& params, const GasParams& gas);
+
 /// The compressor's state after seeing `pressure_Pa` [Pa, absolute], given whether it was
 /// running: on if P ≤ cut_in, off if P ≥ cut_out, else unchanged (`was_on`).
 bool compressor_state(const ReservoirParams& params, double pressure_Pa, bool was_on);

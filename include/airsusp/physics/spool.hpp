@@ -54,6 +54,10 @@ double effective_command_V(const SpoolParams& params, double command_V);
 std::array<double, 2> spool_derivatives(const SpoolParams& params, double position_V,
                                         double velocity_V_s, double command_V);
 
+/// ∂{s', s''}/∂{s, s'} of spool_derivatives, row-major: [[0, 1], [−ωn², −2 ζ ωn]]. The
+/// command is held between samples, so its saturation and dead band add no state dependence.
+std::array<std::array<double, 2>, 2> spool_jacobian(const SpoolParams& params);
+
 /// Opening fraction of the valve [-] at spool position s [V]: clamp(|s| / umax, 0, 1).
 double spool_opening_fraction(const SpoolParams& params, double position_V);
 
@@ -61,5 +65,9 @@ double spool_opening_fraction(const SpoolParams& params, double position_V);
 /// and |result| / umax = spool_opening_fraction(s), so it can be handed to the orifice model
 /// (valve_mass_flow_kg_s, whose opening is |u| / umax and not saturated) as the command.
 double clip_opening_V(const SpoolParams& params, double position_V);
+
+/// d clip_opening_V/ds [-]: 1 for −umax ≤ s ≤ umax (where the clamp returns s itself), 0
+/// beyond, where the opening is full and no longer moves with the spool.
+double clip_opening_slope(const SpoolParams& params, double position_V);
 
 }  // namespace airsusp::physics

@@ -34,6 +34,29 @@ ValvePath valve_path(const ValveParams& valve, const GasParams& gas, double comm
 double valve_mass_flow_kg_s(const ValveParams& valve, const GasParams& gas, double command_V,
                             double spring_pressure_Pa);
 
+/// Partial derivatives of valve_mass_flow_kg_s, on the branch it evaluates.
+struct ValveFlowDerivatives {
+  double d_command_kg_sV = 0.0;           ///< ∂ṁ/∂u [kg/(s·V)]
+  double d_spring_pressure_kg_sPa = 0.0;  ///< ∂ṁ/∂P, P the spring's absolute pressure
+  double d_supply_pressure_kg_sPa = 0.0;  ///< ∂ṁ/∂Ps (zero while u < 0: venting path)
+};
+
+/// The derivatives of valve_mass_flow_kg_s in the command, the spring's pressure and the
+/// supply pressure. With `other` the pressure of the port the command's sign opens (Ps for
+/// u ≥ 0, Patm for u < 0), the flow magnitude M = K(u) P_up Φ(σ), σ = P_down / P_up, gives
+///   ∂M/∂P_up = K (Φ − σ Φ'),   ∂M/∂P_down = K Φ',
+/// and ṁ = +M with P_up = other, P_down = P when air flows in (other > P), ṁ = −M with the
+/// roles swapped when it flows out (other < P: venting, or the flow reversed into a supply
+/// below the spring's pressure). Orifice [3.13–3.16]: K = Amax |u| C0 / umax, Φ = φ and Φ' =
+/// flow_function_derivative (0 when choked, so a choked flow depends on P_up only), and
+/// ∂ṁ/∂u = ṁ / u (linear in |u|: the gain G of valve_flow_gain_kg_sV). ISO 6358: the
+/// derivatives of iso6358_mass_flow_derivatives with the opening f = |u| / umax (∂f/∂u =
+/// sign(u) / umax up to full opening, 0 beyond). At u = 0 the flow is 0 and ∂ṁ/∂u is the
+/// supply side's (u ≥ 0 picks the supply path). Where the two pressures are equal the flow
+/// has an infinite (orifice) or laminar slope in P; all three are returned as 0 there.
+ValveFlowDerivatives valve_mass_flow_derivatives(const ValveParams& valve, const GasParams& gas,
+                                                 double command_V, double spring_pressure_Pa);
+
 /// Flow gain G [kg/(s V)] such that ṁ = G u for a command of the sign of `command_sign`:
 /// G = Amax P_up C0 φ(σ) / umax, signed by the flow direction; zero with no pressure difference.
 double valve_flow_gain_kg_sV(const ValveParams& valve, const GasParams& gas, double command_sign,

@@ -1,7 +1,9 @@
 #pragma once
 /// SUNDIALS CVODE (variable-order BDF, Newton iteration, dense direct linear solver)
 /// behind a small interface: start or restart at a state, advance to an output time
-/// without stepping past a stop time, report roots and failures.
+/// without stepping past a stop time, report roots and failures. The Newton matrix uses the
+/// system's analytic Jacobian where it has one (OdeSystem::has_jacobian), else CVODE's
+/// difference quotients.
 
 #include <memory>
 #include <span>
@@ -18,6 +20,8 @@ struct IntegratorOptions {
   long max_steps_per_advance = 20000;  ///< CVODE's mxstep for one `advance` call
   int max_order = 5;                   ///< BDF order limit (1..5)
   double max_step_s = 0.0;             ///< 0: no limit
+  /// Use the system's analytic Jacobian if it has one; false: difference quotients always.
+  bool analytic_jacobian = true;
 };
 
 /// Counters of one integrator, summed over restarts.
@@ -25,10 +29,15 @@ struct IntegratorStats {
   long steps = 0;
   long rhs_evaluations = 0;
   long jacobian_evaluations = 0;
+  /// Right-hand sides spent on difference-quotient Jacobians (n per Jacobian; 0 with an
+  /// analytic one). Not counted in rhs_evaluations.
+  long jacobian_rhs_evaluations = 0;
+  long linear_setups = 0;  ///< factorisations of the Newton matrix I − γ J
   long error_test_failures = 0;
   long nonlinear_failures = 0;
   long restarts = 0;
   double last_step_s = 0.0;
+  bool analytic_jacobian = false;  ///< the system's analytic Jacobian was used
 };
 
 enum class AdvanceOutcome { kReached, kRoot, kFailure };

@@ -33,6 +33,10 @@ struct SolverOptions {
   int max_order = 5;
   long max_steps = 2'000'000;     ///< over the whole run
   double max_wall_time_s = 60.0;  ///< backstop on the whole run
+  /// The hand-derived Jacobian where the system has one (the passive car and the sampled
+  /// active loop; the continuous thesis loop always uses difference quotients); false: CVODE's
+  /// difference quotients everywhere.
+  bool analytic_jacobian = true;
 };
 
 /// The ECU that runs a controller in discrete time (SPEC §7): rate, zero-order hold on the
