@@ -3,8 +3,10 @@
 #include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
+#include <cstdint>
 #include <cstdio>
 #include <exception>
+#include <filesystem>
 #include <set>
 #include <sstream>
 #include <string>
@@ -13,6 +15,7 @@
 #include "airsusp/experiments/compare.hpp"
 #include "airsusp/experiments/reproduce.hpp"
 #include "airsusp/experiments/run_scenarios.hpp"
+#include "airsusp/experiments/sweep.hpp"
 #include "airsusp/io/scenario_file.hpp"
 #include "progress_bar.hpp"
 
@@ -64,6 +67,25 @@ std::vector<airsusp::sim::Scenario> load_all(const std::vector<std::string>& fil
   return scenarios;
 }
 
+/// Creates `dir` when missing; on failure afterwards, `undo` removes it again if it is still
+/// empty, so bad input leaves nothing behind.
+struct CreatedFolder {
+  explicit CreatedFolder(const std::filesystem::path& dir)
+      : path(dir), created(std::filesystem::create_directories(dir)) {}
+  void undo() const {
+    std::error_code ec;
+    if (created) std::filesystem::remove(path, ec);  // removes an empty folder only
+  }
+  std::filesystem::path path;
+  bool created;
+};
+
+void print_sweep_end(const airsusp::experiments::SweepReport& report, const std::string& what,
+                     const std::string& out_dir) {
+  std::fputs(report.markdown.c_str(), stdout);
+  fmt::print("\n{}; written to {}\n", what, out_dir);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -76,7 +98,8 @@ int main(int argc, char** argv) {
       "  airsusp defaults > my.yaml                 # every key, default and unit\n"
       "  airsusp run my.yaml --out out              # run a scenario\n"
       "  airsusp run my.yaml --set road.type=iso8608 --set road.speed_m_s=25\n"
-      "  airsusp check scenarios/*.yaml             # validate only");
+      "  airsusp check scenarios/*.yaml             # validate only\n"
+      "  airsusp sweep my.yaml --vary air_spring.stiffness_N_m=10000:30000:11  # one key, 11 runs");
 
   bool quiet = false;
   bool no_figures = false;
@@ -146,6 +169,79 @@ int main(int argc, char** argv) {
   sizing->add_flag("-q,--quiet", quiet, "Print nothing but errors");
   sizing->footer("Example:\n  airsusp valve-sizing --out valve_sizing");
 
+  auto* sweep = app.add_subcommand(
+      "sweep",
+      "Run one scenario over a grid of key values and random samples, on all cores; one table "
+      "row per run and system, figures and a summary");
+  std::string sweep_file;
+  std::string sweep_out = "sweep";
+  std::vector<std::string> vary;
+  std::vector<std::string> distributions;
+  std::uint64_t samples = 1;
+  std::uint64_t seed = 1;
+  int threads = 0;
+  std::string shard;
+  bool check_only = false;
+  sweep->add_option("file", sweep_file, "Scenario file (YAML)")->required();
+  // One value per flag, so that `--vary a=1,2 my.yaml` leaves the file to the positional.
+  sweep
+      ->add_option("--vary", vary,
+                   "A grid axis: key.path=a,b,c or key.path=START:STOP:N[:log] (repeatable; "
+                   "the first varies slowest)")
+      ->allow_extra_args(false);
+  sweep
+      ->add_option("--distribution", distributions,
+                   "A sampled key: key.path=normal(mu,sigma) or key.path=uniform(a,b) "
+                   "(repeatable)")
+      ->allow_extra_args(false);
+  sweep->add_option("--samples", samples, "Random samples per grid point")->capture_default_str();
+  sweep->add_option("--seed", seed, "Seed of the samples")->capture_default_str();
+  sweep->add_option("--set", sets, "Override a key of every run: key.path=value (repeatable)")
+      ->allow_extra_args(false);
+  sweep->add_option("--threads", threads, "Worker threads; 0 = every core")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  sweep->add_option("--shard", shard,
+                    "Run only slice I of N (0 <= I < N), e.g. $SLURM_ARRAY_TASK_ID/8; join the "
+                    "slices with sweep-merge");
+  sweep->add_option("--out", sweep_out, "Output folder: sweep.csv, sweep.md, figures/")
+      ->capture_default_str();
+  sweep->add_flag("--check", check_only,
+                  "Validate every run and print the run count and fingerprint; run nothing");
+  sweep->add_flag("--no-figures", no_figures, "Skip the gnuplot figures");
+  sweep->add_flag("-q,--quiet", quiet, "Print nothing but errors; no progress bar");
+  sweep->footer(
+      "Runs are numbered 0..N-1: grid point r / samples (row-major, the last --vary fastest), "
+      "sample r % samples.\nA sample depends only on the seed, its index and the key, so any "
+      "--threads and any --shard split give\nthe same table, byte for byte.\n\n"
+      "Examples:\n"
+      "  airsusp sweep my.yaml --set systems=active \\\n"
+      "      --vary air_spring.stiffness_N_m=10000:29500:40 --vary "
+      "vehicle.damping_N_s_m=400:2800:25\n"
+      "  airsusp sweep my.yaml --set systems=active --vary controller.type=lqr,skyhook \\\n"
+      "      --set ecu.sampled=true --distribution 'vehicle.sprung_mass_kg=normal(290,15)' "
+      "--samples 50\n"
+      "  airsusp sweep my.yaml --vary valve.max_area_m2=3e-5:3e-4:9:log --check\n"
+      "  airsusp sweep my.yaml --vary ... --no-figures \\\n"
+      "      --shard $SLURM_ARRAY_TASK_ID/8 --out shard_$SLURM_ARRAY_TASK_ID  # a Slurm array "
+      "task\n"
+      "  airsusp sweep-merge shard_*/sweep.csv --out sweep                   # then join them");
+
+  auto* merge = app.add_subcommand(
+      "sweep-merge",
+      "Join the shard tables of one sweep into the table one machine would have made");
+  std::vector<std::string> tables;
+  std::string merge_out = "sweep";
+  merge->add_option("tables", tables, "sweep.csv of every shard, in any order")->required();
+  merge->add_option("--out", merge_out, "Output folder: sweep.csv, sweep.md, figures/")
+      ->capture_default_str();
+  merge->add_flag("--no-figures", no_figures, "Skip the gnuplot figures");
+  merge->add_flag("-q,--quiet", quiet, "Print nothing but errors");
+  merge->footer(
+      "Refuses tables of different sweeps (the fingerprint in their first line), two tables "
+      "holding the same runs,\nand runs no table holds.\n\n"
+      "Example:\n  airsusp sweep-merge shard_*/sweep.csv --out sweep");
+
   auto* defaults = app.add_subcommand(
       "defaults", "Print a complete, commented scenario with every key, default and unit");
   defaults->footer("Example:\n  airsusp defaults > my.yaml && airsusp run my.yaml");
@@ -176,6 +272,88 @@ int main(int argc, char** argv) {
         }
       }
       return status;
+    }
+    if (sweep->parsed()) {
+      airsusp::experiments::SweepSpec spec;
+      spec.scenario_file = sweep_file;
+      spec.overrides = sets;
+      spec.vary = vary;
+      spec.distributions = distributions;
+      spec.samples = samples;
+      spec.seed = seed;
+      const auto plan = airsusp::experiments::make_sweep_plan(spec);
+      airsusp::experiments::RunRange range{0, plan.run_count};
+      std::string shard_text;
+      if (!shard.empty()) {
+        const auto [index, count] = airsusp::experiments::parse_shard(shard);
+        range = airsusp::experiments::shard_range(plan.run_count, index, count);
+        shard_text = fmt::format(", shard {}/{}", index, count);
+      }
+      // Every run's scenario is valid before anything runs or is written.
+      airsusp::experiments::validate_sweep_runs(plan, range, threads);
+      const std::string runs_text = range.size() == 0
+                                        ? std::string("no runs")
+                                        : fmt::format("runs {} to {}", range.begin, range.end - 1);
+      if (check_only) {
+        fmt::print("{}: ok ({} runs: {} grid point{} x {} sample{}; fingerprint {}{}: {})\n",
+                   sweep_file, plan.run_count, plan.grid_points, plan.grid_points == 1 ? "" : "s",
+                   plan.samples, plan.samples == 1 ? "" : "s", plan.fingerprint, shard_text,
+                   runs_text);
+        return 0;
+      }
+      const CreatedFolder folder(sweep_out);
+      try {
+        airsusp::experiments::SweepCsvWriter table(folder.path / "sweep.csv", plan.fingerprint,
+                                                   plan.run_count, range,
+                                                   airsusp::experiments::sweep_columns(plan));
+        airsusp::app::ProgressBar bar(!quiet);
+        airsusp::experiments::SweepOptions options;
+        options.threads = threads;
+        const auto stats = airsusp::experiments::run_sweep(
+            plan, range, options, [&](const auto& row) { table.write(row); },
+            [&](std::uint64_t done, std::uint64_t total) { bar.update_count(done, total); });
+        bar.finish();
+        table.commit();
+        const auto report = airsusp::experiments::write_sweep_report(folder.path, !no_figures);
+        if (!quiet) {
+          print_sweep_end(
+              report,
+              fmt::format(
+                  "{} ({}{}) in {:.2f} s on {} thread{}, {:.1f} runs/s", runs_text,
+                  stats.rows == 1 ? "1 row" : fmt::format("{} rows", stats.rows), shard_text,
+                  stats.seconds, stats.threads, stats.threads == 1 ? "" : "s",
+                  stats.seconds > 0 ? static_cast<double>(stats.runs) / stats.seconds : 0.0),
+              sweep_out);
+        }
+        if (stats.solver_failures > 0) {
+          fmt::print(stderr,
+                     "airsusp: {} run{} ended in solver_failure (see the status and reason "
+                     "columns)\n",
+                     stats.solver_failures, stats.solver_failures == 1 ? "" : "s");
+          return kExitUnexpected;
+        }
+        return 0;
+      } catch (...) {
+        folder.undo();
+        throw;
+      }
+    }
+    if (merge->parsed()) {
+      std::vector<std::filesystem::path> inputs(tables.begin(), tables.end());
+      const CreatedFolder folder(merge_out);
+      try {
+        airsusp::experiments::merge_sweep_csv(inputs, folder.path / "sweep.csv");
+      } catch (...) {
+        folder.undo();
+        throw;
+      }
+      const auto report = airsusp::experiments::write_sweep_report(folder.path, !no_figures);
+      if (!quiet) {
+        print_sweep_end(
+            report, fmt::format("{} table{} merged", inputs.size(), inputs.size() == 1 ? "" : "s"),
+            merge_out);
+      }
+      return 0;
     }
     if (run->parsed()) {
       const auto scenarios = load_all(files, sets);

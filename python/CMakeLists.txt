@@ -29,6 +29,7 @@ pybind11_add_module(airsusp_python MODULE NO_EXTRAS
   src/result_bindings.cpp
   src/controller_bindings.cpp
   src/figure_bindings.cpp
+  src/sweep_bindings.cpp
 )
 set(AIRSUSP_PYTHON_PACKAGE_DIR ${CMAKE_CURRENT_BINARY_DIR}/airsusp)
 set_target_properties(airsusp_python PROPERTIES
@@ -83,6 +84,7 @@ if(AIRSUSP_BUILD_TESTS)
     test_reproduce
     test_plot
     test_examples
+    test_sweep
   )
   set(AIRSUSP_PYTHON_TEST_ENV
     "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR}"

@@ -51,6 +51,7 @@ add_library(airsusp_core
   experiments/run_scenarios.cpp
   experiments/reproduce.cpp
   experiments/compare.cpp
+  experiments/sweep.cpp
   ${AIRSUSP_EMBEDDED}
 )
 add_library(airsusp::core ALIAS airsusp_core)

@@ -232,3 +232,170 @@ def plot(
 
 def _folder(base_dir: Union[str, "os.PathLike[str]", None]) -> str:
     return "." if base_dir is None else os.fspath(base_dir)
+
+
+# ---------------------------------------------------------------------------------------
+# Sweeps.
+
+SweepTable = _core.SweepTable
+merge_sweep_tables = _core.merge_sweep_tables
+__all__ += ["SweepResult", "SweepTable", "merge_sweep_tables", "sweep"]
+
+
+def _axis_text(key: str, values: Any) -> str:
+    if isinstance(values, str):
+        return f"{key}={values}"
+    texts = []
+    for v in values:
+        if isinstance(v, bool):
+            texts.append("true" if v else "false")
+        elif isinstance(v, float):
+            texts.append(repr(v))  # shortest text that reads back to the same double
+        else:
+            texts.append(str(v))
+    return f"{key}={','.join(texts)}"
+
+
+def _spec_list(items: Any, what: str) -> list[str]:
+    if items is None:
+        return []
+    if isinstance(items, str):
+        return [items]
+    if isinstance(items, Mapping):
+        if what == "vary":
+            return [_axis_text(str(k), v) for k, v in items.items()]
+        return [f"{k}={v}" for k, v in items.items()]
+    return [str(i) for i in items]
+
+
+def _sweep_shard(spec: dict, index: int, count: int, threads: int) -> SweepTable:
+    """Runs shard `index` of `count` of a sweep spec: what an executor's worker runs."""
+    runs = _core._sweep_plan(spec)["run_count"]
+    begin = runs * index // count
+    end = runs * (index + 1) // count
+    return _core._sweep_range(spec, begin, end, threads)
+
+
+class SweepResult:
+    """The table of a sweep: one row per system of each run, in run order.
+
+    ``result["a_w_m_s2"]``-style access gives a column as a numpy array (float64 with NaN
+    for empty cells, or an object array for text columns such as ``system`` and
+    ``status``); ``csv()`` is the text ``airsusp sweep`` writes as sweep.csv (same bytes);
+    ``table`` is the SweepTable itself.
+    """
+
+    def __init__(self, table: SweepTable):
+        self.table = table
+        self.columns: list[str] = list(table.columns)
+        self.fingerprint: str = table.fingerprint
+        self.run_count: int = table.run_count
+        self._rows = table.rows
+
+    def __len__(self) -> int:
+        return len(self._rows)
+
+    def __getitem__(self, column: str) -> Any:
+        import numpy as np
+
+        try:
+            i = self.columns.index(column)
+        except ValueError:
+            raise KeyError(f"{column!r} is not a column; columns: {', '.join(self.columns)}")
+        cells = [row[i] for row in self._rows]
+        if all(c is None or isinstance(c, float) for c in cells):
+            return np.array([np.nan if c is None else c for c in cells], dtype=np.float64)
+        return np.array(cells, dtype=object)
+
+    def rows(self) -> list[list[Any]]:
+        """Every row as a list aligned with ``columns``."""
+        return list(self._rows)
+
+    def csv(self) -> str:
+        """The table as CSV text, byte for byte what ``airsusp sweep`` writes."""
+        return self.table.csv()
+
+    def __repr__(self) -> str:
+        return (
+            f"SweepResult({self.run_count} runs, {len(self._rows)} rows, "
+            f"fingerprint {self.fingerprint})"
+        )
+
+
+def sweep(
+    scenario: ScenarioSource,
+    vary: Any = None,
+    *,
+    distributions: Any = None,
+    samples: int = 1,
+    seed: int = 1,
+    overrides: Overrides = None,
+    threads: int = 0,
+    executor: Any = None,
+    shards: Optional[int] = None,
+) -> SweepResult:
+    """Runs a scenario over a grid of key values and random samples, as ``airsusp sweep``.
+
+    Args:
+        scenario: a path, YAML text, a dict or a Scenario (as ``load_scenario``).
+        vary: the grid: {"key.path": [values]} or {"key.path": "START:STOP:N[:log]"}, or
+            the command line's strings ["key.path=a,b,c", "key.path=START:STOP:N"]. The
+            first key changes slowest.
+        distributions: {"key.path": "normal(mu,sigma)" | "uniform(a,b)"} or
+            ["key.path=normal(mu,sigma)", ...]: keys drawn per sample.
+        samples: random samples per grid point (run r is grid point r // samples).
+        seed: of the samples; a sample depends only on (seed, sample index, key).
+        overrides: applied to the scenario before the sweep, as ``--set``.
+        threads: threads of the engine's pool in this process (0: all cores); with an
+            executor, the threads each shard uses (0 there means 1).
+        executor: any concurrent.futures.Executor (a ThreadPoolExecutor, a
+            ProcessPoolExecutor, or a Dask ``Client.get_executor()`` spreading the shards
+            over a cluster); None runs here on the engine's own thread pool.
+        shards: how many shards to send to the executor (default: 4 per worker where the
+            executor says how many it has, else 8; never more than the runs).
+
+    Returns:
+        A SweepResult, identical for any thread count, executor and number of shards.
+
+    Raises:
+        ValueError: a bad scenario or sweep argument, with the command line's message.
+    """
+    loaded = load_scenario(scenario)
+    spec = dict(_core._sweep_source(loaded))
+    spec["overrides"] = list(spec["overrides"]) + [
+        f"{o.path}={o.value}" if hasattr(o, "path") else str(o)
+        for o in _override_list(overrides)
+    ]
+    spec["vary"] = _spec_list(vary, "vary")
+    spec["distributions"] = _spec_list(distributions, "distributions")
+    spec["samples"] = int(samples)
+    spec["seed"] = int(seed)
+    plan = _core._sweep_plan(spec)
+    runs = plan["run_count"]
+    if executor is None:
+        return SweepResult(_core._sweep_range(spec, 0, runs, int(threads)))
+    if shards is None:
+        workers = getattr(executor, "_max_workers", None)
+        shards = 4 * workers if isinstance(workers, int) and workers > 0 else 8
+    count = max(1, min(int(shards), runs))
+    per_shard = int(threads) if threads else 1
+    futures = [executor.submit(_sweep_shard, spec, i, count, per_shard) for i in range(count)]
+    return SweepResult(merge_sweep_tables([f.result() for f in futures]))
+
+
+def _override_list(overrides: Overrides) -> list[str]:
+    if overrides is None:
+        return []
+    if isinstance(overrides, Mapping):
+        return [f"{k}={_yaml_scalar(v)}" for k, v in overrides.items()]
+    if isinstance(overrides, str):
+        return [overrides]
+    return [str(o) for o in overrides]
+
+
+def _yaml_scalar(value: Any) -> str:
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, float):
+        return repr(value)
+    return str(value)

@@ -13,5 +13,7 @@ void bind_results(pybind11::module_& module);
 void bind_controller(pybind11::module_& module);
 /// _scenario_figures, _thesis_figures: what the command line draws, as data.
 void bind_figures(pybind11::module_& module);
+/// SweepTable, _sweep_plan, _sweep_range, merge_sweep_tables.
+void bind_sweep(pybind11::module_& module);
 
 }  // namespace airsusp::python

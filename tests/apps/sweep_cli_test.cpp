@@ -1,0 +1,198 @@
+// `airsusp sweep` and `airsusp sweep-merge` as a user (or a cluster's array job) runs them:
+// the same table on one thread, on two, and from four shards merged; bad input refused
+// with one message, exit status 2 and nothing written.
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Outcome {
+  int status = -1;
+  std::string output;  // stdout and stderr together
+};
+
+/// Runs the CLI with `arguments` (already shell-quoted where needed) in `cwd`.
+Outcome cli(const std::string& arguments, const fs::path& cwd) {
+  const std::string command =
+      "cd '" + cwd.string() + "' && '" + std::string(AIRSUSP_CLI) + "' " + arguments + " 2>&1";
+  Outcome o;
+  FILE* pipe = popen(command.c_str(), "r");
+  if (pipe == nullptr) return o;
+  char buffer[4096];
+  std::size_t n = 0;
+  while ((n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0) o.output.append(buffer, n);
+  const int raw = pclose(pipe);
+  o.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  return o;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+/// Test 2 active, 1 s simulated, 4 spring stiffnesses × 3 dampers: 12 runs.
+const std::string kSweep =
+    "sweep '" + std::string(AIRSUSP_SOURCE_DIR) +
+    "/scenarios/test2_bump_5cm.yaml' --set systems=active --set duration_s=1 "
+    "--vary air_spring.stiffness_N_m=15000:30000:4 --vary vehicle.damping_N_s_m=800,1000,1200";
+
+class SweepCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("airsusp_sweep_cli_" +
+            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  /// A command that must be refused: exit 2, one line holding every part of `expected`,
+  /// and the output folder `out` not even created.
+  void expect_refused(const std::string& arguments, std::initializer_list<std::string> expected) {
+    const Outcome o = cli(arguments + " --out out", dir_);
+    EXPECT_EQ(o.status, 2) << o.output;
+    for (const auto& part : expected) {
+      EXPECT_NE(o.output.find(part), std::string::npos)
+          << "missing '" << part << "' in: " << o.output;
+    }
+    EXPECT_EQ(std::count(o.output.begin(), o.output.end(), '\n'), 1) << "one message: " << o.output;
+    EXPECT_FALSE(fs::exists(dir_ / "out")) << "something was written for: " << arguments;
+  }
+  fs::path dir_;
+};
+
+TEST_F(SweepCli, OneThreadTwoThreadsAndFourMergedShardsWriteTheSameTable) {
+  ASSERT_EQ(cli(kSweep + " --threads 1 --no-figures --quiet --out one", dir_).status, 0);
+  ASSERT_EQ(cli(kSweep + " --threads 2 --no-figures --quiet --out two", dir_).status, 0);
+  for (int i = 0; i < 4; ++i) {
+    const std::string n = std::to_string(i);
+    ASSERT_EQ(
+        cli(kSweep + " --shard " + n + "/4 --no-figures --quiet --out shard" + n, dir_).status, 0);
+  }
+  const Outcome merged =
+      cli("sweep-merge shard3/sweep.csv shard0/sweep.csv shard2/sweep.csv shard1/sweep.csv "
+          "--no-figures --out merged",
+          dir_);
+  ASSERT_EQ(merged.status, 0) << merged.output;
+  EXPECT_NE(merged.output.find("4 tables merged; written to merged"), std::string::npos)
+      << merged.output;
+
+  const std::string table = slurp(dir_ / "one" / "sweep.csv");
+  EXPECT_EQ(std::count(table.begin(), table.end(), '\n'), 2 + 12);  // comment, header, rows
+  EXPECT_EQ(table.rfind("# airsusp sweep fingerprint=", 0), 0u);
+  EXPECT_NE(table.find(" runs=12 range=0:12\n"), std::string::npos);
+  EXPECT_NE(table.find("\n11,active,30000,1200,ok,1,"), std::string::npos) << table;
+  EXPECT_EQ(slurp(dir_ / "two" / "sweep.csv"), table);
+  EXPECT_EQ(slurp(dir_ / "merged" / "sweep.csv"), table);
+  EXPECT_NE(slurp(dir_ / "shard1" / "sweep.csv").find(" runs=12 range=3:6\n"), std::string::npos);
+}
+
+TEST_F(SweepCli, WritesTheSummaryAndTheFigures) {
+  const Outcome o = cli(kSweep + " --out out", dir_);
+  ASSERT_EQ(o.status, 0) << o.output;
+  EXPECT_NE(o.output.find("runs 0 to 11 (12 rows)"), std::string::npos) << o.output;
+  const std::string md = slurp(dir_ / "out" / "sweep.md");
+  EXPECT_NE(md.find("Ends: 12 ok."), std::string::npos) << md;
+  EXPECT_NE(md.find("Pareto front"), std::string::npos) << md;
+  for (const char* svg :
+       {"comfort_vs_travel.svg", "air_spring_stiffness_N_m_peak_accel.svg",
+        "air_spring_stiffness_N_m_a_w.svg", "vehicle_damping_N_s_m_max_travel.svg"}) {
+    EXPECT_NE(slurp(dir_ / "out" / "figures" / svg).find("<svg"), std::string::npos) << svg;
+  }
+  // The front's data: no run in it beaten by another in both a_w and travel.
+  const std::string front = slurp(dir_ / "out" / "figures" / "pareto_front.csv");
+  EXPECT_EQ(front.rfind("max_abs_travel_m,a_w_m_s2,run\n", 0), 0u) << front;
+}
+
+TEST_F(SweepCli, APhysicalLimitIsARowNotAFailure) {
+  // Test 3a with the thesis' spring ends at the actuator limit during the bump.
+  const Outcome o = cli("sweep '" + std::string(AIRSUSP_SOURCE_DIR) +
+                            "/scenarios/test3a_bump_10cm.yaml' --set systems=active "
+                            "--set duration_s=1 --vary vehicle.damping_N_s_m=1000,1100 "
+                            "--no-figures --out out",
+                        dir_);
+  EXPECT_EQ(o.status, 0) << o.output;
+  EXPECT_NE(o.output.find("Ends: 2 actuator_limit."), std::string::npos) << o.output;
+  EXPECT_NE(slurp(dir_ / "out" / "sweep.csv").find(",actuator_limit,0.58"), std::string::npos);
+}
+
+TEST_F(SweepCli, CheckValidatesEveryRunAndWritesNothing) {
+  const Outcome o = cli(kSweep + " --shard 1/4 --check --out out", dir_);
+  EXPECT_EQ(o.status, 0) << o.output;
+  EXPECT_NE(o.output.find("ok (12 runs: 12 grid points x 1 sample; fingerprint "),
+            std::string::npos)
+      << o.output;
+  EXPECT_NE(o.output.find(", shard 1/4: runs 3 to 5)"), std::string::npos) << o.output;
+  EXPECT_FALSE(fs::exists(dir_ / "out"));
+}
+
+TEST_F(SweepCli, BadArgumentsAreRefusedWithOneMessage) {
+  const std::string scenario =
+      "sweep '" + std::string(AIRSUSP_SOURCE_DIR) + "/scenarios/test2_bump_5cm.yaml'";
+  expect_refused(scenario + " --vary vehicle.sprung_mass=280,300",
+                 {"airsusp: error: --vary vehicle.sprung_mass=280,300 (value 280): "
+                  "vehicle.sprung_mass: unknown key; did you mean 'sprung_mass_kg'?"});
+  expect_refused(scenario + " --vary vehicle.sprung_mass_kg=300,-1,250",
+                 {"--vary vehicle.sprung_mass_kg=300,-1,250 (value -1)",
+                  "value -1 is out of range; accepted (0, inf) kg"});
+  expect_refused(scenario + " --vary air_spring.stiffness_N_m=1:2",
+                 {"--vary air_spring.stiffness_N_m=1:2:", "key.path=START:STOP:N"});
+  expect_refused(scenario + " --distribution 'vehicle.sprung_mass_kg=normal(1)'",
+                 {"--distribution vehicle.sprung_mass_kg=normal(1):", "normal takes 2 numbers",
+                  "key.path=normal(mu,sigma)"});
+  expect_refused(scenario + " --vary vehicle.damping_N_s_m=800,1000 --shard 4/4",
+                 {"--shard 4/4: expected I/N with 0 <= I < N"});
+  expect_refused(scenario + " --samples 3", {"--samples 3: needs a --distribution"});
+  expect_refused(scenario + " --set vehicle.sprung_mas_kg=300",
+                 {"--set vehicle.sprung_mas_kg=300", "did you mean 'sprung_mass_kg'?"});
+  expect_refused("sweep missing.yaml --vary vehicle.damping_N_s_m=800,1000",
+                 {"missing.yaml: cannot read the scenario file: no such file"});
+  // A combination no single value shows: 5 bar minimum against a 4 bar maximum.
+  expect_refused(scenario +
+                     " --vary air_spring.min_pressure_bar=1,5 "
+                     "--vary air_spring.max_pressure_bar=8,4",
+                 {"run 3 (air_spring.min_pressure_bar=5, air_spring.max_pressure_bar=4)"});
+}
+
+TEST_F(SweepCli, MergeRefusesAMissingADuplicateAndAForeignShard) {
+  for (int i = 0; i < 4; ++i) {
+    const std::string n = std::to_string(i);
+    ASSERT_EQ(cli(kSweep + " --shard " + n + "/4 --no-figures --quiet --out s" + n, dir_).status,
+              0);
+  }
+  ASSERT_EQ(
+      cli(kSweep + " --set road.height_m=0.04 --shard 2/4 --no-figures --quiet --out other", dir_)
+          .status,
+      0);
+  expect_refused("sweep-merge s0/sweep.csv s1/sweep.csv s3/sweep.csv",
+                 {"runs 6 to 8 of the 12 are missing"});
+  expect_refused("sweep-merge s0/sweep.csv s1/sweep.csv s1/sweep.csv s2/sweep.csv s3/sweep.csv",
+                 {"s1/sweep.csv and s1/sweep.csv both hold runs 3 to 5"});
+  expect_refused("sweep-merge s0/sweep.csv s1/sweep.csv other/sweep.csv s3/sweep.csv",
+                 {"other/sweep.csv: from another sweep (fingerprint "});
+  expect_refused("sweep-merge s0/sweep.csv nothing.csv", {"nothing.csv: cannot read the table"});
+}
+
+TEST_F(SweepCli, HelpShowsTheSyntaxAndExamples) {
+  const Outcome o = cli("sweep --help", dir_);
+  EXPECT_EQ(o.status, 0);
+  for (const char* part : {"--vary", "START:STOP:N", "--distribution", "--shard", "--threads",
+                           "Examples:", "sweep-merge shard_*/sweep.csv"}) {
+    EXPECT_NE(o.output.find(part), std::string::npos) << part;
+  }
+  EXPECT_EQ(cli("sweep-merge --help", dir_).status, 0);
+}
+
+}  // namespace

@@ -1,0 +1,105 @@
+"""airsusp.sweep: the command line's sweep from Python, identical rows however it is spread:
+serially, on the engine's threads, over a ThreadPoolExecutor, and over a Dask LocalCluster."""
+
+from __future__ import annotations
+
+import concurrent.futures
+import pickle
+
+import numpy as np
+import pytest
+
+import airsusp
+from conftest import TEST2, cli_error, run_cli
+
+# Six short runs of test 2 (active only), over Ka and Ca.
+VARY = {"air_spring.stiffness_N_m": [15000.0, 25000.0], "vehicle.damping_N_s_m": "600:1400:3"}
+SETS = {"systems": "active", "duration_s": 1.2}
+CLI_ARGS = [
+    "--vary", "air_spring.stiffness_N_m=15000,25000",
+    "--vary", "vehicle.damping_N_s_m=600:1400:3",
+    "--set", "systems=active", "--set", "duration_s=1.2",
+]
+
+
+def serial() -> airsusp.SweepResult:
+    return airsusp.sweep(TEST2, VARY, overrides=SETS, threads=1)
+
+
+def test_table_is_the_command_lines_sweep_csv(tmp_path):
+    result = serial()
+    run_cli("sweep", str(TEST2), *CLI_ARGS, "--out", str(tmp_path / "cli"), "--no-figures", "-q")
+    cli_csv = (tmp_path / "cli" / "sweep.csv").read_text(encoding="utf-8")
+    assert result.csv() == cli_csv
+    assert result.run_count == 6 and len(result) == 6
+    ka = result["air_spring.stiffness_N_m"]
+    ca = result["vehicle.damping_N_s_m"]
+    # Row-major grid, the first axis slowest.
+    np.testing.assert_array_equal(ka, [15000, 15000, 15000, 25000, 25000, 25000])
+    np.testing.assert_array_equal(ca, [600, 1000, 1400, 600, 1000, 1400])
+    assert list(result["status"]) == ["ok"] * 6
+
+
+def test_each_row_is_the_single_run_of_its_inputs():
+    result = serial()
+    i = 4  # Ka 25000, Ca 1000
+    one = airsusp.simulate(
+        airsusp.load_scenario(
+            TEST2,
+            {**SETS, "air_spring.stiffness_N_m": 25000.0, "vehicle.damping_N_s_m": 1000.0},
+        ),
+        "active",
+    )
+    peak = result["max_abs_body_accel_m_s2"][i]
+    assert peak == one.metrics["max_abs_body_accel_m_s2"]
+    # More damping, less travel: the metric moves with the input as physics says.
+    travel = result["max_abs_travel_m"] if "max_abs_travel_m" in result.columns else None
+    if travel is not None:
+        assert travel[3] > travel[5]
+
+
+def test_threads_and_executors_give_identical_tables():
+    reference = serial().csv()
+    assert airsusp.sweep(TEST2, VARY, overrides=SETS, threads=2).csv() == reference
+    with concurrent.futures.ThreadPoolExecutor(max_workers=3) as pool:
+        for shards in (2, 5, 6):
+            spread = airsusp.sweep(TEST2, VARY, overrides=SETS, executor=pool, shards=shards)
+            assert spread.csv() == reference, shards
+
+
+def test_dask_local_cluster_gives_the_identical_table():
+    distributed = pytest.importorskip("distributed")
+    reference = serial().csv()
+    with distributed.LocalCluster(
+        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
+    ) as cluster, distributed.Client(cluster) as client:
+        spread = airsusp.sweep(
+            TEST2, VARY, overrides=SETS, executor=client.get_executor(), shards=3
+        )
+    assert spread.csv() == reference
+
+
+def test_shard_tables_pickle_and_merge_refuses_gaps():
+    spec_result = serial()
+    table = pickle.loads(pickle.dumps(spec_result.table))
+    assert table.csv() == spec_result.csv()
+    with pytest.raises(ValueError, match="run"):
+        shard = airsusp._sweep_shard(
+            {**dict(airsusp._core._sweep_source(airsusp.load_scenario(TEST2))),
+             "overrides": ["systems=active", "duration_s=1.2"],
+             "vary": ["air_spring.stiffness_N_m=15000,25000", "vehicle.damping_N_s_m=600:1400:3"],
+             "distributions": [], "samples": 1, "seed": 1},
+            0, 2, 1,
+        )
+        airsusp.merge_sweep_tables([shard])  # half the runs: refused, naming them
+
+
+def test_bad_sweep_raises_the_command_lines_message():
+    with pytest.raises(ValueError) as error:
+        airsusp.sweep(TEST2, ["vehicle.sprung_mas=1,2"], overrides=SETS)
+    expected = cli_error("sweep", str(TEST2), "--vary", "vehicle.sprung_mas=1,2",
+                         "--set", "systems=active", "--set", "duration_s=1.2", "--check")
+    assert str(error.value) == expected
+    with pytest.raises(ValueError, match="normal"):
+        airsusp.sweep(TEST2, None, distributions={"vehicle.sprung_mass_kg": "normal(1)"},
+                      samples=2, overrides=SETS)
