@@ -271,9 +271,8 @@ def _spec_list(items: Any, what: str) -> list[str]:
 def _sweep_shard(spec: dict, index: int, count: int, threads: int) -> SweepTable:
     """Runs shard `index` of `count` of a sweep spec: what an executor's worker runs."""
     runs = _core._sweep_plan(spec)["run_count"]
-    begin = runs * index // count
-    end = runs * (index + 1) // count
-    return _core._sweep_range(spec, begin, end, threads)
+    shard = _core.shard_range(runs, index, count)
+    return _core._sweep_range(spec, shard.begin, shard.end, threads)
 
 
 class SweepResult:
@@ -360,12 +359,8 @@ def sweep(
     Raises:
         ValueError: a bad scenario or sweep argument, with the command line's message.
     """
-    loaded = load_scenario(scenario)
-    spec = dict(_core._sweep_source(loaded))
-    spec["overrides"] = list(spec["overrides"]) + [
-        f"{o.path}={o.value}" if hasattr(o, "path") else str(o)
-        for o in _override_list(overrides)
-    ]
+    # The loader converts and checks the overrides; the spec carries them as --set texts.
+    spec = dict(_core._sweep_source(load_scenario(scenario, overrides)))
     spec["vary"] = _spec_list(vary, "vary")
     spec["distributions"] = _spec_list(distributions, "distributions")
     spec["samples"] = int(samples)
@@ -382,20 +377,3 @@ def sweep(
     futures = [executor.submit(_sweep_shard, spec, i, count, per_shard) for i in range(count)]
     return SweepResult(merge_sweep_tables([f.result() for f in futures]))
 
-
-def _override_list(overrides: Overrides) -> list[str]:
-    if overrides is None:
-        return []
-    if isinstance(overrides, Mapping):
-        return [f"{k}={_yaml_scalar(v)}" for k, v in overrides.items()]
-    if isinstance(overrides, str):
-        return [overrides]
-    return [str(o) for o in overrides]
-
-
-def _yaml_scalar(value: Any) -> str:
-    if isinstance(value, bool):
-        return "true" if value else "false"
-    if isinstance(value, float):
-        return repr(value)
-    return str(value)

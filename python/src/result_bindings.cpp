@@ -132,6 +132,9 @@ py::dict solver_stats(const sim::IntegratorStats& s) {
   d["steps"] = s.steps;
   d["rhs_evaluations"] = s.rhs_evaluations;
   d["jacobian_evaluations"] = s.jacobian_evaluations;
+  d["jacobian_rhs_evaluations"] = s.jacobian_rhs_evaluations;
+  d["linear_setups"] = s.linear_setups;
+  d["analytic_jacobian"] = s.analytic_jacobian;
   d["error_test_failures"] = s.error_test_failures;
   d["nonlinear_failures"] = s.nonlinear_failures;
   d["restarts"] = s.restarts;

@@ -121,6 +121,11 @@ the table of the whole sweep, which ``csv()`` writes with the bytes of ``airsusp
             return t;
           }));
 
+  m.def("shard_range", &experiments::shard_range, py::arg("run_count"), py::arg("index"),
+        py::arg("count"), R"doc(
+The runs of shard `index` of `count`, as `airsusp sweep --shard index/count` runs them:
+contiguous, disjoint, covering every run, sizes differing by at most one.
+)doc");
   m.def("_sweep_source", &spec_source, py::arg("scenario"),
         "The source fields of a sweep spec for a loaded Scenario.");
   m.def("_sweep_plan", &plan_info, py::arg("spec"), R"doc(

@@ -11,36 +11,15 @@
 #include <sstream>
 #include <string>
 
+#include "../support/cli_runner.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Outcome {
-  int status = -1;
-  std::string output;  // stdout and stderr together
-};
-
-/// Runs the CLI with `arguments` (already shell-quoted where needed) in `cwd`.
-Outcome cli(const std::string& arguments, const fs::path& cwd = fs::temp_directory_path()) {
-  const std::string command =
-      "cd '" + cwd.string() + "' && '" + std::string(AIRSUSP_CLI) + "' " + arguments + " 2>&1";
-  Outcome o;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) return o;
-  char buffer[4096];
-  std::size_t n = 0;
-  while ((n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0) o.output.append(buffer, n);
-  const int raw = pclose(pipe);
-  o.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  return o;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using airsusp::test::cli;
+using airsusp::test::Outcome;
+using airsusp::test::slurp;
 
 void write(const fs::path& p, const std::string& text) {
   std::ofstream out(p, std::ios::binary);

@@ -12,36 +12,15 @@
 #include <sstream>
 #include <string>
 
+#include "../support/cli_runner.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Outcome {
-  int status = -1;
-  std::string output;  // stdout and stderr together
-};
-
-/// Runs the CLI with `arguments` (already shell-quoted where needed) in `cwd`.
-Outcome cli(const std::string& arguments, const fs::path& cwd) {
-  const std::string command =
-      "cd '" + cwd.string() + "' && '" + std::string(AIRSUSP_CLI) + "' " + arguments + " 2>&1";
-  Outcome o;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) return o;
-  char buffer[4096];
-  std::size_t n = 0;
-  while ((n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0) o.output.append(buffer, n);
-  const int raw = pclose(pipe);
-  o.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  return o;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using airsusp::test::cli;
+using airsusp::test::Outcome;
+using airsusp::test::slurp;
 
 /// Test 2 active, 1 s simulated, 4 spring stiffnesses × 3 dampers: 12 runs.
 const std::string kSweep =

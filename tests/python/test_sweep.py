@@ -53,9 +53,8 @@ def test_each_row_is_the_single_run_of_its_inputs():
     peak = result["max_abs_body_accel_m_s2"][i]
     assert peak == one.metrics["max_abs_body_accel_m_s2"]
     # More damping, less travel: the metric moves with the input as physics says.
-    travel = result["max_abs_travel_m"] if "max_abs_travel_m" in result.columns else None
-    if travel is not None:
-        assert travel[3] > travel[5]
+    travel = result["max_abs_travel_m"]
+    assert travel[3] > travel[5]
 
 
 def test_threads_and_executors_give_identical_tables():
