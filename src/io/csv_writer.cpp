@@ -1,31 +1,49 @@
 #include "airsusp/io/csv_writer.hpp"
 
-#include <fmt/format.h>
-
-#include <iterator>
+#include <charconv>
+#include <system_error>
 
 #include "airsusp/io/atomic_file.hpp"
 
 namespace airsusp::io {
 
+namespace {
+
+/// Appends `value` as printf's "%.10g" would print it (std::to_chars is specified so), with
+/// −0 printed as 0 so that equal traces give equal files.
+void append_value(std::string& out, double value) {
+  char digits[32];
+  const auto [end, error] = std::to_chars(
+      digits, digits + sizeof digits, value == 0.0 ? 0.0 : value, std::chars_format::general, 10);
+  // 10 significant digits, sign, point and a three-digit exponent fit in 32 characters.
+  if (error == std::errc()) out.append(digits, end);
+}
+
+}  // namespace
+
 std::string trace_to_csv(const sim::Trace& trace, const std::string& comment) {
-  fmt::memory_buffer out;
-  if (!comment.empty()) fmt::format_to(std::back_inserter(out), "# {}\n", comment);
+  std::string out;
   const auto& names = trace.names();
-  for (std::size_t c = 0; c < names.size(); ++c) {
-    fmt::format_to(std::back_inserter(out), "{}{}", c == 0 ? "" : ",", names[c]);
+  // About 12 characters per value; one allocation for the whole file in the common case.
+  out.reserve(64 + comment.size() + 16 * names.size() * (trace.rows() + 1));
+  if (!comment.empty()) {
+    out += "# ";
+    out += comment;
+    out += '\n';
   }
-  out.push_back('\n');
+  for (std::size_t c = 0; c < names.size(); ++c) {
+    if (c != 0) out += ',';
+    out += names[c];
+  }
+  out += '\n';
   for (std::size_t r = 0; r < trace.rows(); ++r) {
     for (std::size_t c = 0; c < names.size(); ++c) {
-      const double value = trace.column(c)[r];
-      // −0 and +0 print alike, so equal traces give equal files.
-      fmt::format_to(std::back_inserter(out), "{}{:.10g}", c == 0 ? "" : ",",
-                     value == 0.0 ? 0.0 : value);
+      if (c != 0) out += ',';
+      append_value(out, trace.column(c)[r]);
     }
-    out.push_back('\n');
+    out += '\n';
   }
-  return fmt::to_string(out);
+  return out;
 }
 
 void write_trace_csv(const std::filesystem::path& path, const sim::Trace& trace,
