@@ -5,6 +5,8 @@
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
+#include <algorithm>
+#include <cstdio>
 #include <cstdlib>
 #include <stdexcept>
 #include <string>
@@ -54,6 +56,13 @@ struct CvodeIntegrator::Impl {
   SUNMatrix matrix = nullptr;
   SUNLinearSolver solver = nullptr;
   bool initialised = false;
+  bool stepped = false;        // a step was taken since the last (re)start
+  bool roots_checked = true;   // every root up to the end of the last step is known
+  bool deferred_root = false;  // a root found beyond the output returned instead
+  double root_t = 0.0;         // the deferred root: its time, state and root information
+  std::vector<double> root_y;
+  std::vector<int> root_info;
+  double t_returned = 0.0;  // the time of the state last returned
   bool analytic_jacobian = false;
   std::vector<int> roots_found;
   std::string message;
@@ -108,6 +117,7 @@ CvodeIntegrator::CvodeIntegrator(const OdeSystem& system, IntegratorOptions opti
   m.matrix = SUNDenseMatrix(n, n, m.context);
   m.solver = new_dense_lu_solver(m.y, m.matrix, m.context);  // dense_lu_solver.hpp
   m.roots_found.assign(static_cast<std::size_t>(system.root_count()), 0);
+  m.root_y.assign(static_cast<std::size_t>(n), 0.0);
 }
 
 CvodeIntegrator::~CvodeIntegrator() {
@@ -152,6 +162,10 @@ void CvodeIntegrator::start(double t0, std::span<const double> y0,
     m.accumulated.restarts += 1;
     check(CVodeReInit(m.memory, t0, m.y), "CVodeReInit");
   }
+  m.stepped = false;
+  m.roots_checked = true;
+  m.deferred_root = false;
+  m.t_returned = t0;
   if (m.system.root_count() > 0) {
     std::vector<int> directions(root_directions.begin(), root_directions.end());
     directions.resize(static_cast<std::size_t>(m.system.root_count()), 0);
@@ -160,18 +174,36 @@ void CvodeIntegrator::start(double t0, std::span<const double> y0,
 }
 
 AdvanceResult CvodeIntegrator::advance(double t_out, double t_stop) {
+  // Two ways to reach t_out, with the same steps and the same interpolated output:
+  // - CV_NORMAL, which steps until it passes t_out and checks the root functions up to
+  //   t_out on the way, so it checks them once more at every output time;
+  // - CV_ONE_STEP, one step at a time, the roots checked over each whole step, and outputs
+  //   within the last step from its interpolant without calling CVode at all.
+  // A dense output grid (1 kHz, about two outputs per step in the thesis tests) wants the
+  // second; many steps to the next output (the sampled loop restarting at every ECU sample)
+  // the first, whose per-call overhead is then paid once for all those steps. The choice is
+  // made per call from the step size CVODE will try next.
   Impl& m = *impl_;
   AdvanceResult result;
   CVodeSetStopTime(m.memory, t_stop);
-  sunrealtype t_reached = 0.0;
-  const int flag = CVode(m.memory, t_out, m.y, &t_reached, CV_NORMAL);
-  result.t = t_reached;
-  result.flag = flag;
-  if (flag == CV_ROOT_RETURN) {
-    result.outcome = AdvanceOutcome::kRoot;
-    CVodeGetRootInfo(m.memory, m.roots_found.data());
-  } else if (flag < 0) {
+  // The interpolant of the last step at t_out, as CV_NORMAL returns an output within it.
+  const auto interpolate = [&] {
+    const int flag = CVodeGetDky(m.memory, t_out, 0, m.y);
+    if (flag < 0) {
+      result.outcome = AdvanceOutcome::kFailure;
+      result.flag = flag;
+      result.t = m.t_returned;
+      result.message = m.message.empty() ? "CVodeGetDky failed" : m.message;
+      return result;
+    }
+    m.t_returned = t_out;
+    result.t = t_out;
+    return result;
+  };
+  const auto failure = [&](int flag, double t) {
     result.outcome = AdvanceOutcome::kFailure;
+    result.flag = flag;
+    result.t = t;
     if (m.message.empty()) {
       char* name = CVodeGetReturnFlagName(flag);  // allocated by CVODE
       result.message = name;
@@ -179,10 +211,102 @@ AdvanceResult CvodeIntegrator::advance(double t_out, double t_stop) {
     } else {
       result.message = m.message;
     }
-  } else {
-    result.outcome = AdvanceOutcome::kReached;
+    return result;
+  };
+
+  if (m.deferred_root) {
+    // A root found beyond an output of its step: the outputs before it come first.
+    if (t_out < m.root_t) return interpolate();
+    m.deferred_root = false;
+    for (std::size_t i = 0; i < m.root_y.size(); ++i) {
+      NV_Ith_S(m.y, static_cast<sunindextype>(i)) = m.root_y[i];
+    }
+    m.roots_found = m.root_info;
+    m.t_returned = m.root_t;
+    result.outcome = AdvanceOutcome::kRoot;
+    result.flag = CV_ROOT_RETURN;
+    result.t = m.root_t;
+    return result;
   }
-  return result;
+
+  sunrealtype t_now = 0.0;  // the end of the last step (tn)
+  CVodeGetCurrentTime(m.memory, &t_now);
+  // Every root of the last step is known unless the last return was a root (the rest of
+  // its step is unchecked) or a CV_NORMAL output (checked only up to that output).
+  if (m.stepped && m.roots_checked && t_now >= t_out) return interpolate();
+
+  sunrealtype h_next = 0.0;
+  if (m.stepped) CVodeGetCurrentStep(m.memory, &h_next);
+  if (!m.stepped || t_now + h_next < t_out) {
+    sunrealtype t_reached = 0.0;
+    const int flag = CVode(m.memory, t_out, m.y, &t_reached, CV_NORMAL);
+    if (flag < 0) return failure(flag, t_reached);
+    m.stepped = true;
+    m.t_returned = t_reached;
+    result.flag = flag;
+    result.t = t_reached;
+    if (flag == CV_ROOT_RETURN) {
+      CVodeGetRootInfo(m.memory, m.roots_found.data());
+      result.outcome = AdvanceOutcome::kRoot;
+    }
+    CVodeGetCurrentTime(m.memory, &t_now);
+    m.roots_checked = flag != CV_ROOT_RETURN && t_now <= t_reached;
+    return result;
+  }
+
+  // One step at a time. Where the last step's roots are not all checked, the first call
+  // checks the rest of it and returns its end (or the next root) without stepping on.
+  for (long steps_taken = 0;; ++steps_taken) {
+    if (steps_taken == m.options.max_steps_per_advance) {
+      result.outcome = AdvanceOutcome::kFailure;
+      result.flag = CV_TOO_MUCH_WORK;
+      result.t = m.t_returned;
+      // CVODE's own message for its mxstep limit in CV_NORMAL.
+      char text[128];
+      std::snprintf(text, sizeof text,
+                    "CVODE/CVode: At t = %lg, mxstep steps taken before reaching tout.",
+                    m.t_returned);
+      result.message = text;
+      return result;
+    }
+    sunrealtype t_reached = 0.0;
+    const int flag = CVode(m.memory, t_out, m.y, &t_reached, CV_ONE_STEP);
+    if (flag < 0) return failure(flag, t_reached);
+    m.stepped = true;
+    m.t_returned = t_reached;
+    m.roots_checked = flag != CV_ROOT_RETURN;
+    result.flag = flag;
+    if (flag == CV_ROOT_RETURN) {
+      CVodeGetRootInfo(m.memory, m.roots_found.data());
+      if (t_reached > t_out) {
+        // CV_NORMAL returns the output t_out of this step before the root beyond it.
+        m.deferred_root = true;
+        m.root_t = t_reached;
+        const double* state = N_VGetArrayPointer(m.y);
+        std::copy(state, state + m.root_y.size(), m.root_y.begin());
+        m.root_info = m.roots_found;
+        return interpolate();
+      }
+      result.outcome = AdvanceOutcome::kRoot;
+      result.t = t_reached;
+      return result;
+    }
+    // CV_TSTOP_RETURN: at t_stop exactly, CVODE's state there; no further (CVODE forgets
+    // the stop time once reached), even when t_out lies beyond it.
+    if (flag == CV_TSTOP_RETURN && t_out >= t_reached) {
+      result.t = t_reached;
+      return result;
+    }
+    if (t_reached >= t_out) return interpolate();
+    result.flag = 0;
+  }
+}
+
+long CvodeIntegrator::steps() const {
+  const Impl& m = *impl_;
+  long value = 0;
+  if (m.initialised) CVodeGetNumSteps(m.memory, &value);
+  return m.accumulated.steps + value;
 }
 
 std::span<const double> CvodeIntegrator::state() const {

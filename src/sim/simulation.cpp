@@ -511,8 +511,8 @@ class Runner {
   }
 
   bool within_budget(double t) {
-    const IntegratorStats s = integrator_->stats();
-    if (s.steps > setup_.solver.max_steps) {
+    if (integrator_->steps() > setup_.solver.max_steps) {
+      const IntegratorStats s = integrator_->stats();
       fail(RunStatus::kSolverFailure, t,
            fmt::format("step budget of {} steps exhausted at t = {:.6f} s (step {:.3g} s)",
                        setup_.solver.max_steps, t, s.last_step_s));
@@ -520,6 +520,7 @@ class Runner {
     }
     const double elapsed = seconds_since_start();
     if (elapsed > setup_.solver.max_wall_time_s) {
+      const IntegratorStats s = integrator_->stats();
       fail(RunStatus::kSolverFailure, t,
            fmt::format("wall-time budget of {:.3g} s exhausted at t = {:.6f} s (step {:.3g} s)",
                        setup_.solver.max_wall_time_s, t, s.last_step_s));
@@ -688,7 +689,12 @@ class Runner {
     if (active_) {
       const ActiveState x = ActiveClosedLoop::plant_state(y.data());
       inputs.supply_pressure_Pa = active_->supply_pressure(y.data());
-      const double valve = active_->valve_command(y.data());
+      // The continuous law once, for the valve's command and the law's request.
+      std::optional<control::BacksteppingOutput> law;
+      if (!controller_) {
+        law = active_->law_at(y.data()).evaluate(x, y[kFilter], adaptation_.band());
+      }
+      const double valve = law ? active_->law_command(*law) : active_->valve_command(y.data());
       if (!std::isfinite(valve)) {
         fail(RunStatus::kActuatorLimit, t, inversion_reason(t, y));
         return false;
@@ -710,8 +716,7 @@ class Runner {
           m2 = ecu->adaptation().band().m2_m;
         }
       } else {
-        const auto law = active_->law_at(y.data()).evaluate(x, y[kFilter], adaptation_.band());
-        request = law.feasible ? law.command_V : (law.command_V > 0 ? HUGE_VAL : -HUGE_VAL);
+        request = law->feasible ? law->command_V : (law->command_V > 0 ? HUGE_VAL : -HUGE_VAL);
         filter = y[kFilter];
       }
       const double driven = physics::effective_command_V(setup_.valve_drive, request);

@@ -65,6 +65,8 @@ class CvodeIntegrator {
   AdvanceResult advance(double t_out, double t_stop);
 
   std::span<const double> state() const;
+  /// Steps taken since construction (the cheap part of `stats`).
+  long steps() const;
   /// For each root function, +1 or −1 when it crossed zero rising or falling at the last
   /// root return, else 0.
   std::span<const int> root_info();
