@@ -114,7 +114,7 @@ CvodeIntegrator::CvodeIntegrator(const OdeSystem& system, IntegratorOptions opti
   m.memory = CVodeCreate(CV_BDF, m.context);
   if (m.memory == nullptr) throw std::runtime_error("CVodeCreate failed");
   check(CVodeSetErrHandlerFn(m.memory, error_callback, &m.message), "CVodeSetErrHandlerFn");
-  m.matrix = SUNDenseMatrix(n, n, m.context);
+  m.matrix = install_fast_dense_matrix_ops(SUNDenseMatrix(n, n, m.context));
   m.solver = new_dense_lu_solver(m.y, m.matrix, m.context);  // dense_lu_solver.hpp
   m.roots_found.assign(static_cast<std::size_t>(system.root_count()), 0);
   m.root_y.assign(static_cast<std::size_t>(n), 0.0);

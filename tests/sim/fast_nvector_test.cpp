@@ -607,6 +607,68 @@ TEST_F(FastNVector, DenseLuReportsASingularMatrixAsSundialsDoes) {
   EXPECT_EQ(SUNLinSolLastFlag(fast.s), SUNLinSolLastFlag(dense.s));
 }
 
+/// The bytes of a dense matrix's data (entries compared bit for bit).
+std::vector<unsigned char> bytes_of(SUNMatrix A) {
+  const auto* data = reinterpret_cast<const unsigned char*>(SM_DATA_D(A));
+  return {data, data + sizeof(sunrealtype) * static_cast<std::size_t>(SM_LDATA_D(A))};
+}
+
+TEST_F(FastNVector, DenseMatrixOperationsAreBitForBitTheStockOnes) {
+  for (sunindextype n = 1; n <= 8; ++n) {
+    const std::vector<double> values = random_matrix(n, random, false);
+    Matrix ours(n, context.ctx), stock(n, context.ctx);
+    airsusp::sim::install_fast_dense_matrix_ops(ours.m);
+    ASSERT_NE(ours.m->ops->scaleaddi, stock.m->ops->scaleaddi);
+    for (double c : {-1.0, 1.0, 0.0, -3.7e-4, 12.5}) {
+      ours.set(values);
+      stock.set(values);
+      ASSERT_EQ(SUNMatScaleAddI(c, ours.m), SUNMAT_SUCCESS);
+      ASSERT_EQ(SUNMatScaleAddI(c, stock.m), SUNMAT_SUCCESS);
+      EXPECT_EQ(bytes_of(ours.m), bytes_of(stock.m)) << "n " << n << ", c " << c;
+    }
+    // Copy into a matrix of ours and a stock one, from a matrix with other values.
+    Matrix source(n, context.ctx), ours_to(n, context.ctx), stock_to(n, context.ctx);
+    airsusp::sim::install_fast_dense_matrix_ops(ours_to.m);
+    source.set(values);
+    ours_to.set(random_matrix(n, random, true));
+    stock_to.set(random_matrix(n, random, true));
+    ASSERT_EQ(SUNMatCopy(source.m, ours_to.m), SUNMAT_SUCCESS);
+    ASSERT_EQ(SUNMatCopy(source.m, stock_to.m), SUNMAT_SUCCESS);
+    EXPECT_EQ(bytes_of(ours_to.m), bytes_of(source.m));
+    EXPECT_EQ(bytes_of(stock_to.m), bytes_of(source.m));
+    ASSERT_EQ(SUNMatZero(ours_to.m), SUNMAT_SUCCESS);
+    ASSERT_EQ(SUNMatZero(stock_to.m), SUNMAT_SUCCESS);
+    EXPECT_EQ(bytes_of(ours_to.m), bytes_of(stock_to.m));
+    // A clone (CVODE's saved Jacobian) has the same shape and the same operations.
+    SUNMatrix clone = SUNMatClone(ours.m);
+    ASSERT_NE(clone, nullptr);
+    EXPECT_EQ(SUNMatGetID(clone), SUNMATRIX_DENSE);
+    EXPECT_EQ(SM_ROWS_D(clone), n);
+    EXPECT_EQ(SM_COLUMNS_D(clone), n);
+    EXPECT_EQ(clone->ops->scaleaddi, ours.m->ops->scaleaddi);
+    EXPECT_EQ(clone->ops->copy, ours.m->ops->copy);
+    EXPECT_EQ(clone->ops->zero, ours.m->ops->zero);
+    EXPECT_EQ(clone->ops->clone, ours.m->ops->clone);
+    SUNMatDestroy(clone);
+  }
+  // Copies between different shapes are refused, as by the stock operation.
+  Matrix three(3, context.ctx), four(4, context.ctx);
+  airsusp::sim::install_fast_dense_matrix_ops(four.m);
+  EXPECT_EQ(SUNMatCopy(three.m, four.m), SUNMAT_ILL_INPUT);
+  // Rectangular: the identity added on the leading diagonal, as the stock one does.
+  SUNMatrix wide_ours = SUNDenseMatrix(3, 5, context.ctx);
+  SUNMatrix wide_stock = SUNDenseMatrix(3, 5, context.ctx);
+  airsusp::sim::install_fast_dense_matrix_ops(wide_ours);
+  for (sunindextype k = 0; k < 15; ++k) {
+    SM_DATA_D(wide_ours)[k] = SM_DATA_D(wide_stock)[k] = 0.1 * static_cast<double>(k);
+  }
+  SUNMatScaleAddI(-2.0, wide_ours);
+  SUNMatScaleAddI(-2.0, wide_stock);
+  EXPECT_EQ(bytes_of(wide_ours), bytes_of(wide_stock));
+  SUNMatDestroy(wide_ours);
+  SUNMatDestroy(wide_stock);
+}
+
 TEST_F(FastNVector, DenseLuDescribesItselfAndRefusesWrongShapes) {
   Pair y(5, context.ctx);
   Matrix a(5, context.ctx);

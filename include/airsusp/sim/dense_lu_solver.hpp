@@ -11,7 +11,8 @@
 /// permutation and the two triangular solves. The floating-point operations and their
 /// order are those of SUNDIALS' dense solver (SUNLinSol_Dense), so the solutions are bit
 /// for bit the same and a run's trajectory does not change. For n ≤ 8 the loops are
-/// instantiated at the fixed size and unrolled.
+/// instantiated at the fixed size and unrolled. `install_fast_dense_matrix_ops` does the
+/// same for the dense matrix's zero, copy, scale-add-identity and clone.
 ///
 /// Header-only so that it needs no entry in src/CMakeLists.txt.
 
@@ -201,7 +202,71 @@ inline int free_solver(SUNLinearSolver solver) {
   return SUNLS_SUCCESS;
 }
 
+/// The dense matrix operations CVODE's linear-solver interface calls at every setup of the
+/// Newton matrix (zero, copy of the saved Jacobian, M = c A + I) and clone (for the saved
+/// Jacobian), in the stock SUNMatrix_Dense's arithmetic and order: zero writes 0.0,
+/// copy copies, scaleaddi multiplies every entry by c and then adds 1 on the diagonal.
+namespace dense_matrix_detail {
+
+inline bool same_shape(SUNMatrix A, SUNMatrix B) {
+  return SUNMatGetID(A) == SUNMATRIX_DENSE && SUNMatGetID(B) == SUNMATRIX_DENSE &&
+         SM_ROWS_D(A) == SM_ROWS_D(B) && SM_COLUMNS_D(A) == SM_COLUMNS_D(B);
+}
+
+inline int zero(SUNMatrix A) {
+  sunrealtype* data = SM_DATA_D(A);
+  const sunindextype length = SM_LDATA_D(A);
+  for (sunindextype i = 0; i < length; ++i) data[i] = 0.0;
+  return SUNMAT_SUCCESS;
+}
+
+inline int copy(SUNMatrix A, SUNMatrix B) {
+  if (!same_shape(A, B)) return SUNMAT_ILL_INPUT;
+  const sunrealtype* from = SM_DATA_D(A);
+  sunrealtype* to = SM_DATA_D(B);
+  const sunindextype length = SM_ROWS_D(A) * SM_COLUMNS_D(A);
+  for (sunindextype i = 0; i < length; ++i) to[i] = from[i];
+  return SUNMAT_SUCCESS;
+}
+
+inline int scale_add_identity(sunrealtype c, SUNMatrix A) {
+  const sunindextype rows = SM_ROWS_D(A);
+  const sunindextype columns = SM_COLUMNS_D(A);
+  for (sunindextype j = 0; j < columns; ++j) {
+    sunrealtype* column = SM_COLUMN_D(A, j);
+    for (sunindextype i = 0; i < rows; ++i) column[i] *= c;
+    if (j < rows) column[j] += 1.0;
+  }
+  return SUNMAT_SUCCESS;
+}
+
+inline SUNMatrix clone(SUNMatrix A);
+
+inline void install(SUNMatrix A) {
+  A->ops->zero = zero;
+  A->ops->copy = copy;
+  A->ops->scaleaddi = scale_add_identity;
+  A->ops->clone = clone;
+}
+
+inline SUNMatrix clone(SUNMatrix A) {
+  SUNMatrix B = SUNDenseMatrix(SM_ROWS_D(A), SM_COLUMNS_D(A), A->sunctx);
+  if (B != nullptr) install(B);
+  return B;
+}
+
+}  // namespace dense_matrix_detail
+
 }  // namespace dense_lu_detail
+
+/// Points the operation table of the dense SUNMatrix `A` at zero, copy, scale-add-identity
+/// and clone compiled with airsusp (dense_matrix_detail above; clones get them too), the
+/// rest stays SUNDIALS'. Returns `A`; a null or non-dense matrix is returned unchanged.
+inline SUNMatrix install_fast_dense_matrix_ops(SUNMatrix A) {
+  if (A == nullptr || A->ops == nullptr || SUNMatGetID(A) != SUNMATRIX_DENSE) return A;
+  dense_lu_detail::dense_matrix_detail::install(A);
+  return A;
+}
 
 /// New direct linear solver for the square dense SUNMatrix `A` (`SUNDenseMatrix(n, n)`)
 /// and vectors like `y` (serial: N_VGetArrayPointer must give the data). Type
