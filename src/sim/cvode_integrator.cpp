@@ -5,9 +5,9 @@
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
-#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -56,12 +56,11 @@ struct CvodeIntegrator::Impl {
   SUNMatrix matrix = nullptr;
   SUNLinearSolver solver = nullptr;
   bool initialised = false;
-  bool stepped = false;        // a step was taken since the last (re)start
-  bool roots_checked = true;   // every root up to the end of the last step is known
-  bool deferred_root = false;  // a root found beyond the output returned instead
-  double root_t = 0.0;         // the deferred root: its time, state and root information
-  std::vector<double> root_y;
-  std::vector<int> root_info;
+  bool stepped = false;       // a step was taken since the last (re)start
+  bool roots_checked = true;  // every root up to the end of the last step is known
+  // A root found beyond the output returned instead; roots_found still holds its
+  // information (nothing calls CVode until it is returned).
+  std::optional<double> deferred_root_t;
   double t_returned = 0.0;  // the time of the state last returned
   bool analytic_jacobian = false;
   std::vector<int> roots_found;
@@ -117,7 +116,6 @@ CvodeIntegrator::CvodeIntegrator(const OdeSystem& system, IntegratorOptions opti
   m.matrix = install_fast_dense_matrix_ops(SUNDenseMatrix(n, n, m.context));
   m.solver = new_dense_lu_solver(m.y, m.matrix, m.context);  // dense_lu_solver.hpp
   m.roots_found.assign(static_cast<std::size_t>(system.root_count()), 0);
-  m.root_y.assign(static_cast<std::size_t>(n), 0.0);
 }
 
 CvodeIntegrator::~CvodeIntegrator() {
@@ -164,7 +162,7 @@ void CvodeIntegrator::start(double t0, std::span<const double> y0,
   }
   m.stepped = false;
   m.roots_checked = true;
-  m.deferred_root = false;
+  m.deferred_root_t.reset();
   m.t_returned = t0;
   if (m.system.root_count() > 0) {
     std::vector<int> directions(root_directions.begin(), root_directions.end());
@@ -187,8 +185,8 @@ AdvanceResult CvodeIntegrator::advance(double t_out, double t_stop) {
   AdvanceResult result;
   CVodeSetStopTime(m.memory, t_stop);
   // The interpolant of the last step at t_out, as CV_NORMAL returns an output within it.
-  const auto interpolate = [&] {
-    const int flag = CVodeGetDky(m.memory, t_out, 0, m.y);
+  const auto interpolate = [&](double t) {
+    const int flag = CVodeGetDky(m.memory, t, 0, m.y);
     if (flag < 0) {
       result.outcome = AdvanceOutcome::kFailure;
       result.flag = flag;
@@ -196,8 +194,8 @@ AdvanceResult CvodeIntegrator::advance(double t_out, double t_stop) {
       result.message = m.message.empty() ? "CVodeGetDky failed" : m.message;
       return result;
     }
-    m.t_returned = t_out;
-    result.t = t_out;
+    m.t_returned = t;
+    result.t = t;
     return result;
   };
   const auto failure = [&](int flag, double t) {
@@ -214,18 +212,16 @@ AdvanceResult CvodeIntegrator::advance(double t_out, double t_stop) {
     return result;
   };
 
-  if (m.deferred_root) {
-    // A root found beyond an output of its step: the outputs before it come first.
-    if (t_out < m.root_t) return interpolate();
-    m.deferred_root = false;
-    for (std::size_t i = 0; i < m.root_y.size(); ++i) {
-      NV_Ith_S(m.y, static_cast<sunindextype>(i)) = m.root_y[i];
-    }
-    m.roots_found = m.root_info;
-    m.t_returned = m.root_t;
+  if (m.deferred_root_t) {
+    // A root found beyond an output of its step: the outputs before it come first, then
+    // the root with the state CVODE returned there (its interpolant at the root).
+    const double t_root = *m.deferred_root_t;
+    if (t_out < t_root) return interpolate(t_out);
+    m.deferred_root_t.reset();
+    result = interpolate(t_root);
+    if (result.outcome == AdvanceOutcome::kFailure) return result;
     result.outcome = AdvanceOutcome::kRoot;
     result.flag = CV_ROOT_RETURN;
-    result.t = m.root_t;
     return result;
   }
 
@@ -233,7 +229,7 @@ AdvanceResult CvodeIntegrator::advance(double t_out, double t_stop) {
   CVodeGetCurrentTime(m.memory, &t_now);
   // Every root of the last step is known unless the last return was a root (the rest of
   // its step is unchecked) or a CV_NORMAL output (checked only up to that output).
-  if (m.stepped && m.roots_checked && t_now >= t_out) return interpolate();
+  if (m.stepped && m.roots_checked && t_now >= t_out) return interpolate(t_out);
 
   sunrealtype h_next = 0.0;
   if (m.stepped) CVodeGetCurrentStep(m.memory, &h_next);
@@ -280,12 +276,8 @@ AdvanceResult CvodeIntegrator::advance(double t_out, double t_stop) {
       CVodeGetRootInfo(m.memory, m.roots_found.data());
       if (t_reached > t_out) {
         // CV_NORMAL returns the output t_out of this step before the root beyond it.
-        m.deferred_root = true;
-        m.root_t = t_reached;
-        const double* state = N_VGetArrayPointer(m.y);
-        std::copy(state, state + m.root_y.size(), m.root_y.begin());
-        m.root_info = m.roots_found;
-        return interpolate();
+        m.deferred_root_t = t_reached;
+        return interpolate(t_out);
       }
       result.outcome = AdvanceOutcome::kRoot;
       result.t = t_reached;
@@ -297,8 +289,7 @@ AdvanceResult CvodeIntegrator::advance(double t_out, double t_stop) {
       result.t = t_reached;
       return result;
     }
-    if (t_reached >= t_out) return interpolate();
-    result.flag = 0;
+    if (t_reached >= t_out) return interpolate(t_out);
   }
 }
 
