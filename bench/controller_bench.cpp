@@ -25,8 +25,8 @@ void controller_step(benchmark::State& state, ControllerType type, bool supply_m
   choice.type = type;
   const double rate = scenario.setup.ecu.sample_rate_Hz;
   const std::unique_ptr<airsusp::control::Controller> controller =
-      airsusp::control::make_controller(choice, scenario.setup.active, scenario.setup.gains,
-                                        scenario.setup.adaptation, rate);
+      airsusp::control::make_controller(choice, airsusp::sim::design_model_of(scenario.setup),
+                                        scenario.setup.gains, scenario.setup.adaptation);
   const std::size_t n = states.size();
   std::size_t k = 0;
   double t = 0.0;

@@ -45,7 +45,7 @@ Controller make(const LoadedScenario& loaded) {
   Controller c;
   // As the simulator's ECU builds it (sim::simulate, sampled runs).
   c.law =
-      control::make_controller(s.controller, s.active, s.gains, s.adaptation, s.ecu.sample_rate_Hz);
+      control::make_controller(s.controller, sim::design_model_of(s), s.gains, s.adaptation);
   c.scenario = loaded.scenario.name;
   c.sample_period_s = 1.0 / s.ecu.sample_rate_Hz;
   return c;

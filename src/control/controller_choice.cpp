@@ -35,10 +35,11 @@ ControllerType controller_type_from(const std::string& name) {
 }
 
 std::unique_ptr<Controller> make_controller(const ControllerChoice& choice,
-                                            const physics::ActivePlantParams& model,
+                                            const DesignModel& design,
                                             const BacksteppingGains& gains,
-                                            const RoadAdaptationParams& adaptation,
-                                            double sample_rate_Hz) {
+                                            const RoadAdaptationParams& adaptation) {
+  const physics::ActivePlantParams& model = design.plant;
+  const double sample_rate_Hz = design.sample_rate_Hz;
   switch (choice.type) {
     case ControllerType::kBackstepping:
       return std::make_unique<BacksteppingEcu>(model, gains, adaptation);

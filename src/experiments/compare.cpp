@@ -183,7 +183,9 @@ double test2_peak(const std::string& preset, const std::string& controller, doub
     overrides.push_back({"systems", "active"});
     overrides.push_back({"controller.type", controller});
     overrides.push_back({"ecu.sampled", "true"});
+    // The controller is designed for the valve it drives: the plant's and the design's.
     overrides.push_back({"valve.max_area_m2", fmt::format("{:.17g}", area_m2)});
+    overrides.push_back({"design.valve.max_area_m2", fmt::format("{:.17g}", area_m2)});
   }
   const sim::Scenario s =
       io::load_scenario_text(thesis_text("test2_bump_5cm.yaml"), "sizing:test2", ".", overrides);

@@ -25,6 +25,7 @@
 
 #include "airsusp/io/atomic_file.hpp"
 #include "airsusp/io/figures.hpp"
+#include "airsusp/io/fingerprint.hpp"
 #include "airsusp/metrics/run_metrics.hpp"
 #include "airsusp/sim/simulation.hpp"
 
@@ -96,25 +97,7 @@ std::uint64_t splitmix64(std::uint64_t z) {
   return z ^ (z >> 31);
 }
 
-/// 64-bit FNV-1a.
-class Fnv1a {
- public:
-  void add(std::string_view s) {
-    for (unsigned char c : s) {
-      hash_ ^= c;
-      hash_ *= 0x100000001b3ULL;
-    }
-  }
-  /// A field, followed by a separator byte that no text field holds.
-  void field(std::string_view s) {
-    add(s);
-    add(std::string_view("\x1f", 1));
-  }
-  std::uint64_t value() const { return hash_; }
-
- private:
-  std::uint64_t hash_ = 0xcbf29ce484222325ULL;
-};
+using io::Fnv1a;
 
 std::uint64_t key_hash(const std::string& key) {
   Fnv1a h;
@@ -642,6 +625,7 @@ const std::vector<std::string>& metric_columns() {
       "p_max_bar",
       "supply_min_bar",
       "compressor_on_s",
+      "design_fingerprint",
       "reason",
   };
   return columns;
@@ -679,6 +663,8 @@ void add_metrics(std::vector<SweepValue>& out, const metrics::RunMetrics& m) {
   out.push_back(optional_value(m.p_max_bar));
   out.push_back(optional_value(m.supply_min_bar));
   out.push_back(optional_value(m.compressor_on_s));
+  out.push_back(m.design_fingerprint ? SweepValue(*m.design_fingerprint)
+                                     : SweepValue(std::monostate{}));
   out.push_back(m.reason.empty() ? SweepValue(std::monostate{}) : SweepValue(m.reason));
 }
 

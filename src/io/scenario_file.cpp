@@ -17,6 +17,7 @@
 #include <sstream>
 #include <type_traits>
 
+#include "airsusp/io/fingerprint.hpp"
 #include "airsusp/io/profile_csv.hpp"
 #include "airsusp/physics/iso8608.hpp"
 #include "airsusp/physics/road_profiles.hpp"
@@ -795,8 +796,10 @@ std::string join(const std::vector<std::string>& items, const std::string& sep =
 /// Reads one YAML document into targets, remembering where each key came from.
 class Reader {
  public:
-  Reader(std::string origin, std::map<std::string, std::string> overridden)
-      : origin_(std::move(origin)), overridden_(std::move(overridden)) {}
+  /// `prefix` goes before every key path in messages ("design." for the design model).
+  Reader(std::string origin, std::map<std::string, std::string> overridden,
+         std::string prefix = "")
+      : origin_(std::move(origin)), overridden_(std::move(overridden)), prefix_(std::move(prefix)) {}
 
   std::string location(const std::string& path, const YAML::Node& node) const {
     for (std::string p = path;; p = p.substr(0, p.rfind('.'))) {
@@ -811,7 +814,7 @@ class Reader {
 
   [[noreturn]] void fail(const std::string& path, const YAML::Node& node,
                          const std::string& what) const {
-    throw ScenarioError(fmt::format("{}: {}: {}", location(path, node), path, what));
+    throw ScenarioError(fmt::format("{}: {}{}: {}", location(path, node), prefix_, path, what));
   }
 
   /// Remembers where a key was read, for checks that involve several keys.
@@ -821,13 +824,15 @@ class Reader {
     return it == seen_.end() ? origin_ : it->second;
   }
   [[noreturn]] void fail_at(const std::string& path, const std::string& what) const {
-    throw ScenarioError(fmt::format("{}: {}: {}", where(path), path, what));
+    throw ScenarioError(fmt::format("{}: {}{}: {}", where(path), prefix_, path, what));
   }
   bool was_set(const std::string& path) const { return seen_.count(path) != 0; }
+  const std::string& prefix() const { return prefix_; }
 
  private:
   std::string origin_;
   std::map<std::string, std::string> overridden_;
+  std::string prefix_;
   std::map<std::string, std::string> seen_;
 };
 
@@ -1185,13 +1190,22 @@ void collect_paths(std::vector<std::string>& out, const Section<T>& s, const std
   for (const auto& c : s.children) collect_paths(out, c, child_path(prefix, c.key));
 }
 
-Scenario read_scenario(YAML::Node root, const std::string& origin,
-                       const std::filesystem::path& base_dir,
-                       const std::vector<Override>& overrides) {
+/// A `--set` to write into a tree, and the text that names it in messages.
+struct TreeOverride {
+  Override set;
+  std::string text;  ///< as the user gave it: "design.vehicle.sprung_mass_kg=450"
+};
+
+/// Reads one tree (the plant's, or the design model's) with its overrides; `prefix` goes
+/// before every key path in messages.
+Scenario read_tree(YAML::Node root, const std::string& origin,
+                   const std::filesystem::path& base_dir,
+                   const std::vector<TreeOverride>& overrides, const std::string& prefix) {
   std::map<std::string, std::string> overridden;
   if (!root || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
-  for (const Override& o : overrides) {
-    const std::string text = o.path + "=" + o.value;
+  for (const TreeOverride& given : overrides) {
+    const Override& o = given.set;
+    const std::string& text = given.text;
     overridden[o.path] = text;
     YAML::Node value;
     try {
@@ -1227,7 +1241,7 @@ Scenario read_scenario(YAML::Node root, const std::string& origin,
     node[parts.back()] = value;
   }
 
-  Reader reader(origin, overridden);
+  Reader reader(origin, overridden, prefix);
   Scenario scenario = default_scenario();
   // The preset sets the defaults every other key starts from, wherever it stands.
   if (root.IsMap() && root["preset"]) {
@@ -1257,9 +1271,10 @@ Scenario read_scenario(YAML::Node root, const std::string& origin,
           }
           return true;
         }
-        return false;
+        // The design model is read apart (read_scenario).
+        return key == "design";
       },
-      {"road", "body_force"});
+      {"road", "body_force", "design"});
 
   // Checks that involve several keys.
   auto& a = scenario.setup.active;
@@ -1357,6 +1372,251 @@ Scenario read_scenario(YAML::Node root, const std::string& origin,
   return scenario;
 }
 
+// ---------------------------------------------------------------------------------------
+// The design model: `design:` and `--set design.*`.
+
+/// The keys a design model takes, per section: those of the plant's sections that a
+/// controller's design uses. Bump stops, the supply, the valve driver's saturation and dead
+/// band, the ECU's noise and the metrics' strokes are the plant's alone.
+const std::vector<std::pair<std::string, std::vector<std::string>>>& design_keys() {
+  static const std::vector<std::pair<std::string, std::vector<std::string>>> keys = [] {
+    const std::map<std::string, std::vector<std::string>> excluded = {
+        {"vehicle", {"track_width_m", "stroke_extension_m", "stroke_compression_m"}},
+        {"valve", {"saturate", "dead_band_V"}},
+        {"ecu", {"sampled", "noise_position_m", "noise_velocity_m_s", "noise_pressure_bar",
+                 "noise_seed"}},
+    };
+    std::vector<std::pair<std::string, std::vector<std::string>>> out;
+    const Section<Scenario> schema = scenario_schema();
+    for (const char* name : {"vehicle", "air_spring", "gas", "valve", "ecu"}) {
+      const auto section = std::find_if(schema.children.begin(), schema.children.end(),
+                                        [&](const auto& c) { return c.key == name; });
+      std::vector<std::string> fields;
+      const auto skip = excluded.find(name);
+      for (const auto& f : section->fields) {
+        if (skip != excluded.end() && std::find(skip->second.begin(), skip->second.end(),
+                                                f.key) != skip->second.end()) {
+          continue;
+        }
+        fields.push_back(f.key);
+      }
+      out.emplace_back(name, std::move(fields));
+    }
+    return out;
+  }();
+  return keys;
+}
+
+const std::vector<std::string>* design_section_keys(const std::string& section) {
+  for (const auto& [name, keys] : design_keys()) {
+    if (name == section) return &keys;
+  }
+  return nullptr;
+}
+
+std::vector<std::string> design_section_names() {
+  std::vector<std::string> names;
+  for (const auto& [name, keys] : design_keys()) names.push_back(name);
+  return names;
+}
+
+/// Whether an override of `path` reaches the design model as well as the plant: the
+/// defaults (preset), the controller's own sections, and the keys of the plant's sections
+/// that the design model does not take (ecu.sampled, valve.saturate, ...). An override of
+/// a key the design model takes perturbs the plant alone.
+bool shared_with_design(const std::string& path) {
+  const std::string head = path.substr(0, path.find_first_of(".["));
+  if (head == "preset" || head == "controller" || head == "road_adaptation") return true;
+  const std::vector<std::string>* keys = design_section_keys(head);
+  if (!keys || path.size() <= head.size() + 1) return false;
+  const std::string key = path.substr(head.size() + 1);
+  return std::find(keys->begin(), keys->end(), key) == keys->end();
+}
+
+/// What a key path of the design model is not, or nothing when it is one.
+std::optional<std::string> design_key_problem(const std::string& section, const std::string& key) {
+  const std::vector<std::string>* keys = design_section_keys(section);
+  if (!keys) {
+    const auto near = closest(section, design_section_names());
+    return fmt::format("unknown section of the design model{}; it has {}",
+                       near ? fmt::format(" (did you mean '{}'?)", *near) : "",
+                       join(design_section_names()));
+  }
+  if (std::find(keys->begin(), keys->end(), key) != keys->end()) return std::nullopt;
+  const auto near = closest(key, *keys);
+  return fmt::format("not a key of the design model{}; design.{} takes {}",
+                     near ? fmt::format(" (did you mean '{}'?)", *near) : "", section,
+                     join(*keys));
+}
+
+/// The canonical text of a design (its model and the controller's type and parameters),
+/// key=value a line, that its fingerprint hashes.
+std::string design_text(const Scenario& design) {
+  const Section<Scenario> schema = scenario_schema();
+  std::string out = "airsusp controller design v1\n";
+  auto section_of = [&](const std::string& key) -> const Section<Scenario>& {
+    return *std::find_if(schema.children.begin(), schema.children.end(),
+                         [&](const auto& c) { return c.key == key; });
+  };
+  auto fields = [&](const Section<Scenario>& section, const std::string& prefix,
+                    const std::vector<std::string>* only) {
+    for (const auto& f : section.fields) {
+      if (only && std::find(only->begin(), only->end(), f.key) == only->end()) continue;
+      out += prefix + f.key + "=" + value_text(f, design) + "\n";
+    }
+  };
+  out += "preset=" + design.preset + "\n";
+  for (const auto& [name, keys] : design_keys()) fields(section_of(name), name + ".", &keys);
+  if (design.setup.active.spring_table) {
+    // A datasheet's table: its points, not its file name.
+    const physics::AirSpringTable& t = design.setup.active.spring_table->table();
+    for (std::size_t i = 0; i < t.travel_m.size(); ++i) {
+      out += fmt::format("air_spring.table[{}]={},{},{}\n", i, t.travel_m[i],
+                         t.effective_area_m2[i], t.volume_m3[i]);
+    }
+  }
+  const Section<Scenario>& controller = section_of("controller");
+  const control::ControllerType type = design.setup.controller.type;
+  const std::vector<std::string> type_only = {"type"};
+  if (type == control::ControllerType::kBackstepping) {
+    fields(controller, "controller.", nullptr);
+    const Section<Scenario>& adaptation = section_of("road_adaptation");
+    fields(adaptation, "road_adaptation.", nullptr);
+    for (const auto& band : adaptation.children) {
+      fields(band, "road_adaptation." + band.key + ".", nullptr);
+    }
+  } else {
+    fields(controller, "controller.", &type_only);
+    const std::string own = control::to_string(type);
+    for (const auto& child : controller.children) {
+      if (child.key == own) fields(child, "controller." + own + ".", nullptr);
+    }
+  }
+  return out;
+}
+
+std::string design_fingerprint(const Scenario& design) {
+  Fnv1a hash;
+  hash.add(design_text(design));
+  return fmt::format("{:016x}", hash.value());
+}
+
+/// Reads the scenario: the plant from the file and every override, the controller's design
+/// model from the file's plant sections with its `design:` section on top and only the
+/// overrides of the design (`design.*`) and of what both share (preset, controller). `root`
+/// and `design_root` are two parses of the same text.
+Scenario read_scenario(YAML::Node root, YAML::Node design_root, const std::string& origin,
+                       const std::filesystem::path& base_dir,
+                       const std::vector<Override>& overrides) {
+  if (!root || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
+  if (!design_root || design_root.IsNull()) design_root = YAML::Node(YAML::NodeType::Map);
+  std::vector<TreeOverride> plant_overrides;
+  std::vector<TreeOverride> design_overrides;
+  for (const Override& o : overrides) {
+    const std::string text = o.path + "=" + o.value;
+    const std::string head = o.path.substr(0, o.path.find_first_of(".["));
+    if (head != "design") {
+      plant_overrides.push_back({o, text});
+      if (shared_with_design(o.path)) design_overrides.push_back({o, text});
+      continue;
+    }
+    const std::string rest = o.path.size() > 7 && o.path[6] == '.' ? o.path.substr(7) : "";
+    const auto dot = rest.find('.');
+    if (dot == std::string::npos || rest.find('.', dot + 1) != std::string::npos) {
+      throw ScenarioError(fmt::format(
+          "--set {}: expected design.<section>.<key>=value, e.g. "
+          "design.vehicle.sprung_mass_kg=290; the design model has {}",
+          text, join(design_section_names())));
+    }
+    if (const auto problem = design_key_problem(rest.substr(0, dot), rest.substr(dot + 1))) {
+      throw ScenarioError(fmt::format("--set {}: {}", text, *problem));
+    }
+    design_overrides.push_back({{rest, o.value}, text});
+  }
+
+  // The plant.
+  YAML::Node design_section;
+  if (root.IsMap() && root["design"]) {
+    design_section = root["design"];
+    root.remove("design");
+  }
+  Scenario scenario = read_tree(root, origin, base_dir, plant_overrides, "");
+
+  // The design section: each of its sections a mapping of the design model's keys.
+  Reader reader(origin, {}, "");
+  if (design_section && !design_section.IsNull()) {
+    if (!design_section.IsMap()) {
+      reader.fail("design", design_section,
+                  fmt::format("expects a mapping of sections ({}), not {}",
+                              join(design_section_names()), scalar_text(design_section)));
+    }
+    for (const auto& item : design_section) {
+      const std::string section = item.first.IsScalar() ? item.first.Scalar() : "";
+      if (!design_section_keys(section)) {
+        reader.fail("design." + section, item.first, *design_key_problem(section, ""));
+      }
+      if (item.second.IsNull()) continue;
+      if (!item.second.IsMap()) {
+        reader.fail("design." + section, item.second,
+                    fmt::format("expects a mapping of keys, not {}", scalar_text(item.second)));
+      }
+      for (const auto& key : item.second) {
+        const std::string name = key.first.IsScalar() ? key.first.Scalar() : "";
+        if (const auto problem = design_key_problem(section, name)) {
+          reader.fail("design." + section + "." + name, key.first, *problem);
+        }
+      }
+    }
+  }
+
+  // The design tree: the file's own controller and plant sections (their keys outside the
+  // design model stay the plant's), the design section over them (its nodes keep their
+  // place in the file for messages), then the overrides that reach the design.
+  YAML::Node tree(YAML::NodeType::Map);
+  if (design_root.IsMap()) {
+    for (const char* key : {"preset", "controller", "road_adaptation"}) {
+      if (design_root[key]) tree[key] = design_root[key];
+    }
+    for (const auto& [name, keys] : design_keys()) {
+      if (design_root[name]) tree[name] = design_root[name];
+    }
+    const YAML::Node given = design_root["design"];
+    if (given && given.IsMap()) {
+      for (const auto& item : given) {
+        if (!item.second.IsMap()) continue;
+        const std::string name = item.first.Scalar();
+        if (!tree[name]) tree[name] = YAML::Node(YAML::NodeType::Map);
+        for (const auto& key : item.second) tree[name][key.first.Scalar()] = key.second;
+      }
+    }
+  }
+  const Scenario design = read_tree(tree, origin, base_dir, design_overrides, "design.");
+
+  control::DesignModel model;
+  model.plant = design.setup.active;
+  if (design.setup.ecu.sampled && design.setup.spool_dynamics) {
+    model.spool = design.setup.valve_drive;
+  }
+  model.sample_rate_Hz = design.setup.ecu.sample_rate_Hz;
+  model.delay_samples = design.setup.ecu.delay_samples;
+  scenario.setup.design = model;
+  scenario.setup.design_fingerprint = design_fingerprint(design);
+
+  // A controller that cannot be designed for its model is refused here, not at t = 0.
+  if (scenario.setup.ecu.sampled) {
+    try {
+      (void)control::make_controller(scenario.setup.controller, model, scenario.setup.gains,
+                                     scenario.setup.adaptation);
+    } catch (const std::exception& e) {
+      throw ScenarioError(fmt::format(
+          "{}: controller.type: the {} controller cannot be designed for its design model "
+          "(the plant's keys with design.* over them): {}",
+          origin, control::to_string(scenario.setup.controller.type), e.what()));
+    }
+  }
+  return scenario;
+}
+
 }  // namespace
 
 Override parse_override(const std::string& text) {
@@ -1386,7 +1646,9 @@ sim::Scenario load_scenario_text(const std::string& yaml, const std::string& ori
                     "'vehicle: {{sprung_mass_kg: 290}}'",
                     origin));
   }
-  return read_scenario(root, origin, base_dir, overrides);
+  // A second, independent parse of the same text for the controller's design model, so
+  // that the plant's overrides never reach it.
+  return read_scenario(root, YAML::Load(yaml), origin, base_dir, overrides);
 }
 
 sim::Scenario load_scenario_file(const std::filesystem::path& path,
@@ -1415,6 +1677,22 @@ std::string default_scenario_yaml() {
     out += fmt::format("\n{:<44} # {}\n", c.key + ":", c.doc);
     write_section(out, c, s, "  ");
   }
+  out += "\n# design:                                    # the model the controller is designed from\n";
+  out += "#   A key left out is the plant's own value; --set, --vary and --distribution on the\n";
+  out += "#   plant's keys perturb the plant alone and leave the controller as designed\n";
+  out += "#   (--set design.<section>.<key>=value changes the design). Its sections and keys:\n";
+  for (const auto& [name, keys] : design_keys()) {
+    std::string line = "#   " + name + ": ";
+    for (std::size_t i = 0; i < keys.size(); ++i) {
+      const std::string item = keys[i] + (i + 1 < keys.size() ? ", " : "");
+      if (line.size() + item.size() > 92) {
+        out += line + "\n";
+        line = "#     ";
+      }
+      line += item;
+    }
+    out += line + "\n";
+  }
   const RoadSpec road = road_defaults("bump");
   out += fmt::format("\n{:<44} # one of {}\n", "road:", join(road_types()));
   out += "  type: bump\n";
@@ -1439,6 +1717,9 @@ std::string default_scenario_yaml() {
 std::vector<std::string> scenario_key_paths() {
   std::vector<std::string> paths;
   collect_paths(paths, scenario_schema(), "");
+  for (const auto& [name, keys] : design_keys()) {
+    for (const auto& key : keys) paths.push_back("design." + name + "." + key);
+  }
   for (const auto& type : road_types()) {
     paths.push_back("road." + type + ".type");
     for (const auto& f : road_fields(type)) paths.push_back("road." + type + "." + f.key);

@@ -47,6 +47,8 @@ nlohmann::ordered_json run_json(const SummaryEntry& e) {
   j["time_saturated_s"] = optional_number(m.time_saturated_s);
   j["air_mass_used_kg"] = optional_number(m.air_mass_used_kg);
   j["air_mass_vented_kg"] = optional_number(m.air_mass_vented_kg);
+  j["design_fingerprint"] = m.design_fingerprint ? nlohmann::ordered_json(*m.design_fingerprint)
+                                                 : nlohmann::ordered_json(nullptr);
   if (m.supply_min_bar) {
     j["supply_min_bar"] = *m.supply_min_bar;
     j["compressor_on_s"] = optional_number(m.compressor_on_s);

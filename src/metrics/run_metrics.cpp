@@ -181,6 +181,7 @@ RunMetrics compute_metrics(const sim::RunResult& result, const MetricsContext& c
     m.p_max_bar = *std::max_element(p.begin(), p.end()) / 1e5;
     m.pressure_range = result.pressure_range;
     m.mode_switches = result.mode_switches;
+    if (!result.design_fingerprint.empty()) m.design_fingerprint = result.design_fingerprint;
     // Saturated: the law asked for more than the valve's full opening (its request, where
     // the trace has one; otherwise the command itself).
     const auto& request = trace.has("u_request_V") ? trace.column("u_request_V") : u;

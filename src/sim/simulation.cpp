@@ -41,6 +41,16 @@ const char* to_string(RunStatus status) {
   return "unknown";
 }
 
+control::DesignModel design_model_of(const RunSetup& setup) {
+  if (setup.design) return *setup.design;
+  control::DesignModel design;
+  design.plant = setup.active;
+  if (setup.ecu.sampled && setup.spool_dynamics) design.spool = setup.valve_drive;
+  design.sample_rate_Hz = setup.ecu.sample_rate_Hz;
+  design.delay_samples = setup.ecu.delay_samples;
+  return design;
+}
+
 std::vector<std::string> trace_columns(SuspensionSystem system, bool with_reservoir) {
   std::vector<std::string> names = {"t_s",          "road_m",        "body_m",   "body_vel_m_s",
                                     "wheel_m",      "wheel_vel_m_s", "travel_m", "body_accel_m_s2",
@@ -106,7 +116,7 @@ class ActiveClosedLoop final : public OdeSystem {
  public:
   ActiveClosedLoop(const RunSetup& setup, const control::RoadAdaptation& adaptation)
       : plant_(setup.active),
-        law_(setup.active, setup.gains),
+        law_(design_model_of(setup).plant, setup.gains),
         adaptation_(adaptation),
         drive_(setup.valve_drive),
         reservoir_(setup.reservoir),
@@ -380,6 +390,7 @@ class Runner {
         started_(std::chrono::steady_clock::now()) {
     result_.name = setup.name;
     result_.system = setup.system;
+    if (setup.system == SuspensionSystem::kActive) result_.design_fingerprint = setup.design_fingerprint;
     const bool reservoir = setup.system == SuspensionSystem::kActive && setup.reservoir;
     result_.trace = Trace(trace_columns(setup.system, reservoir));
     if (setup.system == SuspensionSystem::kActive) {
@@ -392,8 +403,8 @@ class Runner {
     integrator_ = std::make_unique<CvodeIntegrator>(
         *system_, integrator_options(setup.solver, active_.get()));
     if (active_ && active_->sampled()) {
-      controller_ = control::make_controller(setup.controller, setup.active, setup.gains,
-                                             setup.adaptation, setup.ecu.sample_rate_Hz);
+      controller_ = control::make_controller(setup.controller, design_model_of(setup), setup.gains,
+                                             setup.adaptation);
       ecu_period_s_ = 1.0 / setup.ecu.sample_rate_Hz;
       delayed_.assign(static_cast<std::size_t>(setup.ecu.delay_samples) + 1, ActiveState{});
       noise_.seed(setup.ecu.noise_seed);

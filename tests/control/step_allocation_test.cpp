@@ -54,7 +54,8 @@ TEST(ControllerStep, NoControllerAllocatesInStep) {
       choice.type = type;
       const double rate = s.setup.ecu.sample_rate_Hz;
       const std::unique_ptr<control::Controller> controller =
-          control::make_controller(choice, s.setup.active, s.setup.gains, s.setup.adaptation, rate);
+          control::make_controller(choice, sim::design_model_of(s.setup), s.setup.gains,
+                                  s.setup.adaptation);
       for (bool supply_measured : {false, true}) {
         controller->reset();
         double sum = 0.0;

@@ -1,4 +1,4 @@
 # Tests of include/airsusp/io
-airsusp_add_test(io_scenario_file_test scenario_file_test.cpp)
+airsusp_add_test(io_scenario_file_test scenario_file_test.cpp design_section_test.cpp)
 airsusp_add_test(io_csv_writer_test csv_writer_test.cpp)
 include(${CMAKE_CURRENT_LIST_DIR}/report.cmake OPTIONAL)

@@ -52,9 +52,10 @@ def test_each_row_is_the_single_run_of_its_inputs():
     )
     peak = result["max_abs_body_accel_m_s2"][i]
     assert peak == one.metrics["max_abs_body_accel_m_s2"]
-    # More damping, less travel: the metric moves with the input as physics says.
+    # The keys varied are the plant's: the runs differ, the controller's design does not.
     travel = result["max_abs_travel_m"]
-    assert travel[3] > travel[5]
+    assert travel[3] != travel[5]
+    assert len(set(result["design_fingerprint"])) == 1
 
 
 def test_threads_and_executors_give_identical_tables():

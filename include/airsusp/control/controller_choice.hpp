@@ -8,6 +8,7 @@
 
 #include "airsusp/control/backstepping.hpp"
 #include "airsusp/control/controller.hpp"
+#include "airsusp/control/design_model.hpp"
 #include "airsusp/control/limited_backstepping.hpp"
 #include "airsusp/control/lqr.hpp"
 #include "airsusp/control/road_adaptation.hpp"
@@ -32,12 +33,13 @@ struct ControllerChoice {
   double lqr_max_command_V = 5.0;  ///< the LQR clips its command to ±this [V]
 };
 
-/// Builds the controller for the nominal plant `model` at the ECU rate. The thesis
-/// backstepping takes `gains` and `adaptation`; the others take their own parameters.
+/// Builds the controller from its design model (the car, spool and ECU it assumes; not the
+/// plant it will run on). The thesis backstepping takes `gains` and `adaptation`; the others
+/// take their own parameters. Throws std::invalid_argument (or std::runtime_error where a
+/// design does not converge) naming the parameter at fault.
 std::unique_ptr<Controller> make_controller(const ControllerChoice& choice,
-                                            const physics::ActivePlantParams& model,
+                                            const DesignModel& design,
                                             const BacksteppingGains& gains,
-                                            const RoadAdaptationParams& adaptation,
-                                            double sample_rate_Hz);
+                                            const RoadAdaptationParams& adaptation);
 
 }  // namespace airsusp::control

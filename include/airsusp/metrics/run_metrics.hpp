@@ -74,6 +74,10 @@ struct RunMetrics {
   std::optional<double> air_mass_used_kg;    ///< ∫ max(ṁ, 0) dt, taken from the supply [kg]
   std::optional<double> air_mass_vented_kg;  ///< ∫ max(−ṁ, 0) dt, let out to atmosphere [kg]
 
+  /// 16 hex digits identifying the controller's design (sim::RunSetup::design_fingerprint);
+  /// active only, and only where the set-up has one.
+  std::optional<std::string> design_fingerprint;
+
   // Finite supply, active with a reservoir only.
   std::optional<double> supply_min_bar;   ///< lowest reservoir pressure, absolute [bar]
   std::optional<double> compressor_on_s;  ///< time the compressor ran [s]

@@ -10,6 +10,7 @@
 
 #include "airsusp/control/backstepping.hpp"
 #include "airsusp/control/controller_choice.hpp"
+#include "airsusp/control/design_model.hpp"
 #include "airsusp/control/road_adaptation.hpp"
 #include "airsusp/physics/body_force.hpp"
 #include "airsusp/physics/quarter_car.hpp"
@@ -91,7 +92,18 @@ struct RunSetup {
   /// infinite supply at active.valve.supply_pressure_Pa. Its pressure is a state of the
   /// run, measured by the ECU and used by the controller's valve inversion.
   std::optional<physics::ReservoirParams> reservoir;
+  /// The model the controller (the continuous law or the sampled one) is designed from: the
+  /// car, spool and ECU it assumes. None: the plant of this set-up itself. A scenario file's
+  /// `design:` section and the plant keys given on the command line make the two differ.
+  std::optional<control::DesignModel> design;
+  /// 16 hex digits that identify the controller's design: its type and parameters and the
+  /// design model (io::load_scenario sets it); empty for a set-up built by hand.
+  std::string design_fingerprint;
 };
+
+/// The controller's design model of a set-up: `design`, or else the plant's car, its spool
+/// (when modelled) and its ECU rate and delay.
+control::DesignModel design_model_of(const RunSetup& setup);
 
 enum class RunStatus { kOk, kActuatorLimit, kNonPhysicalState, kSolverFailure };
 const char* to_string(RunStatus status);
@@ -129,6 +141,7 @@ struct RunResult {
   PressureRangeRecord pressure_range;
   IntegratorStats solver_stats;
   double wall_time_s = 0.0;
+  std::string design_fingerprint;  ///< of the set-up's controller design; active runs only
 };
 
 /// Column names of the trace, with units; with a reservoir the active trace ends with
