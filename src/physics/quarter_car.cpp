@@ -16,7 +16,9 @@ ValveParams valve_at_supply(const ValveParams& valve, const PlantInputs& in) {
 }  // namespace
 
 ActivePlant::ActivePlant(const ActivePlantParams& params)
-    : params_(params), static_pressure_Pa_(static_pressure_Pa(params)) {
+    : params_(params),
+      static_pressure_Pa_(static_pressure_Pa(params)),
+      static_wheel_load_N_(static_wheel_load_N(params.car)) {
   if (params_.spring_table) {
     static_table_force_N_ = (static_pressure_Pa_ - params_.gas.atmospheric_pressure_Pa) *
                             params_.spring_table->effective_area_m2(0.0);
@@ -63,7 +65,7 @@ ActiveState ActivePlant::derivatives(const ActiveState& x, double command_V, con
   const auto& gas = params_.gas;
   const double travel_rate = x[kBodyVelocity] - x[kWheelVelocity];
   const double suspension = suspension_force_N(x, g);
-  const double tyre = car.tyre_stiffness_N_m * (x[kWheelPosition] - in.road_m);
+  const double tyre = this->tyre(x, in.road_m).dynamic_load_N;
   const double mass_flow = mass_flow_kg_s(x, command_V, in);
   // [3.7] with V' = dV/dζ (A for the constant area): P' = (k R T ṁ − k P V' ζ') / V.
   const double k = gas.polytropic_exponent;
@@ -72,7 +74,7 @@ ActiveState ActivePlant::derivatives(const ActiveState& x, double command_V, con
                                g.volume_m3;
   return {
       x[kBodyVelocity],  (suspension + in.body_force_N) / car.sprung_mass_kg,
-      x[kWheelVelocity], (-suspension - tyre) / car.unsprung_mass_kg,
+      x[kWheelVelocity], (-suspension + tyre) / car.unsprung_mass_kg,
       pressure_rate,
   };
 }
@@ -126,8 +128,11 @@ ActivePlantJacobian ActivePlant::jacobian(const ActiveState& x, double command_V
   const double mus = car.unsprung_mass_kg;
   j.d_state[kBodyVelocity] = {force_travel / mb, force_rate / mb, -force_travel / mb,
                               -force_rate / mb, force_pressure / mb};
+  // Off the road the tyre's force is the constant −F_static: no stiffness.
+  const double tyre_stiffness =
+      tyre(x, in.road_m).in_contact ? car.tyre_stiffness_N_m : 0.0;
   j.d_state[kWheelVelocity] = {-force_travel / mus, -force_rate / mus,
-                               (force_travel - car.tyre_stiffness_N_m) / mus, force_rate / mus,
+                               (force_travel - tyre_stiffness) / mus, force_rate / mus,
                                -force_pressure / mus};
 
   // P' = (k R T ṁ − k P V' ζ') / V.
@@ -160,16 +165,16 @@ PassiveState PassivePlant::derivatives(const PassiveState& x, const PlantInputs&
   const double travel_rate = x[kBodyVelocity] - x[kWheelVelocity];
   double suspension = -params_.spring_stiffness_N_m * travel - car.damping_N_s_m * travel_rate;
   if (params_.bump_stops) suspension += bump_stop_force_N(*params_.bump_stops, travel, travel_rate);
-  const double tyre = car.tyre_stiffness_N_m * (x[kWheelPosition] - in.road_m);
+  const double tyre = this->tyre(x, in.road_m).dynamic_load_N;
   return {
       x[kBodyVelocity],
       (suspension + in.body_force_N) / car.sprung_mass_kg,
       x[kWheelVelocity],
-      (-suspension - tyre) / car.unsprung_mass_kg,
+      (-suspension + tyre) / car.unsprung_mass_kg,
   };
 }
 
-PassivePlantJacobian PassivePlant::jacobian(const PassiveState& x) const {
+PassivePlantJacobian PassivePlant::jacobian(const PassiveState& x, const PlantInputs& in) const {
   const auto& car = params_.car;
   double force_travel = -params_.spring_stiffness_N_m;
   double force_rate = -car.damping_N_s_m;
@@ -187,19 +192,24 @@ PassivePlantJacobian PassivePlant::jacobian(const PassiveState& x) const {
   j[kBodyPosition][kBodyVelocity] = 1.0;
   j[kBodyVelocity] = {force_travel / mb, force_rate / mb, -force_travel / mb, -force_rate / mb};
   j[kWheelPosition][kWheelVelocity] = 1.0;
+  const double tyre_stiffness = tyre(x, in.road_m).in_contact ? car.tyre_stiffness_N_m : 0.0;
   j[kWheelVelocity] = {-force_travel / mus, -force_rate / mus,
-                       (force_travel - car.tyre_stiffness_N_m) / mus, force_rate / mus};
+                       (force_travel - tyre_stiffness) / mus, force_rate / mus};
   return j;
 }
 
 double PassivePlant::energy_J(const PassiveState& x, double road_m) const {
   const auto& car = params_.car;
   const double travel = x[kBodyPosition] - x[kWheelPosition];
-  const double tyre = x[kWheelPosition] - road_m;
+  const double deflection = x[kWheelPosition] - road_m;  // δ, > 0 with the wheel risen
+  const double lift_off = static_wheel_load_N_ / car.tyre_stiffness_N_m;  // δ_s
+  const double tyre = deflection <= lift_off
+                          ? 0.5 * car.tyre_stiffness_N_m * deflection * deflection
+                          : 0.5 * static_wheel_load_N_ * lift_off +
+                                static_wheel_load_N_ * (deflection - lift_off);
   return 0.5 * car.sprung_mass_kg * x[kBodyVelocity] * x[kBodyVelocity] +
          0.5 * car.unsprung_mass_kg * x[kWheelVelocity] * x[kWheelVelocity] +
-         0.5 * params_.spring_stiffness_N_m * travel * travel +
-         0.5 * car.tyre_stiffness_N_m * tyre * tyre +
+         0.5 * params_.spring_stiffness_N_m * travel * travel + tyre +
          (params_.bump_stops ? bump_stop_energy_J(*params_.bump_stops, travel) : 0.0);
 }
 

@@ -219,6 +219,9 @@ TEST(BacksteppingDerivativeTest, AlphaRatesMatchFiniteDifferences) {
       const BacksteppingOutput out = law.evaluate(s.x, s.filter_m, c.band);
       if (out.rho_1_s > c.gains.epsilon0_1_s) ++outside;
       for (double r : {0.0, road(rng)}) {
+        // The law is derived with the tyre on the road (the two-way tyre of [4.9]); where the
+        // plant's wheel is off it, it falls freely and the law's rates no longer describe it.
+        if (!plant.tyre(s.x, r).in_contact) continue;
         SCOPED_TRACE(testing::Message() << "zeta = " << s.x[0] - s.x[2] << " r = " << r);
         // The valve command moves only P, on which neither α1 nor α2 depends.
         const LoopState rate = loop_rate(plant, law, s, c.band, 0.0, r);

@@ -435,7 +435,7 @@ TEST(PassivePlantJacobian, IsTheLinearModelAndAddsTheStopsInContact) {
     const double x3 = uniform(-0.03, 0.03);
     const double travel = i % 2 == 0 ? uniform(-0.09, 0.09) : uniform(0.1025, 0.12);
     const PassiveState x{x3 + travel, uniform(-1.0, 1.0), x3, uniform(-2.0, 2.0)};
-    const PassivePlantJacobian j = plant.jacobian(x);
+    const PassivePlantJacobian j = plant.jacobian(x, {0.01, 100.0});
     for (std::size_t r = 0; r < 4; ++r) {
       double size = 0.0;
       double error = 0.0;
@@ -459,6 +459,49 @@ TEST(PassivePlantJacobian, IsTheLinearModelAndAddsTheStopsInContact) {
   EXPECT_DOUBLE_EQ(free[1][0], -16812.0 / car.sprung_mass_kg);
   EXPECT_DOUBLE_EQ(free[3][2], (-16812.0 - car.tyre_stiffness_N_m) / car.unsprung_mass_kg);
   EXPECT_DOUBLE_EQ(free[3][1], car.damping_N_s_m / car.unsprung_mass_kg);
+}
+
+/// Off the road the tyre's force is the constant −F_static: the wheel row loses Kt, and
+/// central differences (taken within the branch, away from the lift-off deflection
+/// δ_s = F_static / Kt = 18.0 mm) agree, for both plants.
+TEST(PlantJacobians, OffTheRoadTheTyreHasNoStiffness) {
+  const QuarterCarParams car;
+  const double lift_off = static_wheel_load_N(car) / car.tyre_stiffness_N_m;
+  const PassivePlant passive{PassivePlantParams{}};
+  const ActivePlant active{ActivePlantParams{}};
+  for (int i = 0; i < 100; ++i) {
+    const double road = uniform(-0.03, 0.03);
+    const bool flying = i % 2 == 0;
+    // The wheel 1 mm or more beyond the lift-off deflection, or as far within it.
+    const double deflection =
+        flying ? lift_off + uniform(0.001, 0.05) : uniform(-0.03, lift_off - 0.001);
+    const double x3 = road + deflection;
+    const PassiveState x{x3 + uniform(-0.05, 0.05), uniform(-1.0, 1.0), x3, uniform(-2.0, 2.0)};
+    const PlantInputs in{road, uniform(-500.0, 500.0)};
+    ASSERT_EQ(passive.tyre(x, road).in_contact, !flying);
+    const PassivePlantJacobian j = passive.jacobian(x, in);
+    const double expected_x3 =
+        (-16812.0 - (flying ? 0.0 : car.tyre_stiffness_N_m)) / car.unsprung_mass_kg;
+    EXPECT_DOUBLE_EQ(j[3][2], expected_x3);
+    for (std::size_t r = 0; r < 4; ++r) {
+      double size = 0.0;
+      double error = 0.0;
+      for (std::size_t c = 0; c < 4; ++c) {
+        const double numeric = central_difference(
+            [&](double value) {
+              PassiveState y = x;
+              y[c] = value;
+              return passive.derivatives(y, in)[r];
+            },
+            x[c], 1e-5 * kStateScale[c]);
+        size = std::max(size, std::fabs(j[r][c]) * kStateScale[c]);
+        error = std::max(error, std::fabs(j[r][c] - numeric) * kStateScale[c]);
+      }
+      EXPECT_LE(error, kTolerance * size) << "passive row " << r << (flying ? ", flying" : "");
+    }
+    const ActiveState y{x[0], x[1], x[2], x[3], uniform(3e5, 7e5)};
+    expect_plant_jacobian(active, y, uniform(-5.0, 5.0), in, flying ? "active, flying" : "active");
+  }
 }
 
 }  // namespace

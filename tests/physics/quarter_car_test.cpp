@@ -12,6 +12,7 @@
 #include <cmath>
 #include <complex>
 #include <numbers>
+#include <random>
 #include <vector>
 
 #include "airsusp/physics/air_spring.hpp"
@@ -183,6 +184,126 @@ TEST(QuarterCarTest, PassiveEnergyNeverGrowsOnFlatRoad) {
 }
 
 // ---------------------------------------------------------------------------------------------
+// The unilateral tyre
+// ---------------------------------------------------------------------------------------------
+
+/// The tyre pushes and never pulls: F_c = max(0, F_static + Kt (r − x3)), the static wheel
+/// load (290 + 59) · 9.81 = 3423.69 N at rest, zero from the lift-off deflection
+/// F_static / Kt = 18.02 mm on, continuous there; the dynamic load F_c − F_static is the
+/// linear Kt (r − x3) in contact and −F_static beyond.
+TEST(QuarterCarTest, TheTyrePushesAndNeverPulls) {
+  const QuarterCarParams car;
+  const double f_static = static_wheel_load_N(car);
+  EXPECT_NEAR(f_static, 3423.69, 1e-9);
+  const double lift_off = f_static / car.tyre_stiffness_N_m;
+  EXPECT_NEAR(lift_off, 0.018019, 1e-6);
+  const TyreLoad rest = tyre_load(car, f_static, 0.0, 0.0);
+  EXPECT_EQ(rest.contact_force_N, f_static);
+  EXPECT_EQ(rest.dynamic_load_N, 0.0);
+  EXPECT_TRUE(rest.in_contact);
+  for (double road : {-0.04, 0.0, 0.03}) {
+    // Compressed by 1 cm, lightly loaded at 0.99 of the lift-off, and 1 cm in the air.
+    const TyreLoad pressed = tyre_load(car, f_static, road - 0.01, road);
+    EXPECT_NEAR(pressed.dynamic_load_N, 0.01 * car.tyre_stiffness_N_m, 1e-9);
+    EXPECT_NEAR(pressed.contact_force_N, f_static + 1900.0, 1e-9);
+    const TyreLoad light = tyre_load(car, f_static, road + 0.99 * lift_off, road);
+    EXPECT_TRUE(light.in_contact);
+    EXPECT_NEAR(light.contact_force_N, 0.01 * f_static, 1e-9);
+    EXPECT_NEAR(light.dynamic_load_N, -0.99 * f_static, 1e-9);
+    const TyreLoad flying = tyre_load(car, f_static, road + lift_off + 0.01, road);
+    EXPECT_FALSE(flying.in_contact);
+    EXPECT_EQ(flying.contact_force_N, 0.0);
+    EXPECT_EQ(flying.dynamic_load_N, -f_static);
+    EXPECT_NEAR(flying.contact_margin_N, -1900.0, 1e-9);
+    // Continuous at the lift-off: both sides tend to F_c = 0.
+    const TyreLoad below = tyre_load(car, f_static, road + lift_off * (1.0 - 1e-12), road);
+    const TyreLoad above = tyre_load(car, f_static, road + lift_off * (1.0 + 1e-12), road);
+    EXPECT_NEAR(below.contact_force_N, 0.0, 1e-8);
+    EXPECT_NEAR(below.dynamic_load_N, above.dynamic_load_N, 1e-8);
+  }
+}
+
+/// With the wheel off the road only gravity acts on the car from outside: the momentum of
+/// body and wheel, Mb x2 + Mus x4, changes at F_d − (Mb + Mus) g in deviation coordinates
+/// (the road's static load F_static is gone), whatever the suspension does; and the wheel
+/// alone falls under gravity plus the suspension force, Mus x4' = −F_susp − F_static. In
+/// contact the same sum is F_d + Kt (r − x3). Both plants, random states.
+TEST(QuarterCarTest, AFlyingCarFallsUnderGravityAlone) {
+  const ActivePlant active{ActivePlantParams{}};
+  const PassivePlant passive{PassivePlantParams{}};
+  const QuarterCarParams car;
+  const double f_static = static_wheel_load_N(car);
+  const double lift_off = f_static / car.tyre_stiffness_N_m;
+  std::mt19937_64 g(7);
+  auto uniform = [&](double a, double b) {
+    return std::uniform_real_distribution<double>(a, b)(g);
+  };
+  for (int i = 0; i < 50; ++i) {
+    const bool flying = i % 2 == 0;
+    const double road = uniform(-0.05, 0.05);
+    const double x3 = road + (flying ? lift_off + uniform(1e-4, 0.05) : uniform(-0.03, lift_off));
+    const ActiveState xa{x3 + uniform(-0.05, 0.05), uniform(-1, 1), x3, uniform(-2, 2),
+                         uniform(3e5, 7e5)};
+    const PassiveState xp{xa[0], xa[1], xa[2], xa[3]};
+    const PlantInputs in{road, uniform(-2000.0, 2000.0)};
+    const double external = flying ? in.body_force_N - f_static
+                                   : in.body_force_N + car.tyre_stiffness_N_m * (road - x3);
+    const ActiveState da = active.derivatives(xa, uniform(-5, 5), in);
+    EXPECT_NEAR(car.sprung_mass_kg * da[kBodyVelocity] + car.unsprung_mass_kg * da[kWheelVelocity],
+                external, 1e-9 * f_static);
+    const PassiveState dp = passive.derivatives(xp, in);
+    EXPECT_NEAR(car.sprung_mass_kg * dp[kBodyVelocity] + car.unsprung_mass_kg * dp[kWheelVelocity],
+                external, 1e-9 * f_static);
+    if (flying) {
+      EXPECT_NEAR(car.unsprung_mass_kg * da[kWheelVelocity],
+                  -active.suspension_force_N(xa) - f_static, 1e-9 * f_static);
+    }
+  }
+}
+
+/// Dropped from 5 cm above the road at rest, the passive car flies, lands and settles:
+/// its energy (with the tyre's potential continued beyond lift-off as gravity's work) never
+/// grows and ends lower than it began, its loss being what the damper dissipated.
+TEST(QuarterCarTest, PassiveEnergyNeverGrowsThroughFlightsAndLandings) {
+  const PassivePlantParams params;
+  const PassivePlant plant(params);
+  PassiveState x{0.05, 0.0, 0.05, 0.0};
+  auto f = [&](const PassiveState& y) { return plant.derivatives(y, PlantInputs{}); };
+  auto damper_power = [&](const PassiveState& y) {
+    const double rate = y[1] - y[3];
+    return params.car.damping_N_s_m * rate * rate;
+  };
+  const double initial = plant.energy_J(x, 0.0);
+  // Mb g h + Mus g h less the tyre's static deflection energy: (Mb + Mus) g (h − δ_s / 2).
+  const double lift_off = static_wheel_load_N(params.car) / params.car.tyre_stiffness_N_m;
+  EXPECT_NEAR(initial, static_wheel_load_N(params.car) * (0.05 - 0.5 * lift_off), 1e-9);
+  constexpr double kStep = 1.0e-5;
+  constexpr int kSteps = 300000;  // 3 s
+  double previous = initial;
+  double dissipated = 0.0;
+  double power_before = damper_power(x);
+  int landings = 0;
+  bool in_contact = plant.tyre(x, 0.0).in_contact;
+  EXPECT_FALSE(in_contact);
+  for (int i = 0; i < kSteps; ++i) {
+    x = rk4_step(x, kStep, f);
+    const double energy = plant.energy_J(x, 0.0);
+    ASSERT_LE(energy, previous + 1e-9 * initial) << "step " << i;
+    previous = energy;
+    const double power_after = damper_power(x);
+    dissipated += 0.5 * kStep * (power_before + power_after);
+    power_before = power_after;
+    const bool contact = plant.tyre(x, 0.0).in_contact;
+    if (contact && !in_contact) ++landings;
+    in_contact = contact;
+  }
+  EXPECT_GE(landings, 1);
+  EXPECT_TRUE(in_contact);
+  EXPECT_LT(previous, 0.05 * initial);
+  EXPECT_NEAR(initial - previous, dissipated, 1e-5 * initial);
+}
+
+// ---------------------------------------------------------------------------------------------
 // Linear passive model against its transfer function
 // ---------------------------------------------------------------------------------------------
 
@@ -235,7 +356,9 @@ double wrap_angle(double angle) { return std::remainder(angle, 2.0 * std::number
 /// Simulated with CVODE at tight tolerances from rest, transients left to decay (slowest mode
 /// decays as e^{−1.7 t}), the amplitude and phase fitted over the last periods agree with
 /// H(jω) to 1e-6 relative and 1e-6 rad (about 1e-9 is reached), below, at and above the body
-/// and wheel resonances.
+/// and wheel resonances. The road's 2 mm keep the tyre on it: at 10 Hz the dynamic deflection
+/// |H_wheel − 1| r0 is 6.5 mm, below the 18 mm at which the tyre lifts off and the model stops
+/// being linear (with 1 cm it did lift off).
 TEST(QuarterCarTest, PassiveSteadyStateMatchesTransferFunction) {
   const PassivePlantParams params;
   const PassivePlant plant(params);
@@ -244,7 +367,7 @@ TEST(QuarterCarTest, PassiveSteadyStateMatchesTransferFunction) {
   const double kt = params.car.tyre_stiffness_N_m;
   const double ks = params.spring_stiffness_N_m;
   const double cs = params.car.damping_N_s_m;
-  constexpr double kRoadAmplitude = 0.01;
+  constexpr double kRoadAmplitude = 0.002;
   constexpr double kSettle_s = 12.0;
   constexpr int kFitPeriods = 4;
   constexpr int kSamplesPerPeriod = 64;

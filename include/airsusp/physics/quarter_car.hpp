@@ -29,6 +29,42 @@ struct QuarterCarParams {
   double gravity_m_s2 = kGravity_m_s2;   ///< g, sets the static pressure
 };
 
+/// Static wheel load F_static = (Mb + Mus) g [N]: what the road carries at rest.
+inline double static_wheel_load_N(const QuarterCarParams& car) {
+  return (car.sprung_mass_kg + car.unsprung_mass_kg) * car.gravity_m_s2;
+}
+
+/// The tyre's contact with the road, unilateral: it pushes, it never pulls. In deviation
+/// coordinates the tyre's linear law gives the dynamic load Kt (r − x3) (positive when the
+/// tyre is compressed beyond its static deflection), so the total contact force is
+///   F_c = max(0, F_static + Kt (r − x3)),
+/// and the wheel's equation carries the deviation F_c − F_static ≥ −F_static: once the
+/// wheel has risen F_static / Kt above the road (its static deflection) it flies, pulled
+/// down by gravity and the suspension alone.
+struct TyreLoad {
+  /// F_static + Kt (r − x3) [N]: the contact force a two-way tyre would carry; ≥ 0 in
+  /// contact, < 0 with the wheel off the road. The root function of contact loss and regain.
+  double contact_margin_N = 0.0;
+  double contact_force_N = 0.0;  ///< F_c = max(0, contact_margin_N) [N], never negative
+  /// F_c − F_static [N], ≥ −F_static: the tyre's force on the wheel in deviation
+  /// coordinates, up; Kt (r − x3) exactly while in contact.
+  double dynamic_load_N = 0.0;
+  bool in_contact = true;  ///< contact_margin_N ≥ 0 (the branch the plant evaluates)
+};
+
+/// The tyre load at wheel displacement x3 [m] over road height r [m] (deviations, z up),
+/// with the static wheel load F_static [N] of static_wheel_load_N.
+inline TyreLoad tyre_load(const QuarterCarParams& car, double static_load_N, double wheel_m,
+                          double road_m) {
+  TyreLoad load;
+  const double linear = car.tyre_stiffness_N_m * (road_m - wheel_m);
+  load.contact_margin_N = static_load_N + linear;
+  load.in_contact = load.contact_margin_N >= 0.0;
+  load.contact_force_N = load.in_contact ? load.contact_margin_N : 0.0;
+  load.dynamic_load_N = load.in_contact ? linear : -static_load_N;
+  return load;
+}
+
 /// Everything the active plant needs.
 struct ActivePlantParams {
   QuarterCarParams car;
@@ -102,8 +138,9 @@ class ActivePlant {
   double static_pressure() const { return static_pressure_Pa_; }
 
   /// Time derivative of the state for valve command u [V] and the inputs:
-  /// Mb x2' = −Ka ζ − Ca ζ' + A (P − P0) + F_d; Mus x4' = Ka ζ + Ca ζ' − Kt (x3 − r) − A (P − P0);
-  /// P' = (k R T / V) ṁ(u, P) − (k P / V) A ζ'.
+  /// Mb x2' = −Ka ζ − Ca ζ' + A (P − P0) + F_d; Mus x4' = Ka ζ + Ca ζ' + F_tyre − A (P − P0);
+  /// P' = (k R T / V) ṁ(u, P) − (k P / V) A ζ'. F_tyre = F_c − F_static is the unilateral
+  /// tyre's dynamic load (tyre_load): Kt (r − x3) in contact, −F_static off the road.
   ActiveState derivatives(const ActiveState& x, double command_V, const PlantInputs& in) const;
 
   /// The same with the spring's geometry at x's travel given, spring_geometry(x1 − x3), for
@@ -119,15 +156,17 @@ class ActivePlant {
   ///   F_ζ = −Ka + (P − Patm) A'(ζ) + ∂F_stop/∂ζ,  F_ζ' = −Ca + ∂F_stop/∂ζ',  F_P = A(ζ)
   /// (A' = 0 for the constant area), the rows are ẋ1: (0 1 0 0 0), ẋ3: (0 0 0 1 0),
   ///   ẋ2 = (F + F_d)/Mb:            (F_ζ, F_ζ', −F_ζ, −F_ζ', F_P) / Mb,
-  ///   ẋ4 = (−F − Kt (x3 − r))/Mus:  (−F_ζ, −F_ζ', F_ζ − Kt, F_ζ', −F_P) / Mus,
+  ///   ẋ4 = (−F + F_tyre)/Mus:       (−F_ζ, −F_ζ', F_ζ − Kt_c, F_ζ', −F_P) / Mus,
+  /// with Kt_c = Kt in contact and 0 off the road (the tyre's force is then the constant
+  /// −F_static),
   /// and for P' = (k R T ṁ − k P V' ζ') / V, with ṁ_P = ∂ṁ/∂P (valve_mass_flow_derivatives),
   ///   ∂P'/∂ζ = −(k P V'' ζ' + P' V') / V,  ∂P'/∂ζ' = −k P V' / V,
   ///   ∂P'/∂P = (k R T ṁ_P − k V' ζ') / V,  ∂P'/∂u = k R T ṁ_u / V,  ∂P'/∂Ps = k R T ṁ_Ps / V
   /// (V' = A, V'' = 0 for the constant area; the table's V'' is one-sided at its points).
   /// Where a function has a kink — the bump stops' contact without engagement, the flow's
-  /// choked/subsonic boundary (C¹, but not C²) — it is the derivative of the branch the
-  /// right-hand side evaluates. The road and the body force enter additively: no
-  /// state dependence.
+  /// choked/subsonic boundary (C¹, but not C²), the tyre's lift-off at F_c = 0 (contact
+  /// counts as such there) — it is the derivative of the branch the right-hand side
+  /// evaluates. The body force enters additively; the road only decides the tyre's branch.
   ActivePlantJacobian jacobian(const ActiveState& x, double command_V, const PlantInputs& in) const;
 
   /// ∂ṁ of mass_flow_kg_s in u, P and the inputs' supply pressure (valve_mass_flow_derivatives).
@@ -137,6 +176,11 @@ class ActivePlant {
   /// The air spring's area, volume and their slopes at travel ζ [m]: the table's, or the
   /// constant area's (air_spring_geometry).
   AirSpringGeometry spring_geometry(double travel_m) const;
+
+  /// The unilateral tyre's load at state x over road height r [m] (tyre_load).
+  TyreLoad tyre(const ActiveState& x, double road_m) const {
+    return tyre_load(params_.car, static_wheel_load_N_, x[kWheelPosition], road_m);
+  }
 
   /// Suspension force on the body [N] (spring, damper, pressure and bump stops, without F_d):
   /// −Ka ζ − Ca ζ' + (P − Patm) A(ζ) − (P0 − Patm) A(0) + F_stop; with a constant area the
@@ -152,30 +196,45 @@ class ActivePlant {
 
   ActivePlantParams params_;
   double static_pressure_Pa_;
+  double static_wheel_load_N_;  ///< F_static = (Mb + Mus) g
   /// (P0 − Patm) A(0) [N]: the table's pressure force at rest, which gravity cancels.
   double static_table_force_N_ = 0.0;
 };
 
-/// The passive reference plant [2.1, 2.2].
+/// The passive reference plant [2.1, 2.2], with the unilateral tyre of tyre_load.
 class PassivePlant {
  public:
-  explicit PassivePlant(const PassivePlantParams& params) : params_(params) {}
+  explicit PassivePlant(const PassivePlantParams& params)
+      : params_(params), static_wheel_load_N_(static_wheel_load_N(params.car)) {}
   const PassivePlantParams& params() const { return params_; }
 
+  /// Mb x2' = −K_pas ζ − Ca ζ' + F_stop + F_d; Mus x4' = K_pas ζ + Ca ζ' − F_stop + F_tyre,
+  /// with F_tyre = F_c − F_static of tyre_load (Kt (r − x3) in contact).
   PassiveState derivatives(const PassiveState& x, const PlantInputs& in) const;
 
-  /// The Jacobian of `derivatives` at x (the inputs enter additively). With the suspension
-  /// force F = −K_pas ζ − Ca ζ' + F_stop(ζ, ζ'), F_ζ = −K_pas + ∂F_stop/∂ζ and F_ζ' = −Ca +
-  /// ∂F_stop/∂ζ' (bump_stop_force_derivatives), the rows are (0 1 0 0),
-  /// (F_ζ, F_ζ', −F_ζ, −F_ζ') / Mb, (0 0 0 1), (−F_ζ, −F_ζ', F_ζ − Kt, F_ζ') / Mus: constant
-  /// (the model is linear) unless a bump stop is touched.
-  PassivePlantJacobian jacobian(const PassiveState& x) const;
+  /// The Jacobian of `derivatives` at x over the inputs' road (the body force enters
+  /// additively). With the suspension force F = −K_pas ζ − Ca ζ' + F_stop(ζ, ζ'),
+  /// F_ζ = −K_pas + ∂F_stop/∂ζ and F_ζ' = −Ca + ∂F_stop/∂ζ' (bump_stop_force_derivatives),
+  /// the rows are (0 1 0 0), (F_ζ, F_ζ', −F_ζ, −F_ζ') / Mb, (0 0 0 1),
+  /// (−F_ζ, −F_ζ', F_ζ − Kt_c, F_ζ') / Mus with Kt_c = Kt in contact and 0 off the road (at
+  /// F_c = 0 the contact branch, which the right-hand side evaluates): constant (the model
+  /// is linear) unless a bump stop is touched or the wheel is off the road.
+  PassivePlantJacobian jacobian(const PassiveState& x, const PlantInputs& in = {}) const;
 
-  /// Mechanical energy of the deviation from equilibrium [J]: kinetic plus spring and tyre.
+  /// The unilateral tyre's load at state x over road height r [m] (tyre_load).
+  TyreLoad tyre(const PassiveState& x, double road_m) const {
+    return tyre_load(params_.car, static_wheel_load_N_, x[kWheelPosition], road_m);
+  }
+
+  /// Mechanical energy of the deviation from equilibrium [J]: kinetic plus spring, stops and
+  /// tyre. The tyre's potential, of its force −F_tyre on the wheel over δ = x3 − r, is
+  /// ½ Kt δ² up to the lift-off deflection δ_s = F_static / Kt and
+  /// ½ Kt δ_s² + F_static (δ − δ_s) beyond it (gravity's work on the flying car).
   double energy_J(const PassiveState& x, double road_m) const;
 
  private:
   PassivePlantParams params_;
+  double static_wheel_load_N_;  ///< F_static = (Mb + Mus) g
 };
 
 }  // namespace airsusp::physics
