@@ -54,7 +54,8 @@ control::DesignModel design_model_of(const RunSetup& setup) {
 std::vector<std::string> trace_columns(SuspensionSystem system, bool with_reservoir) {
   std::vector<std::string> names = {"t_s",          "road_m",        "body_m",   "body_vel_m_s",
                                     "wheel_m",      "wheel_vel_m_s", "travel_m", "body_accel_m_s2",
-                                    "tyre_force_N", "body_force_N",  "roll_deg"};
+                                    "tyre_force_N", "tyre_contact_force_N", "body_force_N",
+                                    "roll_deg"};
   if (system == SuspensionSystem::kActive) {
     for (const char* n : {"pressure_Pa_abs", "u_V", "valve_V", "u_request_V", "mass_flow_kg_s",
                           "filter_m", "road_mode", "m1_m", "m2_m"}) {
@@ -83,8 +84,12 @@ enum ActiveRoot : int {
   kRootVolume = 4,
   kRootPressureZero = 5,
   kRootCompressor = 6,  // the reservoir's pressure switch
-  kActiveRootCount = 7,
+  kRootContact = 7,     // the tyre's contact force: lift-off and touch-down
+  kActiveRootCount = 8,
 };
+
+/// The passive car's one root function: the tyre's contact force.
+constexpr int kPassiveRootContact = 0;
 
 bool all_finite(const double* y, int n) {
   for (int i = 0; i < n; ++i) {
@@ -103,8 +108,12 @@ struct SegmentInputs {
   double segment_end_s = HUGE_VAL;
 
   physics::PlantInputs at(double t) const {
+    return {road_at(t), force->force_in_segment_N(t, segment_start_s)};
+  }
+
+  double road_at(double t) const {
     const double t_road = t < segment_end_s ? t : std::nextafter(segment_end_s, -HUGE_VAL);
-    return {road->height_m(t_road), force->force_in_segment_N(t, segment_start_s)};
+    return road->height_m(t_road);
   }
 };
 
@@ -269,7 +278,7 @@ class ActiveClosedLoop final : public OdeSystem {
     return all_finite(J, n * n) ? 0 : 1;
   }
 
-  int roots(double, const double* y, double* g) const override {
+  int roots(double t, const double* y, double* g) const override {
     const ActiveState x = plant_state(y);
     const double travel = x[kBodyPosition] - x[kWheelPosition];
     const auto& spring = plant_.params().spring;
@@ -291,6 +300,8 @@ class ActiveClosedLoop final : public OdeSystem {
       const double threshold = compressor_on ? reservoir_->cut_out_Pa : reservoir_->cut_in_Pa;
       g[kRootCompressor] = y[supply_slot_] - threshold;
     }
+    // Lift-off and touch-down: the right-hand side's derivative jumps there (restart).
+    g[kRootContact] = plant_.tyre(x, inputs.road_at(t)).contact_margin_N;
     return 0;
   }
 
@@ -324,6 +335,13 @@ class PassiveLoop final : public OdeSystem {
     inputs.force = &setup.body_force;
   }
   int size() const override { return 4; }
+  int root_count() const override { return 1; }
+  /// The tyre's contact force: lift-off and touch-down, where the derivative jumps.
+  int roots(double t, const double* y, double* g) const override {
+    g[kPassiveRootContact] =
+        plant_.tyre({y[0], y[1], y[2], y[3]}, inputs.road_at(t)).contact_margin_N;
+    return 0;
+  }
   int rhs(double t, const double* y, double* ydot) const override {
     const physics::PassiveState x{y[0], y[1], y[2], y[3]};
     const physics::PassiveState dx = plant_.derivatives(x, inputs.at(t));
@@ -331,9 +349,11 @@ class PassiveLoop final : public OdeSystem {
     return all_finite(ydot, 4) ? 0 : 1;
   }
   bool has_jacobian() const override { return true; }
-  /// PassivePlant::jacobian: constant, but for the bump stops' force while touched.
-  int jacobian(double, const double* y, const double*, double* J) const override {
-    const physics::PassivePlantJacobian j = plant_.jacobian({y[0], y[1], y[2], y[3]});
+  /// PassivePlant::jacobian: constant, but for the bump stops' force while touched and the
+  /// tyre's stiffness while the wheel is off the road.
+  int jacobian(double t, const double* y, const double*, double* J) const override {
+    const physics::PassivePlantJacobian j =
+        plant_.jacobian({y[0], y[1], y[2], y[3]}, inputs.at(t));
     for (std::size_t row = 0; row < 4; ++row) {
       for (std::size_t column = 0; column < 4; ++column) J[row + 4 * column] = j[row][column];
     }
@@ -511,6 +531,7 @@ class Runner {
   void restart(double t, const std::vector<double>& y) {
     if (active_) active_->inputs.segment_start_s = t;
     if (passive_) passive_->inputs.segment_start_s = t;
+    track_contact(t, y);
     std::array<int, kActiveRootCount> directions{};
     if (active_) {
       directions[kRootAdaptation] = adaptation_.threshold_direction();
@@ -540,9 +561,39 @@ class Runner {
     return true;
   }
 
+  /// The unilateral tyre's load at (t, y), over the road from t on (a jump at t included).
+  physics::TyreLoad tyre_at(double t, const std::vector<double>& y) const {
+    const double road = setup_.road->height_m(t);
+    if (active_) return active_->plant().tyre(ActiveClosedLoop::plant_state(y.data()), road);
+    return passive_->plant().tyre({y[0], y[1], y[2], y[3]}, road);
+  }
+
+  /// Records a change of the tyre's contact at t: a lift-off or touch-down located as a root,
+  /// or one that a jump of the road at a restart brings about (a step down the wheel cannot
+  /// follow). At a contact force of exactly zero the contact stays as it was.
+  void set_contact(double t, bool in_contact) {
+    if (in_contact == in_contact_) return;
+    in_contact_ = in_contact;
+    result_.contact_changes.push_back({t, in_contact});
+  }
+  void track_contact(double t, const std::vector<double>& y) {
+    const double margin = tyre_at(t, y).contact_margin_N;
+    if (margin != 0.0) set_contact(t, margin > 0.0);
+  }
+
   /// Returns false when the run ends here.
   bool handle_roots(double t, std::vector<double>& y) {
     const auto info = integrator_->root_info();
+    const int contact_root = active_ ? kRootContact : kPassiveRootContact;
+    if (info[static_cast<std::size_t>(contact_root)] != 0) {
+      // The contact force crossed zero: falling, the wheel lifts off; rising, it lands.
+      set_contact(t, info[static_cast<std::size_t>(contact_root)] > 0);
+      if (!active_) {
+        restart(t, y);
+        return true;
+      }
+    }
+    if (!active_) return true;
     const ActiveState x = ActiveClosedLoop::plant_state(y.data());
     const double travel = x[kBodyPosition] - x[kWheelPosition];
     const auto& spring = setup_.active.spring;
@@ -574,12 +625,15 @@ class Runner {
     if (info[kRootPressureLow] > 0) leave_low(t);
     if (info[kRootPressureHigh] > 0) enter_high(t);
     if (info[kRootPressureHigh] < 0) leave_high(t);
+    bool restarted = info[kRootCompressor] != 0;
     if (info[kRootAdaptation] != 0) {
       if (adaptation_.on_threshold_crossed(travel, t)) {
         log_mode(t);
         restart(t, y);
+        restarted = true;
       }
     }
+    if (info[kRootContact] != 0 && !restarted) restart(t, y);
     return true;
   }
 
@@ -683,19 +737,18 @@ class Runner {
   bool record_sample(double t, const std::vector<double>& y) {
     const double road = setup_.road->height_m(t);
     const double force = setup_.body_force.force_N(t);
-    std::array<double, 22> row{};
+    std::array<double, 23> row{};
     row[0] = t;
     row[1] = road;
     for (int i = 0; i < 4; ++i)
       row[2 + static_cast<std::size_t>(i)] = y[static_cast<std::size_t>(i)];
     row[6] = y[kBodyPosition] - y[kWheelPosition];
-    const double tyre_stiffness = setup_.system == SuspensionSystem::kActive
-                                      ? setup_.active.car.tyre_stiffness_N_m
-                                      : setup_.passive.car.tyre_stiffness_N_m;
-    row[8] = tyre_stiffness * (road - y[kWheelPosition]);
-    row[9] = force;
-    row[10] = roll_deg(y[kBodyPosition], setup_.track_width_m);
-    std::size_t width = 11;
+    const physics::TyreLoad tyre = tyre_at(t, y);
+    row[8] = tyre.dynamic_load_N;
+    row[9] = tyre.contact_force_N;
+    row[10] = force;
+    row[11] = roll_deg(y[kBodyPosition], setup_.track_width_m);
+    std::size_t width = 12;
     physics::PlantInputs inputs{road, force};
     if (active_) {
       const ActiveState x = ActiveClosedLoop::plant_state(y.data());
@@ -734,20 +787,20 @@ class Runner {
       const double cap = setup_.inversion_limit_V;
       const ActiveState dx = active_->plant().derivatives(x, valve, inputs);
       row[7] = dx[kBodyVelocity];
-      row[11] = x[kPressure];
-      row[12] = std::isfinite(driven) ? driven : valve;
-      row[13] = valve;
-      row[14] = std::clamp(request, -cap, cap);
-      row[15] = active_->plant().mass_flow_kg_s(x, valve, inputs);
-      row[16] = filter;
-      row[17] = static_cast<double>(mode);
-      row[18] = m1;
-      row[19] = m2;
-      width = 20;
+      row[12] = x[kPressure];
+      row[13] = std::isfinite(driven) ? driven : valve;
+      row[14] = valve;
+      row[15] = std::clamp(request, -cap, cap);
+      row[16] = active_->plant().mass_flow_kg_s(x, valve, inputs);
+      row[17] = filter;
+      row[18] = static_cast<double>(mode);
+      row[19] = m1;
+      row[20] = m2;
+      width = 21;
       if (active_->has_reservoir()) {
-        row[20] = inputs.supply_pressure_Pa;
-        row[21] = active_->compressor_on ? 1.0 : 0.0;
-        width = 22;
+        row[21] = inputs.supply_pressure_Pa;
+        row[22] = active_->compressor_on ? 1.0 : 0.0;
+        width = 23;
       }
     } else {
       const physics::PassiveState x{y[0], y[1], y[2], y[3]};
@@ -817,6 +870,7 @@ class Runner {
   RunResult result_;
   std::optional<double> below_since_;
   std::optional<double> above_since_;
+  bool in_contact_ = true;  ///< the tyre on the road (static equilibrium at the start)
   bool finished_ = false;
 };
 

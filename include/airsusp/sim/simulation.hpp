@@ -120,6 +120,13 @@ struct CompressorSwitch {
   double supply_pressure_Pa;  ///< the reservoir pressure at the switch [Pa, absolute]
 };
 
+/// The tyre left the road or touched it again: a zero of its contact force F_c (located as a
+/// root of the integration, or brought about by a jump of the road at a restart).
+struct ContactChange {
+  double t_s;
+  bool in_contact;  ///< false: lift-off (F_c falls to zero); true: touch-down
+};
+
 /// When and for how long the air-spring pressure left its working range (run goes on).
 struct PressureRangeRecord {
   std::optional<double> first_below_s;  ///< first time P < min
@@ -139,13 +146,17 @@ struct RunResult {
   std::vector<ModeSwitch> mode_switches;
   std::vector<CompressorSwitch> compressor_switches;  ///< with a reservoir only
   PressureRangeRecord pressure_range;
+  /// Every lift-off and touch-down of the tyre in time order, alternating, starting with a
+  /// lift-off (the run starts in contact); a run may end off the road.
+  std::vector<ContactChange> contact_changes;
   IntegratorStats solver_stats;
   double wall_time_s = 0.0;
   std::string design_fingerprint;  ///< of the set-up's controller design; active runs only
 };
 
 /// Column names of the trace, with units; with a reservoir the active trace ends with
-/// supply_Pa_abs and compressor_on (1 while running).
+/// supply_Pa_abs and compressor_on (1 while running). tyre_force_N is the dynamic tyre load
+/// F_c − F_static (≥ −F_static), tyre_contact_force_N the total contact force F_c (≥ 0).
 std::vector<std::string> trace_columns(SuspensionSystem system, bool with_reservoir = false);
 
 /// Called with the simulated time now and then (every 100 output samples).
