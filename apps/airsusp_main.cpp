@@ -16,6 +16,7 @@
 #include "airsusp/experiments/reproduce.hpp"
 #include "airsusp/experiments/run_scenarios.hpp"
 #include "airsusp/experiments/sweep.hpp"
+#include "airsusp/io/margins_report.hpp"
 #include "airsusp/io/scenario_file.hpp"
 #include "progress_bar.hpp"
 
@@ -242,6 +243,25 @@ int main(int argc, char** argv) {
       "holding the same runs,\nand runs no table holds.\n\n"
       "Example:\n  airsusp sweep-merge shard_*/sweep.csv --out sweep");
 
+  auto* margins = app.add_subcommand(
+      "margins",
+      "Stability margins of a scenario's sampled loop: closed-loop poles, gain, phase, delay "
+      "and disk margins at the valve command");
+  std::string margins_file;
+  bool margins_json = false;
+  margins->add_option("file", margins_file, "Scenario file (YAML)")->required();
+  margins->add_option("--set", sets, "Override a key: key.path=value (repeatable)");
+  margins->add_flag("--json", margins_json,
+                    "Print JSON (margins, poles and the linearised blocks) instead of a table");
+  margins->footer(
+      "The loop is linearised about the plant's static point, once with the valve's charging "
+      "slope and once\nwith its venting slope; the controller is the one designed from the "
+      "design model.\n\n"
+      "Examples:\n"
+      "  airsusp margins scenarios/test2_bump_5cm.yaml --set preset=realistic\n"
+      "  airsusp margins my.yaml --set ecu.delay_samples=2 --set vehicle.sprung_mass_kg=450\n"
+      "  airsusp margins my.yaml --set preset=realistic --json > margins.json");
+
   auto* defaults = app.add_subcommand(
       "defaults", "Print a complete, commented scenario with every key, default and unit");
   defaults->footer("Example:\n  airsusp defaults > my.yaml && airsusp run my.yaml");
@@ -256,6 +276,23 @@ int main(int argc, char** argv) {
   try {
     if (defaults->parsed()) {
       std::fputs(airsusp::io::default_scenario_yaml().c_str(), stdout);
+      return 0;
+    }
+    if (margins->parsed()) {
+      const auto scenario = airsusp::io::load_scenario_file(margins_file, parse_overrides(sets));
+      airsusp::sim::RunSetup setup = scenario.setup_for(airsusp::sim::SuspensionSystem::kActive);
+      airsusp::analysis::MarginsReport report;
+      try {
+        report = airsusp::analysis::margins_report(setup);
+      } catch (const airsusp::analysis::LinearisationError& e) {
+        fmt::print(stderr, "airsusp: error: {}: {}\n", margins_file, e.what());
+        return kExitBadInput;
+      }
+      if (margins_json) {
+        std::fputs((airsusp::io::margins_json(scenario, report).dump(2) + "\n").c_str(), stdout);
+      } else {
+        std::fputs(airsusp::io::margins_text(scenario, report).c_str(), stdout);
+      }
       return 0;
     }
     if (check->parsed()) {

@@ -37,6 +37,8 @@ add_library(airsusp_core
   control/controller_choice.cpp
   sim/cvode_integrator.cpp
   sim/simulation.cpp
+  analysis/linear_loop.cpp
+  analysis/margins.cpp
   metrics/run_metrics.cpp
   metrics/iso2631.cpp
   experiments/thesis_tests.cpp
@@ -48,6 +50,7 @@ add_library(airsusp_core
   io/run_figures.cpp
   io/report_html.cpp
   io/scenario_file.cpp
+  io/margins_report.cpp
   experiments/run_scenarios.cpp
   experiments/reproduce.cpp
   experiments/compare.cpp

@@ -46,6 +46,7 @@ __all__ = [
     "defaults",
     "key_paths",
     "load_scenario",
+    "margins",
     "plot",
     "reproduce",
     "run",
@@ -113,6 +114,33 @@ def simulate(scenario: ScenarioSource, system: str = "active") -> Result:
         ValueError: a bad scenario, or a system it does not run.
     """
     return _core.simulate(load_scenario(scenario), system)
+
+
+def margins(scenario: ScenarioSource) -> dict[str, Any]:
+    """The stability margins of a scenario's sampled loop, as ``airsusp margins --json``.
+
+    The loop (plant, spool, zero-order hold, measurement delay and the controller designed
+    from the design model) is linearised about the plant's static point, once with the
+    valve's charging slope and once with its venting slope, and broken at the valve command.
+
+    Args:
+        scenario: a Scenario, or anything ``load_scenario`` takes; it must run the ECU
+            sampled (``ecu.sampled: true``, as ``preset: realistic`` does).
+
+    Returns:
+        A dict: ``worst`` (and per side ``charging``, ``venting``) with ``stable``,
+        ``gain_margin_up_dB`` and ``gain_margin_down_dB`` (None: unbounded),
+        ``phase_margin_deg``, ``delay_margin_ms``, ``disk_margin`` (α) with
+        ``disk_gain_margin_dB`` and ``disk_phase_margin_deg``, the frequencies of each, and
+        ``poles`` (frequency_Hz, damping, s and z); ``loops`` holds each side's linearised
+        blocks (plant_a, plant_b, plant_ad, plant_bd, controller_a/b/c/d, open_a/b/c) as
+        lists of rows.
+
+    Raises:
+        ValueError: a bad scenario, a continuous loop, or a controller not at rest at the
+            static point.
+    """
+    return _core._margins(load_scenario(scenario))
 
 
 class Report(dict):

@@ -211,6 +211,7 @@ def key_paths() -> list[str]:
 def scenario_yaml(data: Mapping[str, Any]) -> str:
     """The YAML text ``Scenario.from_dict(data)`` loads."""
 
+def _margins(scenario: Scenario) -> dict[str, Any]: ...
 def _run(
     scenarios: Sequence[Scenario],
 ) -> tuple[dict[str, Any], list[Result], str, bool, float]: ...

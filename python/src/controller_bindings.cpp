@@ -8,9 +8,12 @@
 #include <memory>
 #include <optional>
 
+#include "airsusp/analysis/margins.hpp"
 #include "airsusp/control/controller.hpp"
 #include "airsusp/control/controller_choice.hpp"
+#include "airsusp/io/margins_report.hpp"
 #include "bindings.hpp"
+#include "python_values.hpp"
 #include "scenario_bindings.hpp"
 
 namespace py = pybind11;
@@ -44,8 +47,7 @@ Controller make(const LoadedScenario& loaded) {
   const sim::RunSetup& s = loaded.scenario.setup;
   Controller c;
   // As the simulator's ECU builds it (sim::simulate, sampled runs).
-  c.law =
-      control::make_controller(s.controller, sim::design_model_of(s), s.gains, s.adaptation);
+  c.law = control::make_controller(s.controller, sim::design_model_of(s), s.gains, s.adaptation);
   c.scenario = loaded.scenario.name;
   c.sample_period_s = 1.0 / s.ecu.sample_rate_Hz;
   return c;
@@ -175,6 +177,23 @@ Args:
         return fmt::format("<airsusp.Controller {} of {} at {:g} Hz>", c.law->name(), c.scenario,
                            1.0 / c.sample_period_s);
       });
+
+  m.def(
+      "_margins",
+      [](const LoadedScenario& loaded) {
+        const sim::RunSetup setup = loaded.scenario.setup_for(sim::SuspensionSystem::kActive);
+        analysis::MarginsReport report;
+        try {
+          report = analysis::margins_report(setup);
+        } catch (const analysis::LinearisationError& e) {
+          throw py::value_error(e.what());
+        }
+        return python_from_json(io::margins_json(loaded.scenario, report));
+      },
+      py::arg("scenario"), R"doc(
+The stability margins of the scenario's sampled loop, as ``airsusp margins --json`` prints
+them (airsusp.margins is the documented entry point).
+)doc");
 }
 
 }  // namespace airsusp::python

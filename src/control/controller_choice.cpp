@@ -44,12 +44,13 @@ std::unique_ptr<Controller> make_controller(const ControllerChoice& choice,
     case ControllerType::kBackstepping:
       return std::make_unique<BacksteppingEcu>(model, gains, adaptation);
     case ControllerType::kLimitedBackstepping:
-      return std::make_unique<LimitedBacksteppingController>(model, choice.limited, sample_rate_Hz);
+      return std::make_unique<LimitedBacksteppingController>(model, choice.limited, sample_rate_Hz,
+                                                             choice.levelling_time_s);
     case ControllerType::kSkyhook:
-      return std::make_unique<SkyhookController>(model, choice.skyhook);
+      return std::make_unique<SkyhookController>(model, choice.skyhook, choice.levelling_time_s);
     case ControllerType::kLqr:
-      return std::make_unique<LqrController>(model, choice.lqr, sample_rate_Hz,
-                                             choice.lqr_max_command_V);
+      return std::make_unique<LqrController>(design, choice.lqr, choice.lqr_max_command_V,
+                                             choice.levelling_time_s);
   }
   return std::make_unique<BacksteppingEcu>(model, gains, adaptation);
 }

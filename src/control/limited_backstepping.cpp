@@ -36,14 +36,19 @@ double exponential_step(double x, double a, double b, double dt) {
 
 LimitedBacksteppingController::LimitedBacksteppingController(
     const physics::ActivePlantParams& model, const LimitedBacksteppingParams& params,
-    double sample_rate_Hz)
+    double sample_rate_Hz, double levelling_time_s)
     : model_(model),
       params_(params),
       sample_rate_Hz_(sample_rate_Hz),
       static_pressure_Pa_(physics::static_pressure_Pa(model)),
       gas_factor_(model.gas.polytropic_exponent * model.gas.gas_constant_J_kgK *
                   model.gas.temperature_K),
+      load_(levelling_gain_Pa_m_s(model, levelling_time_s)),
       road_(params.road) {
+  if (!(levelling_time_s > 0.0)) {
+    throw std::invalid_argument("LimitedBacksteppingController: levelling_time_s = " +
+                                std::to_string(levelling_time_s) + " s must be > 0");
+  }
   require_positive(params.c1_1_s, "c1_1_s", "1/s");
   require_positive(params.c2_1_s, "c2_1_s", "1/s");
   require_positive(params.c3_1_s, "c3_1_s", "1/s");
@@ -80,15 +85,38 @@ LimitedBacksteppingController::LimitedBacksteppingController(
     throw std::invalid_argument("LimitedBacksteppingController: sample_rate_Hz = " +
                                 std::to_string(sample_rate_Hz) + " Hz must be finite and > 0");
   }
-  const double area = model.spring.effective_area_m2;
-  min_force_N_ = area * (params.min_desired_pressure_Pa - static_pressure_Pa_);
-  max_force_N_ = area * (params.max_desired_pressure_Pa - static_pressure_Pa_);
 }
 
 void LimitedBacksteppingController::reset() {
   state_ = LimitedBacksteppingState{};
   road_.reset();
+  load_.reset();
   last_ = LimitedBacksteppingOutput{};
+}
+
+void LimitedBacksteppingController::get_state(double* out) const {
+  out[0] = state_.filter_m;
+  out[1] = state_.force_command_N;
+  out[2] = state_.force_command_rate_N_s;
+  out[3] = state_.xi1_m;
+  out[4] = state_.xi2_m_s;
+  out[5] = state_.xi3_N;
+  out[6] = load_.estimate_Pa();
+}
+
+void LimitedBacksteppingController::set_state(const double* in) {
+  state_.filter_m = in[0];
+  state_.force_command_N = in[1];
+  state_.force_command_rate_N_s = in[2];
+  state_.xi1_m = in[3];
+  state_.xi2_m_s = in[4];
+  state_.xi3_N = in[5];
+  load_.set_estimate_Pa(in[6]);
+}
+
+void LimitedBacksteppingController::state_scales(double* out) const {
+  const double scales[7] = {1e-2, 1e2, 1e3, 1e-2, 1e-1, 1e2, 1e4};
+  for (int i = 0; i < 7; ++i) out[i] = scales[i];
 }
 
 double LimitedBacksteppingController::lyapunov_decay_rate_1_s() const noexcept {
@@ -115,6 +143,12 @@ ValveForceRateCapacity LimitedBacksteppingController::capacity(double travel_m,
 LimitedBacksteppingOutput LimitedBacksteppingController::evaluate(
     const physics::ActiveState& x, const LimitedBacksteppingState& s,
     const ComfortBand& band) const noexcept {
+  return evaluate(x, s, band, static_pressure_Pa_);
+}
+
+LimitedBacksteppingOutput LimitedBacksteppingController::evaluate(
+    const physics::ActiveState& x, const LimitedBacksteppingState& s, const ComfortBand& band,
+    double static_pressure_Pa) const noexcept {
   const double mb = model_.car.sprung_mass_kg;
   const double ka = model_.spring.stiffness_N_m;
   const double ca = model_.car.damping_N_s_m;
@@ -151,8 +185,12 @@ LimitedBacksteppingOutput LimitedBacksteppingController::evaluate(
 
   // Step 2: the desired force, limited to the pressure band; the command filter takes it.
   const double alpha2 = ka * zeta + ca * zeta_rate + mb * (alpha1_rate - c2 * e2 - lambda1 * v1);
-  const double limited_alpha2 = std::clamp(alpha2, min_force_N_, max_force_N_);
-  const double force = area * (pressure - static_pressure_Pa_);
+  const double min_force =
+      std::min(area * (params_.min_desired_pressure_Pa - static_pressure_Pa), 0.0);
+  const double max_force =
+      std::max(area * (params_.max_desired_pressure_Pa - static_pressure_Pa), 0.0);
+  const double limited_alpha2 = std::clamp(alpha2, min_force, max_force);
+  const double force = area * (pressure - static_pressure_Pa);
   const double e3 = force - s.force_command_N;
   const double v3 = e3 - s.xi3_N;
 
@@ -235,7 +273,7 @@ ControlDecision LimitedBacksteppingController::step(const Measurement& measured,
   const double zeta = x[kBodyPosition] - x[kWheelPosition];
   road_.update(zeta, measured.t_s);
   const ComfortBand& band = road_.band();
-  last_ = evaluate(x, state_, band);
+  last_ = evaluate(x, state_, band, load_.value(x[kPressure]));
   const LimitedBacksteppingOutput& out = last_;
 
   // Advance the law's state over dt with x, u and the filter input held.
@@ -263,6 +301,7 @@ ControlDecision LimitedBacksteppingController::step(const Measurement& measured,
   next.xi1_m = exponential_step(state_.xi1_m, params_.c1_1_s + out.rho_1_s,
                                 0.5 * (state_.xi2_m_s + next.xi2_m_s), dt);
   state_ = next;
+  load_.advance(zeta, dt);
 
   ControlDecision decision;
   decision.command_V = out.command_V;

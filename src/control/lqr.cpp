@@ -19,14 +19,11 @@ using physics::kWheelVelocity;
 namespace {
 
 constexpr int kStates = 5;
-constexpr int kAugmented = kStates + 1;  // the state and the held input
-using Augmented = Eigen::Matrix<double, kAugmented, kAugmented>;
-using VanLoan = Eigen::Matrix<double, 2 * kAugmented, 2 * kAugmented>;
 
 /// Scales of the state and the input that make the design's matrices O(1): 1 cm, 0.1 m/s,
-/// 1 cm, 0.1 m/s, 0.1 bar; 1 g/s. z = S z̃, ṁ = s_u ũ.
-const Eigen::Matrix<double, kStates, 1> kStateScale =
-    (Eigen::Matrix<double, kStates, 1>() << 1.0e-2, 1.0e-1, 1.0e-2, 1.0e-1, 1.0e4).finished();
+/// 1 cm, 0.1 m/s, 0.1 bar, and for the spool's flow 1 g/s and its rate 0.3 kg/s²; 1 g/s of
+/// input. x = S x̃, ṁ = s_u ũ.
+constexpr double kStateScale[7] = {1.0e-2, 1.0e-1, 1.0e-2, 1.0e-1, 1.0e4, 1.0e-3, 0.3};
 constexpr double kInputScale = 1.0e-3;
 
 constexpr int kMaxDoublingIterations = 60;
@@ -43,22 +40,23 @@ void require_weight(double value, const char* key) {
 
 /// The stabilising solution of P = Âᵀ P (I + G P)⁻¹ Â + Q̂ by the structure-preserving
 /// doubling algorithm; `iterations` receives the number of doubling steps.
-LqrStateMatrix solve_dare_doubling(const LqrStateMatrix& a_hat, const LqrStateMatrix& g,
-                                   const LqrStateMatrix& q_hat, int& iterations) {
-  const LqrStateMatrix identity = LqrStateMatrix::Identity();
-  LqrStateMatrix a = a_hat;
-  LqrStateMatrix gk = g;
-  LqrStateMatrix h = q_hat;
+Eigen::MatrixXd solve_dare_doubling(const Eigen::MatrixXd& a_hat, const Eigen::MatrixXd& g,
+                                    const Eigen::MatrixXd& q_hat, int& iterations) {
+  const Eigen::Index n = a_hat.rows();
+  const Eigen::MatrixXd identity = Eigen::MatrixXd::Identity(n, n);
+  Eigen::MatrixXd a = a_hat;
+  Eigen::MatrixXd gk = g;
+  Eigen::MatrixXd h = q_hat;
   for (iterations = 1; iterations <= kMaxDoublingIterations; ++iterations) {
-    const Eigen::PartialPivLU<LqrStateMatrix> w(identity + gk * h);
-    const LqrStateMatrix w_a = w.solve(a);   // (I + G H)⁻¹ A
-    const LqrStateMatrix w_g = w.solve(gk);  // (I + G H)⁻¹ G
-    const LqrStateMatrix h_next = h + a.transpose() * h * w_a;
+    const Eigen::PartialPivLU<Eigen::MatrixXd> w(identity + gk * h);
+    const Eigen::MatrixXd w_a = w.solve(a);   // (I + G H)⁻¹ A
+    const Eigen::MatrixXd w_g = w.solve(gk);  // (I + G H)⁻¹ G
+    const Eigen::MatrixXd h_next = h + a.transpose() * h * w_a;
     gk = gk + a * w_g * a.transpose();
     a = a * w_a;
     // Keep the iterates symmetric against rounding.
     gk = 0.5 * (gk + gk.transpose()).eval();
-    const LqrStateMatrix h_sym = 0.5 * (h_next + h_next.transpose());
+    const Eigen::MatrixXd h_sym = 0.5 * (h_next + h_next.transpose());
     const double change = (h_sym - h).norm();
     h = h_sym;
     if (!h.allFinite()) break;
@@ -119,67 +117,100 @@ void linear_model(const physics::ActivePlantParams& model, LqrStateMatrix& a_c, 
   c_y(3, kBodyVelocity) = 1.0;   // body velocity
 }
 
-LqrDesign design_lqr(const physics::ActivePlantParams& model, const LqrWeights& weights,
-                     double sample_rate_Hz) {
+LqrDesign design_lqr(const DesignModel& design, const LqrWeights& weights) {
   require_weight(weights.body_accel, "body_accel");
   require_weight(weights.travel, "travel");
   require_weight(weights.tyre_deflection, "tyre_deflection");
   require_weight(weights.body_velocity, "body_velocity");
+  require_weight(weights.flow_rate, "flow_rate");
   require(std::isfinite(weights.mass_flow) && weights.mass_flow > 0.0,
           "weight mass_flow = " + std::to_string(weights.mass_flow) + " must be finite and > 0");
+  const double sample_rate_Hz = design.sample_rate_Hz;
   require(std::isfinite(sample_rate_Hz) && sample_rate_Hz > 0.0,
           "sample_rate_Hz = " + std::to_string(sample_rate_Hz) + " must be finite and > 0 Hz");
+  require(design.delay_samples >= 0 && design.delay_samples <= kMaxDesignDelaySamples,
+          "delay_samples = " + std::to_string(design.delay_samples) + " must be in [0, " +
+              std::to_string(kMaxDesignDelaySamples) + "]");
 
   LqrDesign d;
   d.sample_period_s = 1.0 / sample_rate_Hz;
-  linear_model(model, d.a_c, d.b_c, d.c_y);
+  d.delay_samples = design.delay_samples;
+  d.spool_states = design.spool ? 2 : 0;
+  const int n = kStates + d.spool_states;
+
+  LqrStateMatrix a5;
+  LqrInputMatrix b5;
+  Eigen::Matrix<double, 4, 5> c5;
+  linear_model(design.plant, a5, b5, c5);
+  d.a_c = Eigen::MatrixXd::Zero(n, n);
+  d.b_c = Eigen::VectorXd::Zero(n);
+  d.c_y = Eigen::MatrixXd::Zero(4, n);
+  d.a_c.topLeftCorner<kStates, kStates>() = a5;
+  d.c_y.leftCols<kStates>() = c5;
+  if (design.spool) {
+    // The spool between the commanded flow and the flow: q̈ = ωn² (ṁ_c − q) − 2 ζ ωn q̇.
+    const double wn = 2.0 * M_PI * design.spool->natural_frequency_Hz;
+    const double zeta = design.spool->damping_ratio;
+    require(std::isfinite(wn) && wn > 0.0 && std::isfinite(zeta) && zeta > 0.0,
+            "the spool needs a natural frequency > 0 and a damping ratio > 0");
+    d.a_c.block<kStates, 1>(0, kStates) = b5;  // p' = (k R T / V0) q
+    d.a_c(kStates, kStates + 1) = 1.0;
+    d.a_c(kStates + 1, kStates) = -wn * wn;
+    d.a_c(kStates + 1, kStates + 1) = -2.0 * zeta * wn;
+    d.b_c(kStates + 1) = wn * wn;
+  } else {
+    d.b_c.head<kStates>() = b5;
+  }
   const Eigen::Vector4d w(weights.body_accel, weights.travel, weights.tyre_deflection,
                           weights.body_velocity);
-  // Dy = 0: y = Cy z.
+  // Dy = 0: y = Cy x.
   d.q_c = d.c_y.transpose() * w.asDiagonal() * d.c_y;
-  d.n_c.setZero();
+  if (design.spool) d.q_c(kStates + 1, kStates + 1) += weights.flow_rate;
+  d.n_c = Eigen::VectorXd::Zero(n);
   d.r_c = weights.mass_flow;
 
-  // The same in scaled coordinates z = S z̃, ṁ = s_u ũ.
-  const auto s = kStateScale.asDiagonal();
-  const auto s_inv = kStateScale.cwiseInverse().asDiagonal();
-  const LqrStateMatrix a_s = s_inv * d.a_c * s;
-  const LqrInputMatrix b_s = s_inv * d.b_c * kInputScale;
-  Augmented a_bar = Augmented::Zero();
-  a_bar.topLeftCorner<kStates, kStates>() = a_s;
-  a_bar.topRightCorner<kStates, 1>() = b_s;
-  Augmented q_bar = Augmented::Zero();
-  q_bar.topLeftCorner<kStates, kStates>() = s * d.q_c * s;
-  q_bar.topRightCorner<kStates, 1>() = s * d.n_c * kInputScale;
-  q_bar.bottomLeftCorner<1, kStates>() = q_bar.topRightCorner<kStates, 1>().transpose();
-  q_bar(kStates, kStates) = d.r_c * kInputScale * kInputScale;
+  // The same in scaled coordinates x = S x̃, ṁ = s_u ũ.
+  Eigen::VectorXd scale(n);
+  for (int i = 0; i < n; ++i) scale(i) = kStateScale[i];
+  const auto s = scale.asDiagonal();
+  const auto s_inv = scale.cwiseInverse().asDiagonal();
+  const Eigen::MatrixXd a_s = s_inv * d.a_c * s;
+  const Eigen::VectorXd b_s = s_inv * d.b_c * kInputScale;
+  const int m = n + 1;
+  Eigen::MatrixXd a_bar = Eigen::MatrixXd::Zero(m, m);
+  a_bar.topLeftCorner(n, n) = a_s;
+  a_bar.topRightCorner(n, 1) = b_s;
+  Eigen::MatrixXd q_bar = Eigen::MatrixXd::Zero(m, m);
+  q_bar.topLeftCorner(n, n) = s * d.q_c * s;
+  q_bar.topRightCorner(n, 1) = s * d.n_c * kInputScale;
+  q_bar.bottomLeftCorner(1, n) = q_bar.topRightCorner(n, 1).transpose();
+  q_bar(n, n) = d.r_c * kInputScale * kInputScale;
 
   // Van Loan: exp([−Āᵀ Q̄; 0 Ā] T) = [F11 F12; 0 F22], F22 = e^{ĀT}, ∫ e^{Āᵀs} Q̄ e^{Ās} ds = F22ᵀ
   // F12.
-  VanLoan van_loan = VanLoan::Zero();
-  van_loan.topLeftCorner<kAugmented, kAugmented>() = -a_bar.transpose();
-  van_loan.topRightCorner<kAugmented, kAugmented>() = q_bar;
-  van_loan.bottomRightCorner<kAugmented, kAugmented>() = a_bar;
-  const VanLoan exponential = (van_loan * d.sample_period_s).exp();
-  const Augmented f22 = exponential.bottomRightCorner<kAugmented, kAugmented>();
-  Augmented weights_d = f22.transpose() * exponential.topRightCorner<kAugmented, kAugmented>();
+  Eigen::MatrixXd van_loan = Eigen::MatrixXd::Zero(2 * m, 2 * m);
+  van_loan.topLeftCorner(m, m) = -a_bar.transpose();
+  van_loan.topRightCorner(m, m) = q_bar;
+  van_loan.bottomRightCorner(m, m) = a_bar;
+  const Eigen::MatrixXd exponential = (van_loan * d.sample_period_s).exp();
+  const Eigen::MatrixXd f22 = exponential.bottomRightCorner(m, m);
+  Eigen::MatrixXd weights_d = f22.transpose() * exponential.topRightCorner(m, m);
   weights_d = 0.5 * (weights_d + weights_d.transpose()).eval();
 
-  const LqrStateMatrix ad_s = f22.topLeftCorner<kStates, kStates>();
-  const LqrInputMatrix bd_s = f22.topRightCorner<kStates, 1>();
-  const LqrStateMatrix qd_s = weights_d.topLeftCorner<kStates, kStates>();
-  const LqrInputMatrix nd_s = weights_d.topRightCorner<kStates, 1>();
-  const double rd_s = weights_d(kStates, kStates);
+  const Eigen::MatrixXd ad_s = f22.topLeftCorner(n, n);
+  const Eigen::VectorXd bd_s = f22.topRightCorner(n, 1);
+  const Eigen::MatrixXd qd_s = weights_d.topLeftCorner(n, n);
+  const Eigen::VectorXd nd_s = weights_d.topRightCorner(n, 1);
+  const double rd_s = weights_d(n, n);
 
   // Remove the cross term, solve, and form the gain, all scaled.
-  const LqrStateMatrix a_hat = ad_s - bd_s * nd_s.transpose() / rd_s;
-  const LqrStateMatrix q_hat = qd_s - nd_s * nd_s.transpose() / rd_s;
-  const LqrStateMatrix g = bd_s * bd_s.transpose() / rd_s;
-  const LqrStateMatrix p_s =
+  const Eigen::MatrixXd a_hat = ad_s - bd_s * nd_s.transpose() / rd_s;
+  const Eigen::MatrixXd q_hat = qd_s - nd_s * nd_s.transpose() / rd_s;
+  const Eigen::MatrixXd g = bd_s * bd_s.transpose() / rd_s;
+  const Eigen::MatrixXd p_s =
       solve_dare_doubling(a_hat, g, 0.5 * (q_hat + q_hat.transpose()), d.doubling_iterations);
   const double gram = rd_s + bd_s.dot(p_s * bd_s);
-  const Eigen::Matrix<double, 1, kStates> k_s =
-      (bd_s.transpose() * p_s * ad_s + nd_s.transpose()) / gram;
+  const Eigen::RowVectorXd k_s = (bd_s.transpose() * p_s * ad_s + nd_s.transpose()) / gram;
 
   // Back to SI: Ad = S Ãd S⁻¹, Bd = S B̃d / s_u, Qd = S⁻¹ Q̃d S⁻¹, Nd = S⁻¹ Ñd / s_u,
   // Rd = R̃d / s_u², P = S⁻¹ P̃ S⁻¹, K = s_u K̃ S⁻¹.
@@ -191,47 +222,155 @@ LqrDesign design_lqr(const physics::ActivePlantParams& model, const LqrWeights& 
   d.p = s_inv * p_s * s_inv;
   d.k = kInputScale * k_s * s_inv;
 
-  const LqrStateMatrix closed_loop = ad_s - bd_s * k_s;
+  const Eigen::MatrixXd closed_loop = ad_s - bd_s * k_s;
   d.closed_loop_eigenvalues = closed_loop.eigenvalues();
   return d;
 }
 
-LqrStateMatrix dare_residual(const LqrDesign& d, const LqrStateMatrix& x) {
-  const Eigen::Matrix<double, 1, kStates> coupling =
-      d.b_d.transpose() * x * d.a_d + d.n_d.transpose();
+LqrDesign design_lqr(const physics::ActivePlantParams& model, const LqrWeights& weights,
+                     double sample_rate_Hz) {
+  DesignModel design;
+  design.plant = model;
+  design.sample_rate_Hz = sample_rate_Hz;
+  return design_lqr(design, weights);
+}
+
+Eigen::MatrixXd dare_residual(const LqrDesign& d, const Eigen::MatrixXd& x) {
+  const Eigen::RowVectorXd coupling = d.b_d.transpose() * x * d.a_d + d.n_d.transpose();
   const double gram = d.r_d + d.b_d.dot(x * d.b_d);
   return d.a_d.transpose() * x * d.a_d - x - coupling.transpose() * coupling / gram + d.q_d;
 }
 
-LqrController::LqrController(const physics::ActivePlantParams& model, const LqrWeights& weights,
-                             double sample_rate_Hz, double max_command_V)
-    : model_(model),
-      design_(design_lqr(model, weights, sample_rate_Hz)),
-      max_command_V_(max_command_V),
-      static_pressure_Pa_(physics::static_pressure_Pa(model)) {
-  require(std::isfinite(max_command_V) && max_command_V > 0.0,
-          "max_command_V = " + std::to_string(max_command_V) + " must be finite and > 0 V");
+namespace {
+
+DesignModel plain_design(const physics::ActivePlantParams& model, double sample_rate_Hz) {
+  DesignModel design;
+  design.plant = model;
+  design.sample_rate_Hz = sample_rate_Hz;
+  return design;
 }
 
-ControlDecision LqrController::step(const Measurement& measured, double /*dt_s*/) {
+}  // namespace
+
+LqrController::LqrController(const DesignModel& design, const LqrWeights& weights,
+                             double max_command_V, double levelling_time_s)
+    : model_(design.plant),
+      design_(design_lqr(design, weights)),
+      max_command_V_(max_command_V),
+      static_pressure_Pa_(physics::static_pressure_Pa(design.plant)),
+      load_(levelling_gain_Pa_m_s(design.plant, levelling_time_s)),
+      predicted_(Eigen::VectorXd::Zero(design_.a_d.rows())),
+      scratch_(Eigen::VectorXd::Zero(design_.a_d.rows())) {
+  require(std::isfinite(max_command_V) && max_command_V > 0.0,
+          "max_command_V = " + std::to_string(max_command_V) + " must be finite and > 0 V");
+  require(levelling_time_s > 0.0,
+          "levelling_time_s = " + std::to_string(levelling_time_s) + " must be > 0 s");
+}
+
+LqrController::LqrController(const physics::ActivePlantParams& model, const LqrWeights& weights,
+                             double sample_rate_Hz, double max_command_V, double levelling_time_s)
+    : LqrController(plain_design(model, sample_rate_Hz), weights, max_command_V, levelling_time_s) {
+}
+
+void LqrController::reset() {
+  load_.reset();
+  spool_flow_ = 0.0;
+  spool_flow_rate_ = 0.0;
+  past_flows_.fill(0.0);
+  ring_head_ = 0;
+}
+
+int LqrController::state_size() const { return 1 + design_.spool_states + design_.delay_samples; }
+
+void LqrController::get_state(double* out) const {
+  out[0] = load_.estimate_Pa();
+  int i = 1;
+  if (design_.spool_states > 0) {
+    out[i++] = spool_flow_;
+    out[i++] = spool_flow_rate_;
+  }
+  const int delay = design_.delay_samples;
+  for (int j = 0; j < delay; ++j)
+    out[i++] = past_flows_[static_cast<std::size_t>((ring_head_ + j) % delay)];
+}
+
+void LqrController::set_state(const double* in) {
+  load_.set_estimate_Pa(in[0]);
+  int i = 1;
+  if (design_.spool_states > 0) {
+    spool_flow_ = in[i++];
+    spool_flow_rate_ = in[i++];
+  }
+  ring_head_ = 0;
+  for (int j = 0; j < design_.delay_samples; ++j)
+    past_flows_[static_cast<std::size_t>(j)] = in[i++];
+}
+
+void LqrController::state_scales(double* out) const {
+  out[0] = 1.0e4;
+  int i = 1;
+  if (design_.spool_states > 0) {
+    out[i++] = kStateScale[5];
+    out[i++] = kStateScale[6];
+  }
+  for (int j = 0; j < design_.delay_samples; ++j) out[i++] = kInputScale;
+}
+
+ControlDecision LqrController::step(const Measurement& measured, double dt_s) {
   const physics::ActiveState& x = measured.x;
   follow_supply_pressure(model_.valve, measured);
-  const double mass_flow =
-      -(design_.k(kBodyPosition) * x[kBodyPosition] + design_.k(kBodyVelocity) * x[kBodyVelocity] +
-        design_.k(kWheelPosition) * x[kWheelPosition] +
-        design_.k(kWheelVelocity) * x[kWheelVelocity] +
-        design_.k(kPressure) * (x[kPressure] - static_pressure_Pa_));
+  const double static_pressure = load_.value(x[kPressure]);
+  // The state of D samples ago, as measured, with the spool model's state of then.
+  Eigen::VectorXd& state = predicted_;
+  state(kBodyPosition) = x[kBodyPosition];
+  state(kBodyVelocity) = x[kBodyVelocity];
+  state(kWheelPosition) = x[kWheelPosition];
+  state(kWheelVelocity) = x[kWheelVelocity];
+  state(kPressure) = x[kPressure] - static_pressure;
+  if (design_.spool_states > 0) {
+    state(kStates) = spool_flow_;
+    state(kStates + 1) = spool_flow_rate_;
+  }
+  // Predicted to now with the flows commanded since.
+  const int delay = design_.delay_samples;
+  for (int j = 0; j < delay; ++j) {
+    scratch_.noalias() = design_.a_d * state;
+    state =
+        scratch_ + design_.b_d * past_flows_[static_cast<std::size_t>((ring_head_ + j) % delay)];
+  }
+  const double mass_flow = -design_.k.dot(state);
+
   ControlDecision decision;
   decision.desired_mass_flow_kg_s = mass_flow;
   const InvertedCommand inverted = invert_valve(model_.valve, model_.gas, mass_flow, x[kPressure]);
+  double applied = 0.0;
   if (!inverted.feasible || !std::isfinite(inverted.command_V)) {
     // No opening gives the flow (no pressure drop the right way): keep the valve shut.
     decision.command_V = 0.0;
     decision.saturated = true;
-    return decision;
+  } else {
+    decision.command_V = clip_command(inverted.command_V, max_command_V_);
+    decision.saturated = decision.command_V != inverted.command_V;
+    applied =
+        inverted.command_V == 0.0 ? 0.0 : mass_flow * (decision.command_V / inverted.command_V);
   }
-  decision.command_V = clip_command(inverted.command_V, max_command_V_);
-  decision.saturated = decision.command_V != inverted.command_V;
+
+  // The spool model advances from D samples ago with the oldest flow; the memory shifts.
+  const double oldest = delay > 0 ? past_flows_[static_cast<std::size_t>(ring_head_)] : applied;
+  if (design_.spool_states > 0) {
+    const double q = spool_flow_;
+    const double q_rate = spool_flow_rate_;
+    spool_flow_ = design_.a_d(kStates, kStates) * q + design_.a_d(kStates, kStates + 1) * q_rate +
+                  design_.b_d(kStates) * oldest;
+    spool_flow_rate_ = design_.a_d(kStates + 1, kStates) * q +
+                       design_.a_d(kStates + 1, kStates + 1) * q_rate +
+                       design_.b_d(kStates + 1) * oldest;
+  }
+  if (delay > 0) {
+    past_flows_[static_cast<std::size_t>(ring_head_)] = applied;
+    ring_head_ = (ring_head_ + 1) % delay;
+  }
+  load_.advance(x[kBodyPosition] - x[kWheelPosition], dt_s);
   return decision;
 }
 

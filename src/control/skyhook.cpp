@@ -24,7 +24,7 @@ void require(bool ok, const std::string& what) {
 }  // namespace
 
 SkyhookController::SkyhookController(const physics::ActivePlantParams& model,
-                                     const SkyhookParams& params)
+                                     const SkyhookParams& params, double levelling_time_s)
     : model_(model),
       params_(params),
       plant_(model),
@@ -34,7 +34,10 @@ SkyhookController::SkyhookController(const physics::ActivePlantParams& model,
       min_reference_Pa_(std::max(model.gas.atmospheric_pressure_Pa, model.spring.min_pressure_Pa) +
                         params.pressure_margin_Pa),
       max_reference_Pa_(std::min(model.valve.supply_pressure_Pa, model.spring.max_pressure_Pa) -
-                        params.pressure_margin_Pa) {
+                        params.pressure_margin_Pa),
+      load_(levelling_gain_Pa_m_s(model, levelling_time_s)) {
+  require(levelling_time_s > 0.0,
+          "levelling_time_s = " + std::to_string(levelling_time_s) + " s must be > 0");
   require(std::isfinite(params.sky_damping_N_s_m) && params.sky_damping_N_s_m >= 0.0,
           "sky_damping_N_s_m = " + std::to_string(params.sky_damping_N_s_m) +
               " must be finite and >= 0 N s/m");
@@ -54,6 +57,11 @@ SkyhookController::SkyhookController(const physics::ActivePlantParams& model,
 }
 
 SkyhookOutput SkyhookController::evaluate(const physics::ActiveState& x) const noexcept {
+  return evaluate(x, static_pressure_Pa_);
+}
+
+SkyhookOutput SkyhookController::evaluate(const physics::ActiveState& x,
+                                          double static_pressure_Pa) const noexcept {
   const double patm = model_.gas.atmospheric_pressure_Pa;
   const double zeta = x[kBodyPosition] - x[kWheelPosition];
   const double zeta_rate = x[kBodyVelocity] - x[kWheelVelocity];
@@ -71,7 +79,10 @@ SkyhookOutput SkyhookController::evaluate(const physics::ActiveState& x) const n
   // actuator force is (P − Patm) A(ζ) − (P0 − Patm) A(0), so P_ref − Patm = n / A(ζ) with
   // n = (P0 − Patm) A(0) + F_sky; with a constant area this is P0 + F_sky / A.
   out.sky_force_N = -params_.sky_damping_N_s_m * x[kBodyVelocity];
-  const double wanted = patm + (static_force_N_ + out.sky_force_N) / area;
+  // The pressure force that carries the body at rest, as learned: (P0' − Patm) A(0).
+  const double static_force = static_force_N_ + (static_pressure_Pa - static_pressure_Pa_) *
+                                                    physics::static_area_m2(model_);
+  const double wanted = patm + (static_force + out.sky_force_N) / area;
   out.reference_pressure_Pa = std::clamp(wanted, min_reference_Pa_, max_reference_Pa_);
   out.reference_limited = out.reference_pressure_Pa != wanted;
 
@@ -79,7 +90,10 @@ SkyhookOutput SkyhookController::evaluate(const physics::ActiveState& x) const n
   // Ḟ_sky = −c_sky x2' and x2' the nominal model's body acceleration without a body force.
   double reference_rate = 0.0;
   if (params_.reference_rate_feedforward && !out.reference_limited) {
-    const double body_accel = plant_.suspension_force_N(x) / model_.car.sprung_mass_kg;
+    // The design's car displaced by the learned load: its pressure shifted by P0' − P0.
+    physics::ActiveState shifted = x;
+    shifted[kPressure] -= static_pressure_Pa - static_pressure_Pa_;
+    const double body_accel = plant_.suspension_force_N(shifted) / model_.car.sprung_mass_kg;
     reference_rate = (-params_.sky_damping_N_s_m * body_accel -
                       (out.reference_pressure_Pa - patm) * area_slope * zeta_rate) /
                      area;
@@ -105,9 +119,10 @@ SkyhookOutput SkyhookController::evaluate(const physics::ActiveState& x) const n
   return out;
 }
 
-ControlDecision SkyhookController::step(const Measurement& measured, double /*dt_s*/) {
+ControlDecision SkyhookController::step(const Measurement& measured, double dt_s) {
   follow_supply_pressure(model_.valve, measured);
-  const SkyhookOutput out = evaluate(measured.x);
+  const SkyhookOutput out = evaluate(measured.x, load_.value(measured.x[kPressure]));
+  load_.advance(measured.x[kBodyPosition] - measured.x[kWheelPosition], dt_s);
   ControlDecision decision;
   decision.command_V = out.command_V;
   decision.desired_mass_flow_kg_s = out.mass_flow_demand_kg_s;

@@ -588,6 +588,10 @@ Section<Scenario> scenario_schema() {
       number<S>("inversion_limit_V", "V",
                 "|u| at which the valve inversion is singular: ends the run as actuator_limit",
                 positive(), [](S& s) -> double& { return s.setup.inversion_limit_V; }),
+      number<S>("levelling_time_s", "s",
+                "levelling time: the sampled laws (limited_backstepping, skyhook, lqr) learn "
+                "the static pressure by integrating the travel; inf: the first measurement",
+                positive(), [](S& s) -> double& { return s.setup.controller.levelling_time_s; }),
   };
 
   Section<S> limited{
@@ -643,8 +647,11 @@ Section<Scenario> scenario_schema() {
                 [](S& s) -> double& { return s.setup.controller.lqr.tyre_deflection; }),
       number<S>("body_velocity", "1/(m/s)^2", "weight of the body velocity", non_negative(),
                 [](S& s) -> double& { return s.setup.controller.lqr.body_velocity; }),
-      number<S>("mass_flow", "1/(kg/s)^2", "weight of the mass flow (the input)", positive(),
-                [](S& s) -> double& { return s.setup.controller.lqr.mass_flow; }),
+      number<S>("mass_flow", "1/(kg/s)^2", "weight of the commanded mass flow (the input)",
+                positive(), [](S& s) -> double& { return s.setup.controller.lqr.mass_flow; }),
+      number<S>("flow_rate", "1/(kg/s^2)^2",
+                "weight of the rate of the flow the spool passes (with a spool model)",
+                non_negative(), [](S& s) -> double& { return s.setup.controller.lqr.flow_rate; }),
       number<S>("max_command_V", "V", "the command is clipped to +-this", positive(),
                 [](S& s) -> double& { return s.setup.controller.lqr_max_command_V; }),
   };
@@ -797,9 +804,10 @@ std::string join(const std::vector<std::string>& items, const std::string& sep =
 class Reader {
  public:
   /// `prefix` goes before every key path in messages ("design." for the design model).
-  Reader(std::string origin, std::map<std::string, std::string> overridden,
-         std::string prefix = "")
-      : origin_(std::move(origin)), overridden_(std::move(overridden)), prefix_(std::move(prefix)) {}
+  Reader(std::string origin, std::map<std::string, std::string> overridden, std::string prefix = "")
+      : origin_(std::move(origin)),
+        overridden_(std::move(overridden)),
+        prefix_(std::move(prefix)) {}
 
   std::string location(const std::string& path, const YAML::Node& node) const {
     for (std::string p = path;; p = p.substr(0, p.rfind('.'))) {
@@ -1383,8 +1391,8 @@ const std::vector<std::pair<std::string, std::vector<std::string>>>& design_keys
     const std::map<std::string, std::vector<std::string>> excluded = {
         {"vehicle", {"track_width_m", "stroke_extension_m", "stroke_compression_m"}},
         {"valve", {"saturate", "dead_band_V"}},
-        {"ecu", {"sampled", "noise_position_m", "noise_velocity_m_s", "noise_pressure_bar",
-                 "noise_seed"}},
+        {"ecu",
+         {"sampled", "noise_position_m", "noise_velocity_m_s", "noise_pressure_bar", "noise_seed"}},
     };
     std::vector<std::pair<std::string, std::vector<std::string>>> out;
     const Section<Scenario> schema = scenario_schema();
@@ -1394,8 +1402,8 @@ const std::vector<std::pair<std::string, std::vector<std::string>>>& design_keys
       std::vector<std::string> fields;
       const auto skip = excluded.find(name);
       for (const auto& f : section->fields) {
-        if (skip != excluded.end() && std::find(skip->second.begin(), skip->second.end(),
-                                                f.key) != skip->second.end()) {
+        if (skip != excluded.end() &&
+            std::find(skip->second.begin(), skip->second.end(), f.key) != skip->second.end()) {
           continue;
         }
         fields.push_back(f.key);
@@ -1445,8 +1453,7 @@ std::optional<std::string> design_key_problem(const std::string& section, const 
   if (std::find(keys->begin(), keys->end(), key) != keys->end()) return std::nullopt;
   const auto near = closest(key, *keys);
   return fmt::format("not a key of the design model{}; design.{} takes {}",
-                     near ? fmt::format(" (did you mean '{}'?)", *near) : "", section,
-                     join(*keys));
+                     near ? fmt::format(" (did you mean '{}'?)", *near) : "", section, join(*keys));
 }
 
 /// The canonical text of a design (its model and the controller's type and parameters),
@@ -1477,9 +1484,13 @@ std::string design_text(const Scenario& design) {
   }
   const Section<Scenario>& controller = section_of("controller");
   const control::ControllerType type = design.setup.controller.type;
-  const std::vector<std::string> type_only = {"type"};
+  const std::vector<std::string> type_only = {"type", "levelling_time_s"};
   if (type == control::ControllerType::kBackstepping) {
-    fields(controller, "controller.", nullptr);
+    std::vector<std::string> own;
+    for (const auto& f : controller.fields) {
+      if (f.key != "levelling_time_s") own.push_back(f.key);
+    }
+    fields(controller, "controller.", &own);
     const Section<Scenario>& adaptation = section_of("road_adaptation");
     fields(adaptation, "road_adaptation.", nullptr);
     for (const auto& band : adaptation.children) {
@@ -1523,10 +1534,10 @@ Scenario read_scenario(YAML::Node root, YAML::Node design_root, const std::strin
     const std::string rest = o.path.size() > 7 && o.path[6] == '.' ? o.path.substr(7) : "";
     const auto dot = rest.find('.');
     if (dot == std::string::npos || rest.find('.', dot + 1) != std::string::npos) {
-      throw ScenarioError(fmt::format(
-          "--set {}: expected design.<section>.<key>=value, e.g. "
-          "design.vehicle.sprung_mass_kg=290; the design model has {}",
-          text, join(design_section_names())));
+      throw ScenarioError(
+          fmt::format("--set {}: expected design.<section>.<key>=value, e.g. "
+                      "design.vehicle.sprung_mass_kg=290; the design model has {}",
+                      text, join(design_section_names())));
     }
     if (const auto problem = design_key_problem(rest.substr(0, dot), rest.substr(dot + 1))) {
       throw ScenarioError(fmt::format("--set {}: {}", text, *problem));
@@ -1677,7 +1688,9 @@ std::string default_scenario_yaml() {
     out += fmt::format("\n{:<44} # {}\n", c.key + ":", c.doc);
     write_section(out, c, s, "  ");
   }
-  out += "\n# design:                                    # the model the controller is designed from\n";
+  out +=
+      "\n# design:                                    # the model the controller is designed "
+      "from\n";
   out += "#   A key left out is the plant's own value; --set, --vary and --distribution on the\n";
   out += "#   plant's keys perturb the plant alone and leave the controller as designed\n";
   out += "#   (--set design.<section>.<key>=value changes the design). Its sections and keys:\n";

@@ -582,10 +582,14 @@ TEST_F(LimitedBacksteppingTest, CompensationStaysWithinItsIssBounds) {
 // 764 N when written), and halving the period halves v (V ∝ dt²). The discrete compensation update
 // contracts exactly: |ξ3(k+1)| ≤ max(|ξ3(k)|, |Δw(k)|/c3).
 TEST_F(LimitedBacksteppingTest, SampledLoopApproachesTheDesignAtFirstOrder) {
+  // The design itself, at the static pressure it assumes: without levelling (which moves the
+  // force's reference outside the design's error dynamics).
+  const double no_levelling = std::numeric_limits<double>::infinity();
+  LimitedBacksteppingController law_fixed(model_, params_, kSampleRate_Hz, no_levelling);
   double worst_xi3_excess = 0.0;
   double previous_xi3 = 0.0;
-  const SampledRun run =
-      run_sampled(model_, law_, 0.025, 3.0, [&](const LimitedBacksteppingController& law, int) {
+  const SampledRun run = run_sampled(
+      model_, law_fixed, 0.025, 3.0, [&](const LimitedBacksteppingController& law, int) {
         const LimitedBacksteppingOutput& out = law.last_output();
         const double bound = std::max(
             std::fabs(previous_xi3),
@@ -597,7 +601,7 @@ TEST_F(LimitedBacksteppingTest, SampledLoopApproachesTheDesignAtFirstOrder) {
   EXPECT_GT(run.max_abs_e3_N, 500.0);
   EXPECT_LT(run.max_abs_v3_N, 0.1 * run.max_abs_e3_N);
 
-  LimitedBacksteppingController faster(model_, params_, 2.0 * kSampleRate_Hz);
+  LimitedBacksteppingController faster(model_, params_, 2.0 * kSampleRate_Hz, no_levelling);
   const SampledRun fine = run_sampled(model_, faster, 0.025, 3.0);
   const double ratio = run.max_lyapunov_m2_s2 / fine.max_lyapunov_m2_s2;
   EXPECT_GT(ratio, 2.5);  // ≈ 4: V of second order, v of first order in dt
@@ -763,9 +767,9 @@ TEST_F(LimitedBacksteppingTest, Test2BeatsPassiveWithinTheCommandLimit) {
   RecordProperty("a_w_m_s2", std::to_string(active_aw));
 
   EXPECT_LT(active.max_abs_accel_m_s2, passive.max_abs_accel_m_s2);
-  EXPECT_LT(active.max_abs_accel_m_s2, 3.6);  // 3.516 m/s² when written (passive 4.075)
+  EXPECT_LT(active.max_abs_accel_m_s2, 3.7);  // 3.632 m/s² when written (passive 4.075)
   EXPECT_LT(active_aw, passive_aw);
-  EXPECT_LT(active_aw, 0.50);  // 0.454 m/s² when written (passive 0.661)
+  EXPECT_LT(active_aw, 0.53);  // 0.510 m/s² when written (passive 0.661)
   EXPECT_LE(active.max_travel_m, 1.1 * passive.max_travel_m);
   EXPECT_GE(active.min_travel_m, 1.1 * passive.min_travel_m);
   EXPECT_GE(active.min_command_V, -5.0);

@@ -17,6 +17,7 @@
 #include <complex>
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
 #include <memory>
 #include <new>
 #include <numbers>
@@ -331,7 +332,9 @@ TEST(Lqr, WeightsThatLeaveTheRideHeightModeUnseenAreRejected) {
 
 TEST(Lqr, StepIsMinusKzThroughTheValveInversionClipped) {
   const ActivePlantParams model;
-  LqrController law(model, LqrWeights{}, kSampleRate_Hz);
+  // Without levelling: the static pressure stays the one learned at rest.
+  LqrController law(model, LqrWeights{}, kSampleRate_Hz, 5.0,
+                    std::numeric_limits<double>::infinity());
   const double p0 = law.static_pressure_Pa();
   EXPECT_EQ(law.name(), "lqr");
   const ControlDecision rest =
@@ -420,6 +423,125 @@ TEST(Lqr, BeatsThePassiveCarOnTheFiveCentimetreBumpWithinFiveVolts) {
   EXPECT_LT(active.max_pressure_Pa, model.spring.max_pressure_Pa);
   EXPECT_LT(std::fabs(active.final_travel_m), 1e-3) << "the travel weight levels the car";
   EXPECT_LT(active.peak_tyre_deflection_m, passive.peak_tyre_deflection_m);
+}
+
+}  // namespace
+}  // namespace airsusp::control
+
+// ---- The actuator in the design: spool, delay, levelling --------------------------------
+
+namespace airsusp::control {
+namespace {
+
+DesignModel with_spool_and_delay(int delay_samples) {
+  DesignModel d;
+  d.sample_rate_Hz = kSampleRate_Hz;
+  physics::SpoolParams spool;
+  spool.natural_frequency_Hz = 60.0;
+  spool.damping_ratio = 0.7;
+  d.spool = spool;
+  d.delay_samples = delay_samples;
+  return d;
+}
+
+TEST(LqrWithActuator, TheSpoolIsTwoStatesBetweenTheCommandedFlowAndThePressure) {
+  const LqrDesign d = design_lqr(with_spool_and_delay(0), LqrWeights{});
+  ASSERT_EQ(d.a_c.rows(), 7);
+  const double wn = 2.0 * std::numbers::pi * 60.0;
+  // q̈ = ωn² (ṁ_c − q) − 2 ζ ωn q̇; p' takes (k R T / V0) q, not the input.
+  EXPECT_NEAR(d.a_c(6, 5), -wn * wn, 1e-9);
+  EXPECT_NEAR(d.a_c(6, 6), -2.0 * 0.7 * wn, 1e-9);
+  EXPECT_NEAR(d.b_c(6), wn * wn, 1e-9);
+  EXPECT_EQ(d.b_c(kPressure), 0.0);
+  LqrStateMatrix a5;
+  LqrInputMatrix b5;
+  Eigen::Matrix<double, 4, 5> c5;
+  linear_model(ActivePlantParams{}, a5, b5, c5);
+  EXPECT_EQ(d.a_c(kPressure, 5), b5(kPressure));
+  // The Riccati solution, its residual relative to the solution's own scale, stability.
+  const Eigen::MatrixXd r = dare_residual(d, d.p);
+  for (int i = 0; i < 7; ++i) {
+    for (int j = 0; j < 7; ++j) {
+      EXPECT_LT(std::fabs(r(i, j)) / std::sqrt(d.p(i, i) * d.p(j, j)), 1e-9) << i << j;
+    }
+  }
+  for (int i = 0; i < d.closed_loop_eigenvalues.size(); ++i) {
+    EXPECT_LT(std::abs(d.closed_loop_eigenvalues(i)), 1.0);
+  }
+}
+
+TEST(LqrWithActuator, ThePredictorRemovesAKnownDelayExactly) {
+  // On the design's own linear model, the law fed the state D samples late (and knowing the
+  // flows it commanded since) commands −K x_k of the present state x_k, exactly, from the
+  // moment its memory holds the true past (k ≥ D).
+  const int delay = 3;
+  const DesignModel design = with_spool_and_delay(delay);
+  const double no_levelling = std::numeric_limits<double>::infinity();
+  LqrController law(design, LqrWeights{}, 1e9, no_levelling);  // no clipping: the linear law
+  const LqrDesign& d = law.design();
+  const double p0 = law.static_pressure_Pa();
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(7);
+  // The pressure at its static value at first, so that the law learns P̂0 = P0; the spool at
+  // rest, as the law's model starts.
+  x << 0.004, -0.02, 0.001, 0.05, 0.0, 0.0, 0.0;
+  std::vector<Eigen::VectorXd> history(delay + 1, x);  // x_{k−D} … x_k
+  double worst = 0.0;
+  double largest = 0.0;
+  for (int k = 0; k < 200; ++k) {
+    const Eigen::VectorXd& late = history.front();
+    const ControlDecision dec = law.step(
+        Measurement{kSamplePeriod_s * k, {late(0), late(1), late(2), late(3), p0 + late(4)}},
+        kSamplePeriod_s);
+    ASSERT_EQ(law.static_pressure_estimate().estimate_Pa(), p0);
+    const double ideal = -d.k.dot(x);
+    if (k >= delay) {
+      worst = std::max(worst, std::fabs(dec.desired_mass_flow_kg_s - ideal));
+      largest = std::max(largest, std::fabs(ideal));
+    }
+    x = d.a_d * x + d.b_d * dec.desired_mass_flow_kg_s;
+    history.erase(history.begin());
+    history.push_back(x);
+  }
+  EXPECT_GT(largest, 1e-3);
+  EXPECT_LT(worst, 1e-12 * largest);
+}
+
+TEST(LqrWithActuator, StateRoundTripsThroughGetAndSet) {
+  LqrController a(with_spool_and_delay(2), LqrWeights{});
+  const double p0 = a.static_pressure_Pa();
+  a.step(Measurement{0.0, {0.01, 0.1, 0.0, -0.3, p0 + 1e4}}, kSamplePeriod_s);
+  a.step(Measurement{0.001, {0.011, 0.09, 0.001, -0.2, p0 + 2e4}}, kSamplePeriod_s);
+  ASSERT_EQ(a.state_size(), 1 + 2 + 2);
+  std::vector<double> s(a.state_size());
+  a.get_state(s.data());
+  LqrController b(with_spool_and_delay(2), LqrWeights{});
+  b.set_state(s.data());
+  const Measurement next{0.002, {0.012, 0.08, 0.0015, -0.1, p0 + 1.5e4}};
+  EXPECT_EQ(a.step(next, kSamplePeriod_s).desired_mass_flow_kg_s,
+            b.step(next, kSamplePeriod_s).desired_mass_flow_kg_s);
+}
+
+TEST(LqrWithActuator, LevellingLearnsTheLoadFromTheTravel) {
+  // The static pressure starts at the first measured pressure and integrates the travel:
+  // P̂0_{k+1} = P̂0_k − g T ζ_k with g = K / (A(0) τ).
+  const ActivePlantParams model;
+  const double tau = 10.0;
+  LqrController law(model, LqrWeights{}, kSampleRate_Hz, 5.0, tau);
+  const double g = levelling_gain_Pa_m_s(model, tau);
+  const double k_closed = model.spring.stiffness_N_m +
+                          1.4 * physics::static_pressure_Pa(model) * 0.0075 * 0.0075 / 0.0011;
+  EXPECT_NEAR(g, k_closed / (0.0075 * tau), 1e-9 * g);
+  const double loaded = 6.5e5;  // a heavier car than designed, at its ride height
+  law.step(Measurement{0.0, {0, 0, 0, 0, loaded}}, kSamplePeriod_s);
+  EXPECT_EQ(law.static_pressure_estimate().estimate_Pa(), loaded);
+  const ControlDecision at_rest =
+      law.step(Measurement{0.001, {0, 0, 0, 0, loaded}}, kSamplePeriod_s);
+  EXPECT_EQ(at_rest.desired_mass_flow_kg_s, 0.0) << "the loaded car at rest is a rest";
+  for (int k = 0; k < 100; ++k) {
+    law.step(Measurement{0.002 + 0.001 * k, {-0.01, 0, 0, 0, loaded}}, kSamplePeriod_s);
+  }
+  EXPECT_NEAR(law.static_pressure_estimate().estimate_Pa(),
+              loaded + 100 * g * kSamplePeriod_s * 0.01, 1e-6);
 }
 
 }  // namespace

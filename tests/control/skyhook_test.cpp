@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
 #include <memory>
 #include <new>
 #include <numbers>
@@ -229,6 +230,14 @@ TEST(Skyhook, InvalidParametersAreRejected) {
   EXPECT_THROW(SkyhookController(model, p), std::invalid_argument);
 }
 
+/// A law that has learned the static pressure at rest and keeps it (no levelling), so that
+/// the pressure loop is seen alone.
+SkyhookController without_levelling(const ActivePlantParams& model, const SkyhookParams& params) {
+  SkyhookController law(model, params, std::numeric_limits<double>::infinity());
+  law.step(Measurement{0.0, at_rest(model)}, kSamplePeriod_s);
+  return law;
+}
+
 /// Integrates only the pressure of a plant whose mechanics are frozen at x (travel and its
 /// rate held), under the law sampled every 1 ms with the command held; RK4 at 0.1 ms.
 double frozen_plant_pressure(const ActivePlantParams& model, SkyhookController& law, ActiveState x,
@@ -271,7 +280,7 @@ TEST(Skyhook, PressureLoopConvergesToTheReferenceOnAFrozenPlant) {
   for (const bool feedforward : {true, false}) {
     params.reference_rate_feedforward = feedforward;
     for (const double start : {p0 - 1.0e5, p0, p0 + 1.5e5}) {
-      SkyhookController law(model, params);
+      SkyhookController law = without_levelling(model, params);
       const ActiveState x{zeta, x2, 0.0, x2, start};
       EXPECT_NEAR(frozen_plant_pressure(model, law, x, 0.5), reference, 1.0)
           << "feed-forward " << feedforward << ", from " << start << " Pa";
@@ -280,7 +289,7 @@ TEST(Skyhook, PressureLoopConvergesToTheReferenceOnAFrozenPlant) {
   // With a compression held at ζ' = −0.3 m/s the volume feed-forward keeps the loop on its
   // reference (feed-forward of Ṗ_ref off: x2'_model is not zero at this state).
   params.reference_rate_feedforward = false;
-  SkyhookController law(model, params);
+  SkyhookController law = without_levelling(model, params);
   const ActiveState compressed{0.0, x2, 0.0, x2 + 0.3, p0};
   EXPECT_NEAR(frozen_plant_pressure(model, law, compressed, 0.5), reference, 1.0);
 }
@@ -291,7 +300,7 @@ TEST(Skyhook, PressureErrorDecaysAtTheLoopBandwidth) {
   const double p0 = physics::static_pressure_Pa(model);
   SkyhookParams params;
   params.reference_rate_feedforward = false;
-  SkyhookController law(model, params);
+  SkyhookController law = without_levelling(model, params);
   const double error0 = 0.05e5;
   const ActiveState x{0.0, 0.0, 0.0, 0.0, p0 + error0};
   const double error = frozen_plant_pressure(model, law, x, 0.02) - p0;

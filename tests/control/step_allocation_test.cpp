@@ -53,23 +53,28 @@ TEST(ControllerStep, NoControllerAllocatesInStep) {
       control::ControllerChoice choice = s.setup.controller;
       choice.type = type;
       const double rate = s.setup.ecu.sample_rate_Hz;
-      const std::unique_ptr<control::Controller> controller =
-          control::make_controller(choice, sim::design_model_of(s.setup), s.setup.gains,
-                                  s.setup.adaptation);
-      for (bool supply_measured : {false, true}) {
-        controller->reset();
-        double sum = 0.0;
-        const long before = g_allocations.load();
-        for (std::size_t k = 0; k < states.size(); ++k) {
-          control::Measurement m{static_cast<double>(k) / rate, states[k]};
-          if (supply_measured) m.supply_pressure_Pa = 9.5e5 - 10.0 * static_cast<double>(k);
-          const control::ControlDecision d = controller->step(m, 1.0 / rate);
-          sum += std::isfinite(d.command_V) ? d.command_V : 0.0;
+      // The design as loaded, and one that assumes two samples of delay (the LQR's
+      // predictor then runs through its memory of past flows).
+      control::DesignModel delayed = sim::design_model_of(s.setup);
+      delayed.delay_samples = 2;
+      for (const control::DesignModel& design : {sim::design_model_of(s.setup), delayed}) {
+        const std::unique_ptr<control::Controller> controller =
+            control::make_controller(choice, design, s.setup.gains, s.setup.adaptation);
+        for (bool supply_measured : {false, true}) {
+          controller->reset();
+          double sum = 0.0;
+          const long before = g_allocations.load();
+          for (std::size_t k = 0; k < states.size(); ++k) {
+            control::Measurement m{static_cast<double>(k) / rate, states[k]};
+            if (supply_measured) m.supply_pressure_Pa = 9.5e5 - 10.0 * static_cast<double>(k);
+            const control::ControlDecision d = controller->step(m, 1.0 / rate);
+            sum += std::isfinite(d.command_V) ? d.command_V : 0.0;
+          }
+          EXPECT_EQ(g_allocations.load(), before) << preset << ", " << control::to_string(type)
+                                                  << ", supply measured " << supply_measured;
+          EXPECT_TRUE(std::isfinite(sum));
+          EXPECT_NE(sum, 0.0);  // the law acted on the bump
         }
-        EXPECT_EQ(g_allocations.load(), before) << preset << ", " << control::to_string(type)
-                                                << ", supply measured " << supply_measured;
-        EXPECT_TRUE(std::isfinite(sum));
-        EXPECT_NE(sum, 0.0);  // the law acted on the bump
       }
     }
   }

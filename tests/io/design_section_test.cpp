@@ -62,8 +62,8 @@ TEST(DesignSection, PlantOverridesLeaveTheDesignAsItWas) {
 
 TEST(DesignSection, DesignOverridesChangeTheDesignAlone) {
   const sim::Scenario nominal = load(kRealistic);
-  const sim::Scenario s = load(kRealistic, {{"design.vehicle.sprung_mass_kg", "450"},
-                                            {"design.ecu.delay_samples", "1"}});
+  const sim::Scenario s = load(
+      kRealistic, {{"design.vehicle.sprung_mass_kg", "450"}, {"design.ecu.delay_samples", "1"}});
   EXPECT_EQ(s.setup.active.car.sprung_mass_kg, 290.0);
   EXPECT_EQ(s.setup.ecu.delay_samples, 0);
   EXPECT_EQ(s.setup.design->plant.car.sprung_mass_kg, 450.0);
@@ -85,9 +85,9 @@ TEST(DesignSection, TheSectionOfTheFileSitsOnThePlantsKeys) {
 
 TEST(DesignSection, SharedKeysReachBoth) {
   // The preset, the controller and the plant's keys outside the design model.
-  const sim::Scenario s = load("name: t\n", {{"preset", "realistic"},
-                                             {"controller.type", "skyhook"},
-                                             {"valve.dead_band_V", "0.2"}});
+  const sim::Scenario s =
+      load("name: t\n",
+           {{"preset", "realistic"}, {"controller.type", "skyhook"}, {"valve.dead_band_V", "0.2"}});
   EXPECT_TRUE(s.setup.design->spool.has_value());
   EXPECT_EQ(s.setup.controller.type, control::ControllerType::kSkyhook);
   EXPECT_EQ(s.setup.valve_drive.dead_band_V, 0.2);
@@ -104,9 +104,10 @@ TEST(DesignSection, FingerprintFollowsTheControllersOwnParametersOnly) {
             base);
   EXPECT_NE(load(lqr, {{"controller.type", "skyhook"}}).setup.design_fingerprint, base);
   // Nor do the plant's alone: the road, the run, the plant's own keys.
-  EXPECT_EQ(load(lqr, {{"road.type", "flat"}, {"duration_s", "1"}, {"vehicle.damping_N_s_m", "900"}})
-                .setup.design_fingerprint,
-            base);
+  EXPECT_EQ(
+      load(lqr, {{"road.type", "flat"}, {"duration_s", "1"}, {"vehicle.damping_N_s_m", "900"}})
+          .setup.design_fingerprint,
+      base);
 }
 
 TEST(DesignSection, BadDesignKeysAreRefusedNamingThem) {

@@ -37,6 +37,12 @@ class BacksteppingEcu final : public Controller {
     return d;
   }
 
+  /// The filter state x̄3 [m].
+  int state_size() const override { return 1; }
+  void get_state(double* out) const override { out[0] = law_.filter_m(); }
+  void set_state(const double* in) override { law_.reset(in[0]); }
+  void state_scales(double* out) const override { out[0] = 1e-2; }
+
   /// The filter state x̄3 after the last step [m], and whether the last command was feasible.
   double filter_m() const { return filter_m_; }
   bool feasible() const { return feasible_; }

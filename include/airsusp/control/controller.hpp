@@ -51,6 +51,19 @@ class Controller {
   virtual void reset() = 0;
   /// One sample: the command to hold for the next `dt_s` seconds.
   virtual ControlDecision step(const Measurement& measured, double dt_s) = 0;
+
+  // The law's own state, for the linearisation of a sampled loop (analysis/linear_loop):
+  // filters, estimates and models the law carries from one sample to the next, as
+  // `state_size()` numbers in SI. A memoryless law has none. `step` must depend on the past
+  // only through this state (and through discrete modes such as the road adaptation, which
+  // small perturbations do not switch), and must update it from the measurement and the
+  // mass flow it commands (desired_mass_flow_kg_s, limited as the valve limits it), not from
+  // the command in volts: the flow is smooth through zero where the valve inversion is not.
+  virtual int state_size() const { return 0; }
+  virtual void get_state(double* /*out*/) const {}
+  virtual void set_state(const double* /*in*/) {}
+  /// A typical magnitude of each state entry (its unit), for finite-difference steps.
+  virtual void state_scales(double* /*out*/) const {}
 };
 
 /// Limits a command to ±limit [V].

@@ -31,6 +31,9 @@ struct ControllerChoice {
   SkyhookParams skyhook;
   LqrWeights lqr;
   double lqr_max_command_V = 5.0;  ///< the LQR clips its command to ±this [V]
+  /// τ of the levelling by which the sampled laws (limited backstepping, skyhook, LQR) learn
+  /// the static pressure instead of assuming the design's (static_pressure.hpp) [s].
+  double levelling_time_s = 10.0;
 };
 
 /// Builds the controller from its design model (the car, spool and ECU it assumes; not the

@@ -12,13 +12,17 @@
 
 namespace airsusp::control {
 
+/// The largest measurement delay a design can assume [samples]: the memory a predictor
+/// keeps is sized to it once.
+inline constexpr int kMaxDesignDelaySamples = 64;
+
 struct DesignModel {
   /// The car, air spring, valve and gas the law assumes (Table A.1 by default).
   physics::ActivePlantParams plant;
   /// The spool lag behind the command that the design assumes; none: an instantaneous valve.
   std::optional<physics::SpoolParams> spool;
   double sample_rate_Hz = 1000.0;  ///< the ECU rate the law is designed for [Hz]
-  int delay_samples = 0;           ///< the measurement delay the design assumes [samples]
+  int delay_samples = 0;  ///< the measurement delay the design assumes, ≤ kMaxDesignDelaySamples
 };
 
 }  // namespace airsusp::control

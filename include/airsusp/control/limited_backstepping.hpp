@@ -22,6 +22,7 @@
 #include "airsusp/control/comfort_band.hpp"
 #include "airsusp/control/controller.hpp"
 #include "airsusp/control/road_adaptation.hpp"
+#include "airsusp/control/static_pressure.hpp"
 #include "airsusp/physics/quarter_car.hpp"
 
 namespace airsusp::control {
@@ -55,7 +56,7 @@ struct LimitedBacksteppingParams {
       .dwell_s = 1.0,
   };
   /// ω_f [rad/s]: natural frequency of the critically damped command filter of α2.
-  double filter_natural_frequency_rad_s = 300.0;
+  double filter_natural_frequency_rad_s = 150.0;
   /// The desired force is kept to A (P_lo − P0) ≤ F^c ≤ A (P_hi − P0): a band inside the air
   /// spring's 1–8 bar working range, absolute pressures [Pa].
   double min_desired_pressure_Pa = 1.6e5;
@@ -126,7 +127,8 @@ class LimitedBacksteppingController final : public Controller {
   /// Throws std::invalid_argument for non-positive gains, rates or limits, a pressure band
   /// outside (Patm, Ps), a sample rate that is not finite and positive, naming the field.
   LimitedBacksteppingController(const physics::ActivePlantParams& model,
-                                const LimitedBacksteppingParams& params, double sample_rate_Hz);
+                                const LimitedBacksteppingParams& params, double sample_rate_Hz,
+                                double levelling_time_s = 10.0);
 
   std::string name() const override { return "limited_backstepping"; }
   void reset() override;
@@ -134,6 +136,11 @@ class LimitedBacksteppingController final : public Controller {
   /// holds, and advances that state over dt_s with the measurement and command held
   /// (filters exactly, the compensation by exponential integration).
   ControlDecision step(const Measurement& measured, double dt_s) override;
+  /// The state (LimitedBacksteppingState in its order) and the learned static pressure.
+  int state_size() const override { return 7; }
+  void get_state(double* out) const override;
+  void set_state(const double* in) override;
+  void state_scales(double* out) const override;
 
   /// The law at one instant for the measured plant state x and the law's state s, in the
   /// comfort band `band`. Pure. Its `state_rate` is the continuous-time right-hand side of
@@ -142,6 +149,12 @@ class LimitedBacksteppingController final : public Controller {
   LimitedBacksteppingOutput evaluate(const physics::ActiveState& x,
                                      const LimitedBacksteppingState& s,
                                      const ComfortBand& band) const noexcept;
+  /// The same about a static pressure P0' other than the design's [Pa, absolute]: the force
+  /// F = A (P − P0') and its band A (P_lo − P0') … A (P_hi − P0') (widened to hold 0). `step`
+  /// uses the static pressure it learns (static_pressure.hpp).
+  LimitedBacksteppingOutput evaluate(const physics::ActiveState& x,
+                                     const LimitedBacksteppingState& s, const ComfortBand& band,
+                                     double static_pressure_Pa) const noexcept;
 
   /// Force-rate capacity of the valve at travel ζ [m] and absolute pressure P [Pa].
   ValveForceRateCapacity capacity(double travel_m, double pressure_Pa) const noexcept;
@@ -161,9 +174,8 @@ class LimitedBacksteppingController final : public Controller {
   LimitedBacksteppingParams params_;
   double sample_rate_Hz_;
   double static_pressure_Pa_;
-  double min_force_N_;
-  double max_force_N_;
   double gas_factor_;  ///< k R T [J/kg]
+  StaticPressureEstimate load_;
   RoadAdaptation road_;
   LimitedBacksteppingState state_{};
   LimitedBacksteppingOutput last_{};

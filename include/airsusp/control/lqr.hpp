@@ -47,90 +47,148 @@
 /// K = (Rd + Bdᵀ P Bd)⁻¹ (Bdᵀ P Ad + Ndᵀ); the command is the valve inversion [4.21] of ṁ at
 /// the measured pressure, clipped to ±max_command_V (an infeasible inversion gives 0 V,
 /// reported as saturated, as in the skyhook law).
+///
+/// The actuator the law drives is part of the design (docs/controllers.md, "LQR"):
+///  - the spool: where the design model has one, its lag between the commanded flow ṁ_c and
+///    the flow q the valve lets through is two more states, q̈ = ωn² (ṁ_c − q) − 2 ζ ωn q̇,
+///    and p' takes (k R T / V0) q; the controller runs the spool model itself (it is driven by
+///    its own commands), so the gain acts on the whole state;
+///  - the hold: the sampled model and cost above are exact for ṁ_c held over T;
+///  - the measurement delay D of the design: the gain is the undelayed one, applied to the
+///    state predicted D samples ahead through Ad, Bd with the flows commanded since (for a
+///    known delay the optimal law of the delayed system);
+///  - the load: p = P − P̂0 with the static pressure learned by levelling on the measured
+///    travel (static_pressure.hpp), so a heavier car than designed is a new rest, not a
+///    pressure error.
 
 #include <Eigen/Dense>
+#include <array>
 #include <complex>
 #include <string>
 
 #include "airsusp/control/controller.hpp"
+#include "airsusp/control/design_model.hpp"
+#include "airsusp/control/static_pressure.hpp"
 #include "airsusp/physics/quarter_car.hpp"
 
 namespace airsusp::control {
 
 /// Weights of the performance output and of the input in J; each per the square of its unit.
 ///
-/// Defaults, tuned on test 2 (5 cm bump) at 1 kHz and ±5 V: peak body acceleration 3.44 m/s²
-/// (passive 4.07) with 110 % of the passive compression travel. The travel weight must be
-/// > 0: the model has an eigenvalue 0, the ride-height mode (more air, body higher, at rest),
-/// that neither the acceleration nor the tyre deflection sees; without it the Riccati
-/// equation has no stabilising solution. Lighter flow weights trade more compression for
-/// comfort (mass_flow 3, travel 1e3: 3.22 m/s² at 113 %), heavier ones the reverse.
+/// The travel weight must be > 0: the model has an eigenvalue 0, the ride-height mode (more
+/// air, body higher, at rest), that neither the acceleration nor the tyre deflection sees;
+/// without it the Riccati equation has no stabilising solution. Defaults and how they were
+/// chosen: docs/controllers.md, "LQR".
 struct LqrWeights {
   double body_accel = 1.0;         ///< per (m/s²)²
   double travel = 1.0e4;           ///< per m² of ζ
   double tyre_deflection = 1.0e3;  ///< per m² of x3 (x3 − r with the road unknown)
   double body_velocity = 0.0;      ///< per (m/s)² of x2
-  double mass_flow = 30.0;         ///< per (kg/s)² of ṁ
+  double mass_flow = 30.0;         ///< per (kg/s)² of the commanded flow ṁ_c (the input)
+  /// per (kg/s²)² of the rate of the flow the spool lets through, q̇ (with a spool model
+  /// only): a penalty on the loop's bandwidth that keeps it below the spool's.
+  double flow_rate = 0.0;
 };
 
 using LqrStateMatrix = Eigen::Matrix<double, 5, 5>;
 using LqrInputMatrix = Eigen::Matrix<double, 5, 1>;
 using LqrGain = Eigen::Matrix<double, 1, 5>;
 
-/// The continuous model, its sampled equivalent, the Riccati solution and the gain.
+/// The continuous model, its sampled equivalent, the Riccati solution and the gain. With a
+/// spool the state is (z, q, q̇): q [kg/s] the flow the spool lets through, following the
+/// commanded flow ṁ_c through the spool's lag q̈ = ωn² (ṁ_c − q) − 2 ζ ωn q̇, and p' takes
+/// (k R T / V0) q instead of ṁ. Matrices are sized to the state (5 or 7).
 struct LqrDesign {
-  double sample_period_s = 0.0;     ///< T
-  LqrStateMatrix a_c;               ///< Ac
-  LqrInputMatrix b_c;               ///< Bc [state units per (kg/s) per s]
-  Eigen::Matrix<double, 4, 5> c_y;  ///< Cy, rows (x2', ζ, x3, x2)
-  LqrStateMatrix q_c;               ///< Qc = Cyᵀ W Cy
-  LqrInputMatrix n_c;               ///< Nc = Cyᵀ W Dy (zero: Dy = 0)
-  double r_c = 0.0;                 ///< Rc
-  LqrStateMatrix a_d;               ///< Ad = e^{Ac T}
-  LqrInputMatrix b_d;               ///< Bd = ∫₀ᵀ e^{Ac s} ds Bc
-  LqrStateMatrix q_d;               ///< Qd, the sampled state weight
-  LqrInputMatrix n_d;               ///< Nd, the sampled cross weight
-  double r_d = 0.0;                 ///< Rd, the sampled input weight
-  LqrStateMatrix p;                 ///< the stabilising solution of the DARE
-  LqrGain k;                        ///< ṁ = −K z
-  Eigen::Matrix<std::complex<double>, 5, 1> closed_loop_eigenvalues;  ///< of Ad − Bd K
-  int doubling_iterations = 0;  ///< SDA iterations to convergence
+  double sample_period_s = 0.0;              ///< T
+  int spool_states = 0;                      ///< 0, or 2 with the design's spool
+  int delay_samples = 0;                     ///< D: the measurement delay the predictor removes
+  Eigen::MatrixXd a_c;                       ///< Ac
+  Eigen::VectorXd b_c;                       ///< Bc [state units per (kg/s) per s]
+  Eigen::MatrixXd c_y;                       ///< Cy, rows (x2', ζ, x3, x2)
+  Eigen::MatrixXd q_c;                       ///< Qc = Cyᵀ W Cy (+ w_rate on q̇)
+  Eigen::VectorXd n_c;                       ///< Nc = Cyᵀ W Dy (zero: Dy = 0)
+  double r_c = 0.0;                          ///< Rc
+  Eigen::MatrixXd a_d;                       ///< Ad = e^{Ac T}
+  Eigen::VectorXd b_d;                       ///< Bd = ∫₀ᵀ e^{Ac s} ds Bc
+  Eigen::MatrixXd q_d;                       ///< Qd, the sampled state weight
+  Eigen::VectorXd n_d;                       ///< Nd, the sampled cross weight
+  double r_d = 0.0;                          ///< Rd, the sampled input weight
+  Eigen::MatrixXd p;                         ///< the stabilising solution of the DARE
+  Eigen::RowVectorXd k;                      ///< ṁ_c = −K x̂
+  Eigen::VectorXcd closed_loop_eigenvalues;  ///< of Ad − Bd K
+  int doubling_iterations = 0;               ///< SDA iterations to convergence
 };
 
 /// The linear model (Ac, Bc) and the output matrix Cy of the file comment for the plant.
 void linear_model(const physics::ActivePlantParams& model, LqrStateMatrix& a_c, LqrInputMatrix& b_c,
                   Eigen::Matrix<double, 4, 5>& c_y);
 
-/// Designs the sampled LQR at `sample_rate_Hz` (ZOH); throws std::invalid_argument for
-/// negative weights, a non-positive flow weight or rate, and std::runtime_error when the
-/// doubling algorithm does not converge (the weights leave a mode undetectable).
+/// Designs the sampled LQR for a design model: its car, its spool (when it has one, the
+/// state gains the spool's flow q and its rate), its ECU rate (ZOH) and its measurement
+/// delay (removed by the controller's predictor, so the gain is the undelayed one). Throws
+/// std::invalid_argument for negative weights, a non-positive flow weight or rate, and
+/// std::runtime_error when the doubling algorithm does not converge (the weights leave a
+/// mode undetectable).
+LqrDesign design_lqr(const DesignModel& design, const LqrWeights& weights);
+
+/// The design for the plant `model` without spool or delay at `sample_rate_Hz`.
 LqrDesign design_lqr(const physics::ActivePlantParams& model, const LqrWeights& weights,
                      double sample_rate_Hz);
 
 /// Residual of the DARE with cross term at X:
 /// Adᵀ X Ad − X − (Adᵀ X Bd + Nd)(Rd + Bdᵀ X Bd)⁻¹(Bdᵀ X Ad + Ndᵀ) + Qd.
-LqrStateMatrix dare_residual(const LqrDesign& design, const LqrStateMatrix& x);
+Eigen::MatrixXd dare_residual(const LqrDesign& design, const Eigen::MatrixXd& x);
 
-/// ṁ = −K z with the valve inversion and the command clip; the gain is designed once, in
-/// the constructor, and `step` only evaluates it (no allocation).
+/// The LQR as an ECU runs it. At each sample, with the measurement y_{k−D} (D samples late):
+///  1. z = (x1, x2, x3, x4, P − P̂0) with P̂0 the learned static pressure
+///     (static_pressure.hpp), not the design's;
+///  2. the state D samples ago, (z, q, q̇) with the spool model's state of then, is predicted
+///     to now through the sampled model with the flows commanded since: x̂_k;
+///  3. ṁ_c = −K x̂_k, inverted at the measured pressure into u and clipped to ±max_command_V
+///     (an infeasible inversion gives 0 V, reported as saturated);
+///  4. the spool model and the memory of past flows advance with the flow the clipped
+///     command gives, ṁ_c · u_clipped / u (0 where infeasible).
+/// The gain is designed once, in the constructor; `step` allocates nothing.
 class LqrController : public Controller {
  public:
+  /// `levelling_time_s`: τ of the learned static pressure (static_pressure.hpp) [s], > 0
+  /// (inf: hold the first measurement).
+  LqrController(const DesignModel& design, const LqrWeights& weights, double max_command_V = 5.0,
+                double levelling_time_s = 10.0);
+  /// Without spool or delay in the design, at `sample_rate_Hz`.
   LqrController(const physics::ActivePlantParams& model, const LqrWeights& weights,
-                double sample_rate_Hz, double max_command_V = 5.0);
+                double sample_rate_Hz, double max_command_V = 5.0, double levelling_time_s = 10.0);
 
   std::string name() const override { return "lqr"; }
-  void reset() override {}
+  void reset() override;
   ControlDecision step(const Measurement& measured, double dt_s) override;
+  int state_size() const override;
+  void get_state(double* out) const override;
+  void set_state(const double* in) override;
+  void state_scales(double* out) const override;
 
-  const LqrGain& gain() const { return design_.k; }
+  /// The gain on the measured part z (the first five entries of K).
+  LqrGain gain() const { return design_.k.head<5>(); }
   const LqrDesign& design() const { return design_; }
+  /// The design model's static pressure [Pa].
   double static_pressure_Pa() const { return static_pressure_Pa_; }
+  const StaticPressureEstimate& static_pressure_estimate() const { return load_; }
 
  private:
   physics::ActivePlantParams model_;
   LqrDesign design_;
   double max_command_V_;
   double static_pressure_Pa_;
+  StaticPressureEstimate load_;
+  // The spool model's state D samples ago (q, q̇), and the flows commanded since, oldest
+  // first (a ring of D entries).
+  double spool_flow_ = 0.0;
+  double spool_flow_rate_ = 0.0;
+  std::array<double, kMaxDesignDelaySamples> past_flows_{};
+  int ring_head_ = 0;
+  // Workspace of the prediction, sized once.
+  Eigen::VectorXd predicted_;
+  Eigen::VectorXd scratch_;
 };
 
 }  // namespace airsusp::control

@@ -48,6 +48,7 @@
 #include <string>
 
 #include "airsusp/control/controller.hpp"
+#include "airsusp/control/static_pressure.hpp"
 #include "airsusp/physics/quarter_car.hpp"
 
 namespace airsusp::control {
@@ -85,14 +86,24 @@ struct SkyhookOutput {
 /// Memoryless: `reset` has nothing to restore and `step` allocates nothing.
 class SkyhookController : public Controller {
  public:
-  SkyhookController(const physics::ActivePlantParams& model, const SkyhookParams& params);
+  SkyhookController(const physics::ActivePlantParams& model, const SkyhookParams& params,
+                    double levelling_time_s = 10.0);
 
   std::string name() const override { return "skyhook"; }
-  void reset() override {}
+  void reset() override { load_.reset(); }
   ControlDecision step(const Measurement& measured, double dt_s) override;
+  /// The learned static pressure (static_pressure.hpp).
+  int state_size() const override { return 1; }
+  void get_state(double* out) const override { out[0] = load_.estimate_Pa(); }
+  void set_state(const double* in) override { load_.set_estimate_Pa(in[0]); }
+  void state_scales(double* out) const override { out[0] = 1e4; }
 
   /// The law at one instant for the measured state x; pure.
   SkyhookOutput evaluate(const physics::ActiveState& x) const noexcept;
+  /// The same about a static pressure P0' other than the design's [Pa, absolute]: the
+  /// reference (1) is P0' + F_sky / A, and the model's body acceleration is that of the
+  /// design's car displaced by the same pressure. `step` uses the pressure it learns.
+  SkyhookOutput evaluate(const physics::ActiveState& x, double static_pressure_Pa) const noexcept;
 
   const SkyhookParams& params() const { return params_; }
   const physics::ActivePlantParams& model() const { return model_; }
@@ -109,6 +120,7 @@ class SkyhookController : public Controller {
   double static_force_N_;  ///< (P0 − Patm) A(0), the pressure force that carries Mb g
   double min_reference_Pa_;
   double max_reference_Pa_;
+  StaticPressureEstimate load_;
 };
 
 }  // namespace airsusp::control

@@ -1,0 +1,2 @@
+# Tests of include/airsusp/analysis
+airsusp_add_test(analysis_margins_test margins_test.cpp)
