@@ -633,7 +633,14 @@ class Runner {
         restarted = true;
       }
     }
-    if (info[kRootContact] != 0 && !restarted) restart(t, y);
+    // A pressure that has come to rest exactly at a bound of its range (venting down to
+    // Patm = 1 bar, where the flow stops) leaves its root function at exactly zero after the
+    // root, which CVODE would take for a root found again at once (an error): after a restart
+    // it sets such a root aside until the pressure moves off the bound.
+    const bool resting_on_bound =
+        (info[kRootPressureLow] != 0 && x[kPressure] == spring.min_pressure_Pa) ||
+        (info[kRootPressureHigh] != 0 && x[kPressure] == spring.max_pressure_Pa);
+    if ((info[kRootContact] != 0 || resting_on_bound) && !restarted) restart(t, y);
     return true;
   }
 
