@@ -41,6 +41,8 @@ add_library(airsusp_core
   analysis/margins.cpp
   metrics/run_metrics.cpp
   metrics/iso2631.cpp
+  metrics/high_pass.cpp
+  metrics/command_activity.cpp
   experiments/thesis_tests.cpp
   io/atomic_file.cpp
   io/csv_writer.cpp

@@ -8,6 +8,8 @@
 #include <span>
 #include <stdexcept>
 
+#include "airsusp/metrics/command_activity.hpp"
+#include "airsusp/metrics/high_pass.hpp"
 #include "airsusp/metrics/iso2631.hpp"
 #include "airsusp/physics/quarter_car.hpp"
 
@@ -22,7 +24,7 @@ double max_abs(const std::vector<double>& v) {
 }
 
 /// RMS of a sampled signal over its time span, by the trapezoidal rule on x².
-double rms(const std::vector<double>& t, const std::vector<double>& x) {
+double rms(std::span<const double> t, std::span<const double> x) {
   if (t.size() < 2) return x.empty() ? 0.0 : std::fabs(x.front());
   double integral = 0.0;
   for (std::size_t i = 1; i < t.size(); ++i) {
@@ -32,48 +34,108 @@ double rms(const std::vector<double>& t, const std::vector<double>& x) {
   return span > 0.0 ? std::sqrt(integral / span) : 0.0;
 }
 
-/// Time during which the linear interpolant of the samples (t, x) lies above `level`:
-/// whole intervals above it, and the fraction above the crossing of the others.
-double time_above(const std::vector<double>& t, const std::vector<double>& x, double level) {
-  double total = 0.0;
-  for (std::size_t i = 1; i < t.size(); ++i) {
-    const double dt = t[i] - t[i - 1];
-    const double a = x[i - 1] - level;
-    const double b = x[i] - level;
-    if (a > 0.0 && b > 0.0) {
-      total += dt;
-    } else if (a > 0.0 || b > 0.0) {
-      const double above = std::max(a, b);  // > 0
-      const double below = std::min(a, b);  // ≤ 0
-      total += dt * above / (above - below);
-    }
-  }
-  return total;
+/// The air through the valve by path and direction (RunMetrics' air_mass_* figures) [kg].
+struct AirMasses {
+  double from_supply = 0.0;
+  double returned_to_supply = 0.0;
+  double vented = 0.0;
+  double from_atmosphere = 0.0;
+};
+
+/// The path an opening connects: +1 the supply (valve_V > 0), −1 the atmosphere (< 0); a
+/// closed valve (0, where no air flows, or a trace without the column) counts as the path a
+/// flow of that direction takes when opened: into the spring from the supply, out of it to
+/// the atmosphere.
+int valve_path(double valve_V, double flow_kg_s) {
+  if (valve_V > 0.0) return 1;
+  if (valve_V < 0.0) return -1;
+  return flow_kg_s > 0.0 ? 1 : -1;
 }
 
-/// ∫ max(x, 0) dt of the linear interpolant of (t, x): the trapezoidal rule where the
-/// sign does not change, the positive triangle where it does.
-double positive_part_integral(const std::vector<double>& t, const std::vector<double>& x) {
-  double total = 0.0;
-  for (std::size_t i = 1; i < t.size(); ++i) {
-    const double dt = t[i] - t[i - 1];
-    const double a = x[i - 1];
-    const double b = x[i];
+/// ∫ ṁ dt split by path and direction, on the linear interpolant of (t, ṁ): where the flow
+/// keeps its sign over an interval, the trapezoidal rule (its two halves to the paths of
+/// their ends when the path changes within it); where it changes sign, the positive and the
+/// negative triangle, each to the path of the end it lies at.
+AirMasses air_masses(std::span<const double> t, std::span<const double> flow,
+                     std::span<const double> valve) {
+  AirMasses m;
+  const auto bucket = [&](int path, bool into_spring) -> double& {
+    if (path > 0) return into_spring ? m.from_supply : m.returned_to_supply;
+    return into_spring ? m.from_atmosphere : m.vented;
+  };
+  // The part of one direction: x = ṁ (into the spring) or −ṁ (out of it) at the two ends.
+  const auto add = [&](double a, double b, int path_a, int path_b, double dt, bool into) {
     if (a >= 0.0 && b >= 0.0) {
-      total += 0.5 * (a + b) * dt;
+      if (path_a == path_b) {
+        bucket(path_a, into) += 0.5 * (a + b) * dt;
+      } else {
+        bucket(path_a, into) += 0.5 * a * dt;
+        bucket(path_b, into) += 0.5 * b * dt;
+      }
     } else if (a > 0.0 || b > 0.0) {
       const double p = std::max(a, b);  // > 0
       const double q = std::min(a, b);  // < 0
-      total += 0.5 * p * p / (p - q) * dt;
+      bucket(a > 0.0 ? path_a : path_b, into) += 0.5 * p * p / (p - q) * dt;
     }
+  };
+  for (std::size_t i = 1; i < t.size(); ++i) {
+    const double dt = t[i] - t[i - 1];
+    const double a = flow[i - 1];
+    const double b = flow[i];
+    const int path_a = valve_path(valve[i - 1], a);
+    const int path_b = valve_path(valve[i], b);
+    add(a, b, path_a, path_b, dt, true);
+    add(-a, -b, path_a, path_b, dt, false);
   }
-  return total;
+  return m;
 }
 
-std::vector<double> negated(const std::vector<double>& x) {
-  std::vector<double> out(x.size());
-  std::transform(x.begin(), x.end(), out.begin(), [](double v) { return -v; });
-  return out;
+/// "12 ms", "0.4 ms", "1.25 s": a duration for a sentence.
+std::string duration_text(double s) {
+  if (s >= 1.0) return fmt::format("{:.2f} s", s);
+  if (s >= 0.01) return fmt::format("{:.0f} ms", 1e3 * s);
+  return fmt::format("{:.1f} ms", 1e3 * s);
+}
+
+/// The warnings of RunMetrics::warnings, from the figures and the run's contact events.
+std::vector<std::string> warnings_of(const RunMetrics& m, const sim::RunResult& result,
+                                     double max_command_V) {
+  std::vector<std::string> w;
+  if (m.limit_cycle) {
+    const LimitCycle& c = *m.limit_cycle;
+    w.push_back(fmt::format("limit cycle of the command at {:.0f} Hz from {:.2f} s ({}, ±{:.1f} V)",
+                            c.frequency_Hz, c.start_s, duration_text(c.duration_s),
+                            c.amplitude_V));
+  }
+  if (m.contact_losses > 0) {
+    // The longest flight, with its start.
+    double longest = 0.0;
+    double longest_from = 0.0;
+    std::optional<double> since;
+    for (const sim::ContactChange& c : result.contact_changes) {
+      if (!c.in_contact) since = c.t_s;
+      if (c.in_contact && since) {
+        if (c.t_s - *since > longest) longest = c.t_s - *since, longest_from = *since;
+        since.reset();
+      }
+    }
+    if (since && result.t_end_s - *since > longest) {
+      longest = result.t_end_s - *since;
+      longest_from = *since;
+    }
+    std::string text = fmt::format("tyre off the road for {} from {:.2f} s", duration_text(longest),
+                                   longest_from);
+    if (m.contact_losses > 1) {
+      text += fmt::format(" ({} times, {} in all)", m.contact_losses,
+                          duration_text(m.time_lost_contact_s));
+    }
+    w.push_back(std::move(text));
+  }
+  if (m.time_saturated_s && *m.time_saturated_s >= kSaturationWarning_s) {
+    w.push_back(fmt::format("command at or beyond its limit ±{:g} V for {}", max_command_V,
+                            duration_text(*m.time_saturated_s)));
+  }
+  return w;
 }
 
 /// The rows of a trace on its uniform sample grid and the grid's rate, or nothing when it
@@ -143,6 +205,7 @@ RunMetrics compute_metrics(const sim::RunResult& result, const MetricsContext& c
   const auto& accel = trace.column("body_accel_m_s2");
   const auto& travel = trace.column("travel_m");
   const auto& tyre = trace.column("tyre_force_N");
+  const bool active_trace = active && trace.has("u_V");
   m.max_abs_body_accel_m_s2 = max_abs(accel);
   m.rms_body_accel_m_s2 = rms(t, accel);
   m.max_travel_m = *std::max_element(travel.begin(), travel.end());
@@ -160,11 +223,47 @@ RunMetrics compute_metrics(const sim::RunResult& result, const MetricsContext& c
     m.crest_factor = c.crest_factor;
     m.vdv_m_s1_75 = c.vdv_m_s1_75;
     m.comfort_band = c.comfort_band;
+    const double rate = std::max(grid->rate_Hz, kWkMinSampleRate_Hz);
+    const std::vector<double> high = high_pass(on_grid, rate, kHighFrequencyCorner_Hz);
+    m.rms_body_accel_above_20Hz_m_s2 = rms(std::span<const double>(t.data(), grid->rows), high);
+  }
+
+  // The final window: the samples from t_end − window on.
+  {
+    FinalWindow& w = m.final_window;
+    const double end = t.back();
+    w.window_s = std::min(kFinalWindow_s, end - t.front());
+    const double from = end - w.window_s - 1e-9 * kFinalWindow_s;
+    const auto first = static_cast<std::size_t>(
+        std::lower_bound(t.begin(), t.end(), from) - t.begin());
+    const std::size_t n = t.size() - first;
+    w.rms_body_accel_m_s2 = rms(std::span<const double>(t.data() + first, n),
+                                std::span<const double>(accel.data() + first, n));
+    w.settled = w.rms_body_accel_m_s2 < kSettledRms_m_s2;
+    if (active_trace) {
+      const auto& u = trace.column("u_V");
+      w.max_abs_u_V = max_abs(std::vector<double>(u.begin() + static_cast<long>(first), u.end()));
+      w.settled = w.settled && *w.max_abs_u_V < kSettledCommandFraction * context.max_command_V;
+    }
   }
 
   // Road holding.
   m.rms_tyre_force_N = rms(t, tyre);
-  m.time_lost_contact_s = time_above(t, negated(tyre), context.static_wheel_load_N);
+  {
+    // From the contact events: exact, not on the output grid.
+    std::optional<double> since;
+    for (const sim::ContactChange& c : result.contact_changes) {
+      if (!c.in_contact && !since) {
+        since = c.t_s;
+        ++m.contact_losses;
+        if (!m.first_contact_loss_s) m.first_contact_loss_s = c.t_s;
+      } else if (c.in_contact && since) {
+        m.time_lost_contact_s += c.t_s - *since;
+        since.reset();
+      }
+    }
+    if (since) m.time_lost_contact_s += result.t_end_s - *since;
+  }
   m.max_dynamic_load_ratio = m.max_abs_tyre_force_N / context.static_wheel_load_N;
 
   // Stroke.
@@ -182,13 +281,21 @@ RunMetrics compute_metrics(const sim::RunResult& result, const MetricsContext& c
     m.pressure_range = result.pressure_range;
     m.mode_switches = result.mode_switches;
     if (!result.design_fingerprint.empty()) m.design_fingerprint = result.design_fingerprint;
-    // Saturated: the law asked for more than the valve's full opening (its request, where
-    // the trace has one; otherwise the command itself).
+    // At the limit: the law asked for more than the valve's full opening (its request, where
+    // the trace has one), or the command sits at the limit.
     const auto& request = trace.has("u_request_V") ? trace.column("u_request_V") : u;
-    m.time_saturated_s = time_above(t, request, context.max_command_V) +
-                         time_above(t, negated(request), context.max_command_V);
-    m.air_mass_used_kg = positive_part_integral(t, flow);
-    m.air_mass_vented_kg = positive_part_integral(t, negated(flow));
+    m.time_saturated_s = time_at_limit_s(t, request, u, context.max_command_V);
+    const double span = t.back() - t.front();
+    m.command_reversals_per_s =
+        span > 0.0 ? command_reversals(u, kReversalHysteresisFraction * context.max_command_V) / span
+                   : 0.0;
+    m.limit_cycle = find_limit_cycle(t, u, context.max_command_V);
+    const std::vector<double> closed(t.size(), 0.0);
+    const AirMasses air = air_masses(t, flow, trace.has("valve_V") ? trace.column("valve_V") : closed);
+    m.air_mass_used_kg = air.from_supply;
+    m.air_mass_returned_kg = air.returned_to_supply;
+    m.air_mass_vented_kg = air.vented;
+    m.air_mass_from_atmosphere_kg = air.from_atmosphere;
     if (trace.has("supply_Pa_abs")) {
       const auto& supply = trace.column("supply_Pa_abs");
       m.supply_min_bar = *std::min_element(supply.begin(), supply.end()) / 1e5;
@@ -206,6 +313,7 @@ RunMetrics compute_metrics(const sim::RunResult& result, const MetricsContext& c
       m.compressor_on_s = on_s;
     }
   }
+  m.warnings = warnings_of(m, result, context.max_command_V);
   return m;
 }
 

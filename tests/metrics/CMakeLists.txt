@@ -1,3 +1,5 @@
 # Tests of include/airsusp/metrics
 airsusp_add_test(metrics_iso2631_test iso2631_test.cpp)
 airsusp_add_test(metrics_run_metrics_test run_metrics_test.cpp)
+airsusp_add_test(metrics_high_pass_test high_pass_test.cpp)
+airsusp_add_test(metrics_command_activity_test command_activity_test.cpp)

@@ -56,32 +56,47 @@ std::vector<double> grid(double duration_s, double rate_Hz = 1000.0) {
   return t;
 }
 
-TEST(RunMetrics, LostContactTimeAndLoadRatioOnARampOfTyreLoad) {
-  // F falls linearly from 0 to −2 W over 1 s: below −W for exactly the second half.
+TEST(RunMetrics, LoadRatioAndRmsOfARampOfTyreLoad) {
+  // F falls linearly from 0 to −2 W over 1 s (a two-way tyre's load; the figures take the
+  // trace as it is).
   const auto run = synthetic_run(SuspensionSystem::kPassive, grid(1.0), [](double t) {
     return Signals{{"tyre_force_N", -2.0 * kTableA1WheelLoad_N * t}};
   });
   const RunMetrics m = compute_metrics(run);  // Table A.1 context
-  EXPECT_NEAR(m.time_lost_contact_s, 0.5, 1e-9);
   EXPECT_NEAR(m.max_dynamic_load_ratio, 2.0, 1e-12);
   EXPECT_NEAR(m.max_abs_tyre_force_N, 2.0 * kTableA1WheelLoad_N, 1e-9);
   // RMS of a ramp from 0 to F1: F1 / √3 (trapezoidal rule, error (dt)² / 6 relative).
   EXPECT_NEAR(m.rms_tyre_force_N / (2.0 * kTableA1WheelLoad_N / std::sqrt(3.0)), 1.0, 1e-6);
-  // With a wheel twice as heavy the tyre never lifts.
+  // Contact is the run's events', not the trace's: none here.
+  EXPECT_EQ(m.time_lost_contact_s, 0.0);
+  EXPECT_EQ(m.contact_losses, 0);
+  EXPECT_FALSE(m.first_contact_loss_s);
   MetricsContext heavy = table_a1_metrics_context();
   heavy.static_wheel_load_N = 2.0 * kTableA1WheelLoad_N;
-  const RunMetrics h = compute_metrics(run, heavy);
-  EXPECT_EQ(h.time_lost_contact_s, 0.0);
-  EXPECT_NEAR(h.max_dynamic_load_ratio, 1.0, 1e-12);
+  EXPECT_NEAR(compute_metrics(run, heavy).max_dynamic_load_ratio, 1.0, 1e-12);
 }
 
-TEST(RunMetrics, LostContactTimeOfAnOscillatingTyreLoad) {
-  // F = −1.5 W sin 2πt: below −W while sin > 2/3, (π − 2 asin(2/3)) / 2π of each second.
-  const auto run = synthetic_run(SuspensionSystem::kPassive, grid(2.0), [](double t) {
-    return Signals{{"tyre_force_N", -1.5 * kTableA1WheelLoad_N * std::sin(2.0 * kPi * t)}};
-  });
-  const double expected = 2.0 * (kPi - 2.0 * std::asin(2.0 / 3.0)) / (2.0 * kPi);
-  EXPECT_NEAR(compute_metrics(run).time_lost_contact_s, expected, 1e-5);
+/// The time off the road is the sum of the flights between the run's contact events, exact
+/// (not on the 1 kHz grid), a flight still going at the end counted to t_end; the warning
+/// gives the longest flight, the number of flights and their sum.
+TEST(RunMetrics, LostContactIsTheRunsEventsExactly) {
+  auto run = synthetic_run(SuspensionSystem::kPassive, grid(3.0), [](double) { return Signals{}; });
+  run.contact_changes = {{1.31, false}, {1.322, true}, {2.0, false},
+                         {2.008, true}, {2.5, false},  {2.505, true}};
+  RunMetrics m = compute_metrics(run);
+  EXPECT_NEAR(m.time_lost_contact_s, 0.025, 1e-15);
+  EXPECT_EQ(m.contact_losses, 3);
+  ASSERT_TRUE(m.first_contact_loss_s);
+  EXPECT_EQ(*m.first_contact_loss_s, 1.31);
+  ASSERT_EQ(m.warnings.size(), 1u);
+  EXPECT_EQ(m.warnings[0], "tyre off the road for 12 ms from 1.31 s (3 times, 25 ms in all)");
+  // Off the road at the end: counted to t_end = 3 s; one flight alone has no count.
+  run.contact_changes = {{2.9, false}};
+  m = compute_metrics(run);
+  EXPECT_NEAR(m.time_lost_contact_s, 0.1, 1e-12);
+  EXPECT_EQ(m.contact_losses, 1);
+  ASSERT_EQ(m.warnings.size(), 1u);
+  EXPECT_EQ(m.warnings[0], "tyre off the road for 100 ms from 2.90 s");
 }
 
 TEST(RunMetrics, StrokeUseIsThePeakOverTheAvailableStroke) {
@@ -106,21 +121,75 @@ TEST(RunMetrics, StrokeUseIsThePeakOverTheAvailableStroke) {
 }
 
 TEST(RunMetrics, AirMassUsedAndVentedIntegrateTheMassFlow) {
-  // ṁ = Q sin 2πt over 3 s: Q / π in and Q / π out in each period.
+  // ṁ = Q sin 2πt over 3 s, the valve opening the supply while air flows in and the
+  // atmosphere while it flows out: Q / π in and Q / π out in each period.
   const double q = 2.0e-3;
   const auto run = synthetic_run(SuspensionSystem::kActive, grid(3.0), [&](double t) {
-    return Signals{{"mass_flow_kg_s", q * std::sin(2.0 * kPi * t)}, {"pressure_Pa_abs", 5e5}};
+    const double s = std::sin(2.0 * kPi * t);
+    return Signals{{"mass_flow_kg_s", q * s}, {"valve_V", 2.0 * s}, {"pressure_Pa_abs", 5e5}};
   });
   const RunMetrics m = compute_metrics(run);
-  ASSERT_TRUE(m.air_mass_used_kg && m.air_mass_vented_kg);
+  ASSERT_TRUE(m.air_mass_used_kg && m.air_mass_vented_kg && m.air_mass_returned_kg);
   EXPECT_NEAR(*m.air_mass_used_kg, 3.0 * q / kPi, 1e-5 * q);
   EXPECT_NEAR(*m.air_mass_vented_kg, 3.0 * q / kPi, 1e-5 * q);
+  EXPECT_EQ(*m.air_mass_returned_kg, 0.0);
+  EXPECT_EQ(*m.air_mass_from_atmosphere_kg, 0.0);
   // A constant inflow: Q T exactly.
   const auto steady = synthetic_run(SuspensionSystem::kActive, grid(0.5), [&](double) {
     return Signals{{"mass_flow_kg_s", q}, {"pressure_Pa_abs", 5e5}};
   });
   EXPECT_NEAR(*compute_metrics(steady).air_mass_used_kg, 0.5 * q, 1e-15);
   EXPECT_EQ(*compute_metrics(steady).air_mass_vented_kg, 0.0);
+}
+
+/// With the spring above the supply's pressure (P > Ps) and the supply path open (u > 0),
+/// the air flows back into the supply: it is returned, not vented. Over 2 s: charging at Q
+/// for 0.5 s, returning at Q for 0.5 s (valve still > 0), venting at Q for 0.5 s (valve < 0),
+/// and drawing air in through the vent (P < Patm) at Q for 0.5 s. The vented mass is the
+/// same as without the return.
+TEST(RunMetrics, AirReturnedToTheSupplyIsNotVented) {
+  const double q = 1.0e-3;
+  const auto phases = [&](bool with_return) {
+    return [=](double t) {
+      if (t < 0.5) return Signals{{"mass_flow_kg_s", q}, {"valve_V", 3.0}, {"pressure_Pa_abs", 5e5}};
+      if (t < 1.0) {
+        return Signals{{"mass_flow_kg_s", with_return ? -q : 0.0},
+                       {"valve_V", 3.0},
+                       {"pressure_Pa_abs", 10.5e5}};
+      }
+      if (t < 1.5) return Signals{{"mass_flow_kg_s", -q}, {"valve_V", -3.0}, {"pressure_Pa_abs", 5e5}};
+      return Signals{{"mass_flow_kg_s", q}, {"valve_V", -3.0}, {"pressure_Pa_abs", 0.9e5}};
+    };
+  };
+  // Samples off the phase boundaries (t = (i + ½) ms), so that each phase is a plateau.
+  std::vector<double> t;
+  for (int i = 0; i < 2000; ++i) t.push_back((i + 0.5) * 1e-3);
+  const RunMetrics m = compute_metrics(synthetic_run(SuspensionSystem::kActive, t, phases(true)));
+  const RunMetrics without = compute_metrics(synthetic_run(SuspensionSystem::kActive, t, phases(false)));
+  // Each plateau ∫ over 0.5 s less the half interval at the trace's ends, and the boundary
+  // intervals split at the flow's zero crossing or between the paths.
+  EXPECT_NEAR(*m.air_mass_used_kg, 0.5 * q, 1e-3 * q);
+  EXPECT_NEAR(*m.air_mass_returned_kg, 0.5 * q, 1e-3 * q);
+  EXPECT_NEAR(*m.air_mass_vented_kg, 0.5 * q, 1e-3 * q);
+  EXPECT_NEAR(*m.air_mass_from_atmosphere_kg, 0.5 * q, 1e-3 * q);
+  EXPECT_EQ(*without.air_mass_returned_kg, 0.0);
+  EXPECT_DOUBLE_EQ(*m.air_mass_vented_kg, *without.air_mass_vented_kg);
+}
+
+/// The time at the command limit counts a law that clips its own command (request and
+/// command both at ±umax), which a count of the request beyond umax alone missed.
+TEST(RunMetrics, TimeSaturatedCountsALawThatClipsItsOwnCommand) {
+  const auto run = synthetic_run(SuspensionSystem::kActive, grid(2.0), [](double t) {
+    const double u = std::clamp(10.0 * std::sin(2.0 * kPi * t), -5.0, 5.0);
+    return Signals{{"u_V", u}, {"u_request_V", u}, {"pressure_Pa_abs", 5e5}};
+  });
+  const RunMetrics m = compute_metrics(run);
+  ASSERT_TRUE(m.time_saturated_s);
+  // Within two samples a stretch at the limit (its partial intervals at either end).
+  EXPECT_NEAR(*m.time_saturated_s, 2.0 * 2.0 / 3.0, 4 * 2e-3);
+  ASSERT_FALSE(m.warnings.empty());
+  EXPECT_EQ(m.warnings.back().rfind("command at or beyond its limit ±5 V for 1.33 s", 0), 0u)
+      << m.warnings.back();
 }
 
 TEST(RunMetrics, TimeSaturatedIsTheTimeWithTheCommandBeyondUmax) {
@@ -138,6 +207,94 @@ TEST(RunMetrics, TimeSaturatedIsTheTimeWithTheCommandBeyondUmax) {
   EXPECT_EQ(*compute_metrics(run, wide).time_saturated_s, 0.0);
 }
 
+TEST(RunMetrics, CommandReversalsPerSecond) {
+  // 7 Hz over 2 s: 27 reversals, 13.5 per second; ±0.04 V chatter (under 1 % of umax) none.
+  const auto run = synthetic_run(SuspensionSystem::kActive, grid(2.0), [](double t) {
+    return Signals{{"u_V", 3.0 * std::sin(2.0 * kPi * 7.0 * t)}, {"pressure_Pa_abs", 5e5}};
+  });
+  EXPECT_NEAR(*compute_metrics(run).command_reversals_per_s, 13.5, 1e-12);
+  const auto chatter = synthetic_run(SuspensionSystem::kActive, grid(2.0), [](double t) {
+    return Signals{{"u_V", 0.04 * std::sin(2.0 * kPi * 100.0 * t)}, {"pressure_Pa_abs", 5e5}};
+  });
+  EXPECT_EQ(*compute_metrics(chatter).command_reversals_per_s, 0.0);
+}
+
+/// The unweighted RMS above 20 Hz of a sum of two sines, 1 m/s² at 5 Hz and 0.3 m/s² at
+/// 50 Hz: the 50 Hz sine's 0.3 / √2 through |H(50 Hz)| = 0.99967, the 5 Hz one's leak
+/// through |H(5 Hz)| = 1/256, and the filter's start from rest (under 0.2 % over 20 s).
+TEST(RunMetrics, RmsAbove20HzOfTwoSinesBelowAndAboveIt) {
+  const auto run = synthetic_run(SuspensionSystem::kPassive, grid(20.0), [](double t) {
+    return Signals{{"body_accel_m_s2",
+                    std::sin(2.0 * kPi * 5.0 * t) + 0.3 * std::sin(2.0 * kPi * 50.0 * t)}};
+  });
+  const RunMetrics m = compute_metrics(run);
+  ASSERT_TRUE(m.rms_body_accel_above_20Hz_m_s2);
+  const double h50 = 1.0 / std::sqrt(1.0 + std::pow(20.0 / 50.0, 8));
+  const double h5 = 1.0 / std::sqrt(1.0 + std::pow(20.0 / 5.0, 8));
+  const double expected = std::sqrt(std::pow(0.3 * h50, 2) + std::pow(h5, 2)) / std::sqrt(2.0);
+  EXPECT_NEAR(*m.rms_body_accel_above_20Hz_m_s2 / expected, 1.0, 2e-3);
+  // Wk hides most of it: the same acceleration weighted is dominated by the 5 Hz sine.
+  EXPECT_GT(*m.weighted_rms_body_accel_m_s2, 2.0 * *m.rms_body_accel_above_20Hz_m_s2);
+  // The 5 Hz sine alone: only its leak.
+  const auto low = synthetic_run(SuspensionSystem::kPassive, grid(20.0), [](double t) {
+    return Signals{{"body_accel_m_s2", std::sin(2.0 * kPi * 5.0 * t)}};
+  });
+  EXPECT_LT(*compute_metrics(low).rms_body_accel_above_20Hz_m_s2, 0.01);
+}
+
+/// The final 1.5 s: the RMS acceleration and the largest |u| of its samples, settled when the
+/// RMS is below 0.02 m/s² and |u| stays below 98 % of umax.
+TEST(RunMetrics, FinalWindowJudgesTheSettling) {
+  const auto signals = [](double u_late) {
+    return [=](double t) {
+      const bool late = t >= 2.0;
+      return Signals{{"body_accel_m_s2", (late ? 0.02 : 1.0) * std::sin(2.0 * kPi * 4.0 * t)},
+                     {"u_V", late ? u_late * std::sin(2.0 * kPi * 4.0 * t) : 5.0},
+                     {"pressure_Pa_abs", 5e5}};
+    };
+  };
+  const RunMetrics quiet = compute_metrics(synthetic_run(SuspensionSystem::kActive, grid(3.5), signals(0.5)));
+  EXPECT_EQ(quiet.final_window.window_s, 1.5);
+  EXPECT_NEAR(quiet.final_window.rms_body_accel_m_s2, 0.02 / std::sqrt(2.0), 1e-6);
+  ASSERT_TRUE(quiet.final_window.max_abs_u_V);
+  EXPECT_NEAR(*quiet.final_window.max_abs_u_V, 0.5, 1e-4);  // the peak between samples
+  EXPECT_TRUE(quiet.final_window.settled);
+  // A command that comes within 2 % of umax in the window: not settled.
+  const RunMetrics busy = compute_metrics(synthetic_run(SuspensionSystem::kActive, grid(3.5), signals(4.95)));
+  EXPECT_FALSE(busy.final_window.settled);
+  // A run shorter than the window: its whole trace; passive: no command.
+  const auto short_run = synthetic_run(SuspensionSystem::kPassive, grid(1.0), [](double t) {
+    return Signals{{"body_accel_m_s2", 0.1 * std::sin(2.0 * kPi * 4.0 * t)}};
+  });
+  const RunMetrics s = compute_metrics(short_run);
+  EXPECT_EQ(s.final_window.window_s, 1.0);
+  EXPECT_NEAR(s.final_window.rms_body_accel_m_s2, 0.1 / std::sqrt(2.0), 1e-6);
+  EXPECT_FALSE(s.final_window.max_abs_u_V);
+  EXPECT_FALSE(s.final_window.settled);
+}
+
+/// A limit cycle in the command becomes a figure and a warning; the same command without it
+/// has neither.
+TEST(RunMetrics, ALimitCycleOfTheCommandIsWarnedOf) {
+  const auto run = synthetic_run(SuspensionSystem::kActive, grid(3.0), [](double t) {
+    const double u = t >= 0.9 ? std::clamp(8.0 * std::sin(2.0 * kPi * 52.0 * (t - 0.9)), -5.0, 5.0)
+                              : 0.0;
+    return Signals{{"u_V", u}, {"u_request_V", u}, {"pressure_Pa_abs", 5e5}};
+  });
+  const RunMetrics m = compute_metrics(run);
+  ASSERT_TRUE(m.limit_cycle);
+  EXPECT_NEAR(m.limit_cycle->frequency_Hz, 52.0, 0.5);
+  ASSERT_FALSE(m.warnings.empty());
+  EXPECT_EQ(m.warnings.front().rfind("limit cycle of the command at 52 Hz from 0.90 s", 0), 0u)
+      << m.warnings.front();
+  const auto calm = synthetic_run(SuspensionSystem::kActive, grid(3.0), [](double t) {
+    return Signals{{"u_V", 1.5 * std::sin(2.0 * kPi * 1.5 * t)}, {"pressure_Pa_abs", 5e5}};
+  });
+  const RunMetrics c = compute_metrics(calm);
+  EXPECT_FALSE(c.limit_cycle);
+  EXPECT_TRUE(c.warnings.empty());
+}
+
 TEST(RunMetrics, PassiveRunsHaveNoActuatorFigures) {
   const auto run = synthetic_run(SuspensionSystem::kPassive, grid(0.2), [](double t) {
     return Signals{{"body_accel_m_s2", t}};
@@ -145,7 +302,10 @@ TEST(RunMetrics, PassiveRunsHaveNoActuatorFigures) {
   const RunMetrics m = compute_metrics(run);
   EXPECT_FALSE(m.time_saturated_s);
   EXPECT_FALSE(m.air_mass_used_kg);
+  EXPECT_FALSE(m.air_mass_returned_kg);
   EXPECT_FALSE(m.air_mass_vented_kg);
+  EXPECT_FALSE(m.command_reversals_per_s);
+  EXPECT_FALSE(m.limit_cycle);
   EXPECT_FALSE(m.u_min_V);
 }
 
@@ -174,6 +334,7 @@ TEST(RunMetrics, AnOffGridLastRowCountsWithItsTrueSpacingAndIsLeftOutOfTheWkFilt
   t.push_back(0.9995);
   const auto signals = [](double time) {
     return Signals{{"mass_flow_kg_s", 1e-3},
+                   {"valve_V", 1.0},
                    {"pressure_Pa_abs", 5e5},
                    {"body_accel_m_s2", std::sin(2.0 * kPi * 3.0 * time)}};
   };
@@ -270,6 +431,13 @@ TEST(RunMetrics, ActiveSuspensionRidesMoreComfortablyOverThe5cmBump) {
   EXPECT_LT(*active.time_saturated_s, active.t_end_s);
   EXPECT_GT(*active.air_mass_used_kg, 0.0);
   EXPECT_GT(*active.air_mass_vented_kg, 0.0);
+  // The spring stays between Patm and Ps: no air goes back to the supply or comes in
+  // through the vent.
+  EXPECT_EQ(*active.air_mass_returned_kg, 0.0);
+  EXPECT_EQ(*active.air_mass_from_atmosphere_kg, 0.0);
+  // The thesis' tyre stays on the road over the 5 cm bump.
+  EXPECT_EQ(active.contact_losses, 0);
+  EXPECT_EQ(passive.contact_losses, 0);
   EXPECT_FALSE(passive.air_mass_used_kg);
 }
 

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "airsusp/metrics/command_activity.hpp"
 #include "airsusp/sim/simulation.hpp"
 
 namespace airsusp::metrics {
@@ -17,8 +18,7 @@ namespace airsusp::metrics {
 /// What the trace alone does not say: the vehicle's static load and the limits the figures
 /// are measured against.
 struct MetricsContext {
-  /// Static wheel load (Mb + Mus) g [N], > 0: the tyre lifts off when the dynamic tyre load
-  /// falls below its negative.
+  /// Static wheel load (Mb + Mus) g [N], > 0: what the dynamic tyre load is measured against.
   double static_wheel_load_N = 0.0;
   double stroke_extension_m = 0.1;    ///< available travel in extension from static, > 0 [m]
   double stroke_compression_m = 0.1;  ///< available travel in compression from static, > 0 [m]
@@ -32,6 +32,23 @@ MetricsContext table_a1_metrics_context();
 /// The context of one run set-up: the static load from its car's masses and gravity (of the
 /// system it runs), umax from its valve, the default strokes.
 MetricsContext metrics_context_for(const sim::RunSetup& setup);
+
+/// The final window of a run, where "settled" is judged: a run has settled when the body's
+/// RMS acceleration there is below kSettledRms_m_s2 and no command sample comes within
+/// 2 % of umax (kSettledCommandFraction).
+inline constexpr double kFinalWindow_s = 1.5;
+inline constexpr double kSettledRms_m_s2 = 0.02;
+inline constexpr double kSettledCommandFraction = 0.98;
+
+/// A warning is raised when the command sits at its limit for this long or longer [s].
+inline constexpr double kSaturationWarning_s = 0.01;
+
+struct FinalWindow {
+  double window_s = 0.0;  ///< kFinalWindow_s, or the whole trace when shorter [s]
+  double rms_body_accel_m_s2 = 0.0;  ///< RMS body acceleration over it [m/s²]
+  std::optional<double> max_abs_u_V;  ///< largest |u_V| of its samples; active only [V]
+  bool settled = false;               ///< see kFinalWindow_s
+};
 
 struct RunMetrics {
   std::string status;  ///< "ok" or the limit or failure reached
@@ -57,12 +74,21 @@ struct RunMetrics {
   std::optional<double> vdv_m_s1_75;                   ///< VDV = [∫ a_w⁴ dt]^¼ [m/s^1.75]
   std::optional<std::string> comfort_band;             ///< ISO 2631-1 Annex C band of a_w
 
-  // Road holding. The dynamic tyre load is F = Kt (r − x3), positive when the tyre is
-  // compressed beyond its static deflection.
+  /// RMS of the body acceleration above kHighFrequencyCorner_Hz = 20 Hz [m/s²], unweighted:
+  /// the acceleration through a 4th-order Butterworth high-pass (high_pass.hpp) on the
+  /// uniform grid, from rest. Absent where the Wk figures are.
+  std::optional<double> rms_body_accel_above_20Hz_m_s2;
+  FinalWindow final_window;  ///< the last kFinalWindow_s of the trace
+
+  // Road holding. The dynamic tyre load is F = F_c − F_static (Kt (r − x3) in contact),
+  // positive when the tyre is compressed beyond its static deflection, −F_static in the air.
   double rms_tyre_force_N = 0.0;  ///< RMS dynamic tyre load over [0, t_end] [N]
-  /// Time with F < −static wheel load, when a tyre that cannot pull would leave the road [s].
+  /// Time with the wheel off the road [s], exact: from the run's contact events
+  /// (sim::RunResult::contact_changes), a flight still going at t_end counted to t_end.
   double time_lost_contact_s = 0.0;
-  double max_dynamic_load_ratio = 0.0;  ///< max |F| / static wheel load
+  int contact_losses = 0;                     ///< lift-offs of the tyre
+  std::optional<double> first_contact_loss_s;  ///< the first lift-off [s]; none without one
+  double max_dynamic_load_ratio = 0.0;        ///< max |F| / static wheel load
 
   // Stroke use, as fractions of the available stroke (1 = at the limit; the model has no
   // bump stop, so more than 1 means the travel went past it).
@@ -70,9 +96,28 @@ struct RunMetrics {
   double stroke_used_compression = 0.0;  ///< max(−ζ_min, 0) / stroke in compression
 
   // Actuator, active only.
-  std::optional<double> time_saturated_s;    ///< time with |u| > umax [s]
-  std::optional<double> air_mass_used_kg;    ///< ∫ max(ṁ, 0) dt, taken from the supply [kg]
-  std::optional<double> air_mass_vented_kg;  ///< ∫ max(−ṁ, 0) dt, let out to atmosphere [kg]
+  /// Time with the command at its limit [s] (time_at_limit_s): the law's request u_request_V
+  /// beyond ±umax, or the command u_V itself at ±umax, so that laws that clip their own
+  /// command count too.
+  std::optional<double> time_saturated_s;
+  /// Sign reversals of u_V per second of the trace, with a hysteresis of 1 % of umax
+  /// (command_reversals) [1/s].
+  std::optional<double> command_reversals_per_s;
+  /// The longest limit cycle of u_V (find_limit_cycle with LimitCycleCriteria's defaults).
+  std::optional<LimitCycle> limit_cycle;
+  // The air through the valve, by the path its opening connects (the sign of valve_V: > 0
+  // the supply, < 0 the atmosphere) and the direction of the flow ṁ into the spring, each
+  // ∫ of the flow's part on the trace's piecewise-linear interpolant:
+  std::optional<double> air_mass_used_kg;      ///< taken from the supply (ṁ > 0) [kg]
+  std::optional<double> air_mass_returned_kg;  ///< back into the supply, P > Ps (ṁ < 0) [kg]
+  std::optional<double> air_mass_vented_kg;    ///< let out to the atmosphere (ṁ < 0) [kg]
+  /// Drawn in from the atmosphere, P < Patm on the venting path (ṁ > 0) [kg].
+  std::optional<double> air_mass_from_atmosphere_kg;
+
+  /// Short sentences for a user, beside the status: a limit cycle of the command, the tyre
+  /// off the road, the command at its limit for kSaturationWarning_s or longer. Empty when
+  /// nothing calls for one.
+  std::vector<std::string> warnings;
 
   /// 16 hex digits identifying the controller's design (sim::RunSetup::design_fingerprint);
   /// active only, and only where the set-up has one.
