@@ -103,7 +103,32 @@ CompareReport compare(const CompareOptions& options, const ProgressFn& progress)
   add(md, "|---|---|---|---|---|---|---|---|---|");
   add(csv,
       "road,controller,status,t_end_s,max_abs_body_accel_m_s2,weighted_rms_body_accel_m_s2,"
-      "max_abs_travel_m,travel_vs_passive,max_abs_tyre_force_N,u_min_V,u_max_V");
+      "max_abs_travel_m,travel_vs_passive,max_abs_tyre_force_N,u_min_V,u_max_V,"
+      "rms_body_accel_above_20Hz_m_s2,final_window_rms_body_accel_m_s2,"
+      "final_window_max_abs_u_V,command_reversals_per_s,time_saturated_s,limit_cycle_Hz,"
+      "time_lost_contact_s,contact_losses,warnings");
+  // The second table: what the Wk weighting hides, and the warnings.
+  fmt::memory_buffer hidden;
+  add(hidden, "");
+  add(hidden,
+      fmt::format("What a_w does not show: unweighted RMS body acceleration above 20 Hz, the "
+                  "RMS and max |u| over the final {:.1f} s (settled: RMS below {} m/s² and "
+                  "|u| below {:.0f} % of umax), command reversals (hysteresis 1 % of umax), "
+                  "time with the command at its limit, time with the tyre off the road, and "
+                  "the warnings.",
+                  metrics::kFinalWindow_s, metrics::kSettledRms_m_s2,
+                  100.0 * metrics::kSettledCommandFraction));
+  add(hidden, "");
+  add(hidden,
+      "| road | controller | RMS accel > 20 Hz [m/s²] | final RMS accel [m/s²] | final max "
+      "\\|u\\| [V] | reversals [1/s] | at limit [s] | tyre off road [s] | warnings |");
+  add(hidden, "|---|---|---|---|---|---|---|---|---|");
+  const auto optional_text = [](const std::optional<double>& v, const char* spec) {
+    return v ? fmt::format(fmt::runtime(spec), *v) : std::string("–");
+  };
+  const auto csv_number = [](const std::optional<double>& v) {
+    return v ? fmt::format("{:.10g}", *v) : std::string();
+  };
   struct Point {
     double travel;
     double a_w;
@@ -129,15 +154,39 @@ CompareReport compare(const CompareOptions& options, const ProgressFn& progress)
                           100.0 * share, m.max_abs_tyre_force_N,
                           m.u_min_V ? fmt::format("{:.2f} … {:.2f}", *m.u_min_V, *m.u_max_V)
                                     : std::string("–")));
-      add(csv, fmt::format("{},{},{},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{},{}",
+      std::string warnings;
+      for (const std::string& w : m.warnings) warnings += (warnings.empty() ? "" : "; ") + w;
+      const std::optional<double> cycle_Hz =
+          m.limit_cycle ? std::optional<double>(m.limit_cycle->frequency_Hz) : std::nullopt;
+      add(csv, fmt::format("{},{},{},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{},{},{},"
+                           "{:.10g},{},{},{},{},{:.10g},{},\"{}\"",
                            road.name, controller, m.status, m.t_end_s, m.max_abs_body_accel_m_s2,
                            a_w, travel, share, m.max_abs_tyre_force_N,
                            m.u_min_V ? fmt::format("{:.10g}", *m.u_min_V) : "",
-                           m.u_max_V ? fmt::format("{:.10g}", *m.u_max_V) : ""));
+                           m.u_max_V ? fmt::format("{:.10g}", *m.u_max_V) : "",
+                           csv_number(m.rms_body_accel_above_20Hz_m_s2),
+                           m.final_window.rms_body_accel_m_s2,
+                           csv_number(m.final_window.max_abs_u_V),
+                           csv_number(m.command_reversals_per_s), csv_number(m.time_saturated_s),
+                           csv_number(cycle_Hz), m.time_lost_contact_s, m.contact_losses,
+                           warnings));
+      std::string cell_warnings;
+      for (const char c : warnings) {
+        if (c == '|') cell_warnings += '\\';
+        cell_warnings += c;
+      }
+      add(hidden,
+          fmt::format("| {} | {} | {} | {:.3f}{} | {} | {} | {} | {:.4f} | {} |", road.name,
+                      controller, optional_text(m.rms_body_accel_above_20Hz_m_s2, "{:.3f}"),
+                      m.final_window.rms_body_accel_m_s2, m.final_window.settled ? " (settled)" : "",
+                      optional_text(m.final_window.max_abs_u_V, "{:.2f}"),
+                      optional_text(m.command_reversals_per_s, "{:.1f}"),
+                      optional_text(m.time_saturated_s, "{:.3f}"), m.time_lost_contact_s,
+                      cell_warnings.empty() ? "–" : cell_warnings));
       if (m.status == "ok" && std::isfinite(a_w)) points[controller].push_back({travel, a_w});
     }
   }
-  report.table_markdown = fmt::to_string(md);
+  report.table_markdown = fmt::to_string(md) + fmt::to_string(hidden);
   io::write_file_atomically(options.out_dir / "compare.md", report.table_markdown);
   io::write_file_atomically(options.out_dir / "compare.csv", fmt::to_string(csv));
 

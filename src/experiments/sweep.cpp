@@ -606,6 +606,10 @@ const std::vector<std::string>& metric_columns() {
       "crest_factor",
       "vdv_m_s1_75",
       "comfort_band",
+      "rms_body_accel_above_20Hz_m_s2",
+      "final_window_rms_body_accel_m_s2",
+      "final_window_max_abs_u_V",
+      "settled",
       "max_travel_m",
       "min_travel_m",
       "max_abs_travel_m",
@@ -616,16 +620,23 @@ const std::vector<std::string>& metric_columns() {
       "rms_tyre_force_N",
       "max_dynamic_load_ratio",
       "time_lost_contact_s",
+      "contact_losses",
+      "first_contact_loss_s",
       "u_min_V",
       "u_max_V",
       "time_saturated_s",
+      "command_reversals_per_s",
+      "limit_cycle_Hz",
       "air_mass_used_kg",
+      "air_mass_returned_kg",
       "air_mass_vented_kg",
+      "air_mass_from_atmosphere_kg",
       "p_min_bar",
       "p_max_bar",
       "supply_min_bar",
       "compressor_on_s",
       "design_fingerprint",
+      "warnings",
       "reason",
   };
   return columns;
@@ -644,6 +655,10 @@ void add_metrics(std::vector<SweepValue>& out, const metrics::RunMetrics& m) {
   out.push_back(optional_value(m.crest_factor));
   out.push_back(optional_value(m.vdv_m_s1_75));
   out.push_back(m.comfort_band ? SweepValue(*m.comfort_band) : SweepValue(std::monostate{}));
+  out.push_back(optional_value(m.rms_body_accel_above_20Hz_m_s2));
+  out.emplace_back(m.final_window.rms_body_accel_m_s2);
+  out.push_back(optional_value(m.final_window.max_abs_u_V));
+  out.emplace_back(m.final_window.settled ? 1.0 : 0.0);
   out.emplace_back(m.max_travel_m);
   out.emplace_back(m.min_travel_m);
   out.emplace_back(std::max(m.max_travel_m, -m.min_travel_m));
@@ -654,17 +669,27 @@ void add_metrics(std::vector<SweepValue>& out, const metrics::RunMetrics& m) {
   out.emplace_back(m.rms_tyre_force_N);
   out.emplace_back(m.max_dynamic_load_ratio);
   out.emplace_back(m.time_lost_contact_s);
+  out.emplace_back(static_cast<double>(m.contact_losses));
+  out.push_back(optional_value(m.first_contact_loss_s));
   out.push_back(optional_value(m.u_min_V));
   out.push_back(optional_value(m.u_max_V));
   out.push_back(optional_value(m.time_saturated_s));
+  out.push_back(optional_value(m.command_reversals_per_s));
+  out.push_back(m.limit_cycle ? SweepValue(m.limit_cycle->frequency_Hz)
+                              : SweepValue(std::monostate{}));
   out.push_back(optional_value(m.air_mass_used_kg));
+  out.push_back(optional_value(m.air_mass_returned_kg));
   out.push_back(optional_value(m.air_mass_vented_kg));
+  out.push_back(optional_value(m.air_mass_from_atmosphere_kg));
   out.push_back(optional_value(m.p_min_bar));
   out.push_back(optional_value(m.p_max_bar));
   out.push_back(optional_value(m.supply_min_bar));
   out.push_back(optional_value(m.compressor_on_s));
   out.push_back(m.design_fingerprint ? SweepValue(*m.design_fingerprint)
                                      : SweepValue(std::monostate{}));
+  std::string warnings;
+  for (const std::string& w : m.warnings) warnings += (warnings.empty() ? "" : "; ") + w;
+  out.push_back(warnings.empty() ? SweepValue(std::monostate{}) : SweepValue(warnings));
   out.push_back(m.reason.empty() ? SweepValue(std::monostate{}) : SweepValue(m.reason));
 }
 

@@ -88,6 +88,7 @@ td.worse { color: var(--bad-ink); }
 td.status-not-ok { background: var(--warn-bg); color: var(--warn-ink); font-weight: 600; }
 td.status-unexpected { background: var(--bad-bg); color: var(--bad-ink); font-weight: 700; }
 ul.notes { margin: 6px 0; padding-left: 20px; }
+span.warning { color: var(--warn-ink); font-weight: 600; }
 .figures { display: grid; grid-template-columns: repeat(auto-fill, minmax(520px, 1fr));
            gap: 18px; margin-top: 14px; }
 figure { margin: 0; border: 1px solid var(--rule); border-radius: 4px; padding: 8px; }
@@ -135,6 +136,10 @@ std::string status_cell(const SummaryEntry* e) {
   const char* cls = !expected ? " class=\"status-unexpected\""
                     : !ok     ? " class=\"status-not-ok\""
                               : "";
+  // The run's warnings beside how it ended, one a line.
+  for (const std::string& w : m.warnings) {
+    text += "<br><span class=\"warning\">warning: " + html_escaped(w) + "</span>";
+  }
   return fmt::format("<td{}>{}</td>", cls, text);
 }
 

@@ -22,6 +22,7 @@ nlohmann::ordered_json run_json(const SummaryEntry& e) {
   j["status"] = m.status;
   j["expected_status"] = e.expected_status;
   if (!m.reason.empty()) j["reason"] = m.reason;
+  j["warnings"] = m.warnings;
   j["description"] = e.description;
   j["t_end_s"] = m.t_end_s;
   j["max_abs_body_accel_m_s2"] = m.max_abs_body_accel_m_s2;
@@ -31,6 +32,11 @@ nlohmann::ordered_json run_json(const SummaryEntry& e) {
   j["vdv_m_s1_75"] = optional_number(m.vdv_m_s1_75);
   j["comfort_band"] =
       m.comfort_band ? nlohmann::ordered_json(*m.comfort_band) : nlohmann::ordered_json(nullptr);
+  j["rms_body_accel_above_20Hz_m_s2"] = optional_number(m.rms_body_accel_above_20Hz_m_s2);
+  j["final_window"] = {{"window_s", m.final_window.window_s},
+                       {"rms_body_accel_m_s2", m.final_window.rms_body_accel_m_s2},
+                       {"max_abs_u_V", optional_number(m.final_window.max_abs_u_V)},
+                       {"settled", m.final_window.settled}};
   j["max_travel_m"] = m.max_travel_m;
   j["min_travel_m"] = m.min_travel_m;
   j["stroke_used_extension"] = m.stroke_used_extension;
@@ -40,13 +46,26 @@ nlohmann::ordered_json run_json(const SummaryEntry& e) {
   j["rms_tyre_force_N"] = m.rms_tyre_force_N;
   j["max_dynamic_load_ratio"] = m.max_dynamic_load_ratio;
   j["time_lost_contact_s"] = m.time_lost_contact_s;
+  j["contact_losses"] = m.contact_losses;
+  j["first_contact_loss_s"] = optional_number(m.first_contact_loss_s);
   j["u_min_V"] = optional_number(m.u_min_V);
   j["u_max_V"] = optional_number(m.u_max_V);
   j["p_min_bar"] = optional_number(m.p_min_bar);
   j["p_max_bar"] = optional_number(m.p_max_bar);
   j["time_saturated_s"] = optional_number(m.time_saturated_s);
+  j["command_reversals_per_s"] = optional_number(m.command_reversals_per_s);
+  if (m.limit_cycle) {
+    j["limit_cycle"] = {{"from_s", m.limit_cycle->start_s},
+                        {"duration_s", m.limit_cycle->duration_s},
+                        {"frequency_Hz", m.limit_cycle->frequency_Hz},
+                        {"amplitude_V", m.limit_cycle->amplitude_V}};
+  } else {
+    j["limit_cycle"] = nullptr;
+  }
   j["air_mass_used_kg"] = optional_number(m.air_mass_used_kg);
+  j["air_mass_returned_kg"] = optional_number(m.air_mass_returned_kg);
   j["air_mass_vented_kg"] = optional_number(m.air_mass_vented_kg);
+  j["air_mass_from_atmosphere_kg"] = optional_number(m.air_mass_from_atmosphere_kg);
   j["design_fingerprint"] = m.design_fingerprint ? nlohmann::ordered_json(*m.design_fingerprint)
                                                  : nlohmann::ordered_json(nullptr);
   if (m.supply_min_bar) {
@@ -85,6 +104,12 @@ std::string run_end_text(const SummaryEntry& e) {
   return fmt::format("{} at t = {:.4f} s", e.metrics.status, e.metrics.t_end_s);
 }
 
+std::string warnings_text(const SummaryEntry& e) {
+  std::string text;
+  for (const std::string& w : e.metrics.warnings) text += (text.empty() ? "" : "; ") + w;
+  return text;
+}
+
 std::vector<SummaryTable> summary_tables(const std::vector<SummaryEntry>& entries) {
   // Tests in order of first appearance, each with its passive and active entry.
   std::vector<SummaryTable> tables;
@@ -110,6 +135,8 @@ std::vector<SummaryTable> summary_tables(const std::vector<SummaryEntry>& entrie
   const Row rows[] = {
       {"max |body acceleration|", &RunMetrics::max_abs_body_accel_m_s2, "m/s²", 3, 1.0, true},
       {"RMS body acceleration", &RunMetrics::rms_body_accel_m_s2, "m/s²", 3, 1.0, true},
+      {"RMS body acceleration above 20 Hz (unweighted)",
+       &RunMetrics::rms_body_accel_above_20Hz_m_s2, "m/s²", 3, 1.0, true},
       {"max suspension travel (extension)", &RunMetrics::max_travel_m, "m", 4, 1.0, true},
       {"min suspension travel (compression)", &RunMetrics::min_travel_m, "m", 4, 1.0, true},
       {"max |roll angle|", &RunMetrics::max_abs_roll_deg, "°", 2, 1.0, true},
@@ -154,13 +181,50 @@ std::vector<SummaryTable> summary_tables(const std::vector<SummaryEntry>& entrie
       return e && e->metrics.comfort_band ? *e->metrics.comfort_band : std::string("–");
     };
     table.rows.push_back({"comfort band (ISO 2631-1)", band(p), band(a), "", std::nullopt});
+    auto losses = [](const SummaryEntry* e) -> std::string {
+      if (!e) return "–";
+      const RunMetrics& m = e->metrics;
+      if (m.contact_losses == 0) return "0";
+      return fmt::format("{} (first at {:.3f} s)", m.contact_losses, *m.first_contact_loss_s);
+    };
+    table.rows.push_back({"tyre contact losses", losses(p), losses(a), "", std::nullopt});
+    auto window_rms = [](const SummaryEntry* e) {
+      if (!e) return std::string("–");
+      const metrics::FinalWindow& w = e->metrics.final_window;
+      return fmt::format("{:.3f} m/s²{}", w.rms_body_accel_m_s2, w.settled ? " (settled)" : "");
+    };
+    const double window_s = (a ? a : p) ? (a ? a : p)->metrics.final_window.window_s : 0.0;
+    SummaryRow settling{fmt::format("RMS body acceleration over the final {:.1f} s", window_s),
+                        window_rms(p), window_rms(a), "", std::nullopt};
+    if (comparable) {
+      settling.improvement_percent = metrics::improvement_percent(
+          p->metrics.final_window.rms_body_accel_m_s2, a->metrics.final_window.rms_body_accel_m_s2);
+      settling.improvement = fmt::format("{:.1f} %", *settling.improvement_percent);
+    } else {
+      settling.improvement = "n/a";
+    }
+    table.rows.push_back(std::move(settling));
+    if (a && a->metrics.final_window.max_abs_u_V) {
+      table.rows.push_back({fmt::format("max |u| over the final {:.1f} s", window_s), "–",
+                            fmt::format("{:.2f} V", *a->metrics.final_window.max_abs_u_V), "",
+                            std::nullopt});
+    }
     if (a && a->metrics.air_mass_used_kg) {
       table.rows.push_back({"air mass used (from the supply)", "–",
                             fmt::format("{:.3f} g", *a->metrics.air_mass_used_kg * 1e3), "",
                             std::nullopt});
-      table.rows.push_back({"air mass vented", "–",
+      table.rows.push_back({"air mass returned to the supply", "–",
+                            fmt::format("{:.3f} g", *a->metrics.air_mass_returned_kg * 1e3), "",
+                            std::nullopt});
+      table.rows.push_back({"air mass vented to the atmosphere", "–",
                             fmt::format("{:.3f} g", *a->metrics.air_mass_vented_kg * 1e3), "",
                             std::nullopt});
+      if (*a->metrics.air_mass_from_atmosphere_kg > 0.0) {
+        table.rows.push_back(
+            {"air mass drawn in from the atmosphere", "–",
+             fmt::format("{:.3f} g", *a->metrics.air_mass_from_atmosphere_kg * 1e3), "",
+             std::nullopt});
+      }
     }
     if (a && a->metrics.supply_min_bar) {
       table.rows.push_back({"lowest reservoir pressure (absolute)", "–",
@@ -171,8 +235,13 @@ std::vector<SummaryTable> summary_tables(const std::vector<SummaryEntry>& entrie
                             std::nullopt});
     }
     if (a && a->metrics.time_saturated_s) {
-      table.rows.push_back({"time with the valve saturated (|u| > umax)", "–",
+      table.rows.push_back({"time with the command at its limit (±umax)", "–",
                             fmt::format("{:.4f} s", *a->metrics.time_saturated_s), "",
+                            std::nullopt});
+    }
+    if (a && a->metrics.command_reversals_per_s) {
+      table.rows.push_back({"command reversals", "–",
+                            fmt::format("{:.1f} /s", *a->metrics.command_reversals_per_s), "",
                             std::nullopt});
     }
     if (a && a->metrics.u_min_V) {
@@ -240,8 +309,10 @@ std::string summary_markdown(const std::vector<SummaryEntry>& entries) {
     }
     for (const SummaryEntry* e : {table.passive, table.active}) {
       if (!e) continue;
-      line(fmt::format("| end ({}) | {}{} | | |", e->system, run_end_text(*e),
-                       e->metrics.status == e->expected_status ? "" : " (UNEXPECTED)"));
+      const std::string warnings = warnings_text(*e);
+      line(fmt::format("| end ({}) | {}{}{} | | |", e->system, run_end_text(*e),
+                       e->metrics.status == e->expected_status ? "" : " (UNEXPECTED)",
+                       warnings.empty() ? "" : cell("; warning: " + warnings)));
     }
     for (const std::string& note : table.notes) {
       line("");

@@ -148,6 +148,84 @@ TEST(Compare, WritesOneTableAndOnePlot) {
       << report.table_markdown;
   EXPECT_TRUE(std::filesystem::exists(options.out_dir / "compare.csv"));
   EXPECT_EQ(std::filesystem::exists(options.out_dir / "comfort_vs_travel.svg"), options.figures);
+  // The second table: what a_w does not show, with the warnings; the LQR's ordinary activity
+  // on these roads is no limit cycle.
+  EXPECT_NE(report.table_markdown.find("What a_w does not show"), std::string::npos);
+  EXPECT_EQ(report.table_markdown.find("limit cycle of the command"), std::string::npos)
+      << report.table_markdown;
+}
+
+/// The passive car on an ISO 8608 class D road at 90 km/h (3 s, seed 1) lifts its wheel off the
+/// road: the contact force in the trace never goes below zero, the time off the road is
+/// reported, and a warning says so. With either preset.
+TEST(TyreContact, PassiveOnAClassDRoadAt90KmhLeavesTheRoadWithAWarning) {
+  for (const char* preset : {"thesis", "realistic"}) {
+    SCOPED_TRACE(preset);
+    const auto s = io::load_scenario_text(
+        "name: d90\nduration_s: 3\nroad: {type: iso8608, road_class: D, speed_m_s: 25, seed: 1}\n",
+        "d90", ".", {{"preset", preset}});
+    const auto r = sim::simulate(s.setup_for(SuspensionSystem::kPassive));
+    ASSERT_EQ(r.status, sim::RunStatus::kOk) << r.reason;
+    const auto& contact = r.trace.column("tyre_contact_force_N");
+    EXPECT_GE(*std::min_element(contact.begin(), contact.end()), 0.0);
+    const auto m = metrics::compute_metrics(r, metrics::metrics_context_for(s.setup_for(SuspensionSystem::kPassive)));
+    EXPECT_GT(m.time_lost_contact_s, 0.0);
+    EXPECT_GT(m.contact_losses, 0);
+    ASSERT_FALSE(m.warnings.empty());
+    EXPECT_NE(m.warnings.front().find("tyre off the road"), std::string::npos) << m.warnings.front();
+    std::printf("%s: off the road %.1f ms in %d flights from %.3f s\n", preset,
+                1e3 * m.time_lost_contact_s, m.contact_losses, *m.first_contact_loss_s);
+  }
+}
+
+/// With the supply at 5 bar, below the spring's 5.3 bar peak over the bump, the air that flows
+/// through the open supply path goes back into the supply: it is returned, and the vented
+/// air is only what left through the venting path; together they are all the air that left
+/// the spring. At the default 10 bar nothing returns.
+TEST(Realistic, AirFlowsBackIntoASupplyBelowTheSpringsPressure) {
+  const auto r = run("test2_bump_5cm.yaml", SuspensionSystem::kActive,
+                     {{"controller.type", "lqr"}, {"valve.supply_pressure_bar", "5"}});
+  ASSERT_EQ(r.status, sim::RunStatus::kOk) << r.reason;
+  const auto m = metrics::compute_metrics(r);
+  ASSERT_TRUE(m.air_mass_returned_kg && m.air_mass_vented_kg);
+  EXPECT_GT(*m.air_mass_returned_kg, 0.0);
+  // Every interval's outflow, by the trapezoid (the flow's sign changes split at its zero).
+  const auto& t = r.trace.column("t_s");
+  const auto& flow = r.trace.column("mass_flow_kg_s");
+  double out = 0.0;
+  for (std::size_t i = 1; i < t.size(); ++i) {
+    const double a = -flow[i - 1], b = -flow[i], dt = t[i] - t[i - 1];
+    if (a >= 0.0 && b >= 0.0) out += 0.5 * (a + b) * dt;
+    else if (a > 0.0 || b > 0.0) out += 0.5 * std::max(a, b) * std::max(a, b) / std::fabs(a - b) * dt;
+  }
+  EXPECT_NEAR(*m.air_mass_returned_kg + *m.air_mass_vented_kg, out, 1e-12 * out);
+  const auto normal = metrics::compute_metrics(
+      run("test2_bump_5cm.yaml", SuspensionSystem::kActive, {{"controller.type", "lqr"}}));
+  EXPECT_EQ(*normal.air_mass_returned_kg, 0.0);
+}
+
+/// A pressure loop far faster than the 60 Hz spool can follow (3000 1/s) turns the skyhook
+/// into a relay: its command cycles between the limits at about 47 Hz from the bump on. The
+/// detector finds it, and the run says so beside its status.
+TEST(Realistic, AFastPressureLoopBehindTheSpoolLimitCycles) {
+  const auto r = run("test2_bump_5cm.yaml", SuspensionSystem::kActive,
+                     {{"controller.type", "skyhook"},
+                      {"controller.skyhook.pressure_loop_1_s", "3000"}});
+  ASSERT_EQ(r.status, sim::RunStatus::kOk) << r.reason;
+  const auto m = metrics::compute_metrics(r);
+  ASSERT_TRUE(m.limit_cycle);
+  EXPECT_GT(m.limit_cycle->frequency_Hz, 30.0);
+  EXPECT_LT(m.limit_cycle->frequency_Hz, 70.0);
+  EXPECT_GT(m.limit_cycle->duration_s, 1.5);
+  EXPECT_GT(m.limit_cycle->amplitude_V, 4.0);
+  ASSERT_FALSE(m.warnings.empty());
+  EXPECT_EQ(m.warnings.front().rfind("limit cycle of the command at", 0), 0u);
+  EXPECT_FALSE(m.final_window.settled);
+  EXPECT_GT(*m.command_reversals_per_s, 50.0);
+  // The default loop (60 1/s) does not cycle.
+  const auto calm = metrics::compute_metrics(
+      run("test2_bump_5cm.yaml", SuspensionSystem::kActive, {{"controller.type", "skyhook"}}));
+  EXPECT_FALSE(calm.limit_cycle);
 }
 
 TEST(ValveSizing, FindsTheSmallestValveThatHalvesThePeak) {

@@ -154,6 +154,15 @@ TEST(ReportHtml, HighlightsRunsThatDidNotEndOkAndEscapesNamesAndPaths) {
   EXPECT_NE(surprised.find("<td class=\"status-unexpected\">solver_failure at t = 1.0000 s — "
                            "UNEXPECTED, expected ok</td>"),
             std::string::npos);
+  // Warnings beside the end, escaped.
+  io::SummaryEntry warned = entry("active", "ok", "ok");
+  warned.metrics.warnings = {"limit cycle of the command at 52 Hz from 0.90 s", "a <b>"};
+  const std::string w = io::index_html("x", {warned}, {});
+  EXPECT_NE(w.find("<td>ok at t = 1.0000 s<br><span class=\"warning\">warning: limit cycle of the "
+                   "command at 52 Hz from 0.90 s</span><br><span class=\"warning\">warning: a "
+                   "&lt;b&gt;</span></td>"),
+            std::string::npos)
+      << w;
   EXPECT_EQ(io::html_escaped("<a href='x'>&\"</a>"),
             "&lt;a href=&#39;x&#39;&gt;&amp;&quot;&lt;/a&gt;");
 }

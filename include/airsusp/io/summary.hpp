@@ -24,12 +24,17 @@ inline std::string summary_key(const SummaryEntry& e) { return e.test + "/" + e.
 
 /// One object per run under its key; numbers in SI with units in the key names, pressure
 /// in bar absolute; quantities that do not apply (passive command, pressure, valve
-/// saturation and air mass) are null. Besides the thesis' figures each run carries ride
-/// comfort after ISO 2631-1 (weighted_rms_body_accel_m_s2, crest_factor, vdv_m_s1_75,
-/// comfort_band), road holding (rms_tyre_force_N, max_dynamic_load_ratio,
-/// time_lost_contact_s), stroke use as fractions of the available stroke
-/// (stroke_used_extension, stroke_used_compression) and, active only, the actuator's
-/// time_saturated_s, air_mass_used_kg and air_mass_vented_kg (see metrics::RunMetrics).
+/// saturation and air mass) are null. Besides the thesis' figures each run carries its
+/// warnings (a list of sentences, empty when none), ride comfort after ISO 2631-1
+/// (weighted_rms_body_accel_m_s2, crest_factor, vdv_m_s1_75, comfort_band), the unweighted
+/// rms_body_accel_above_20Hz_m_s2, the final_window object (window_s, rms_body_accel_m_s2,
+/// max_abs_u_V, settled), road holding (rms_tyre_force_N, max_dynamic_load_ratio,
+/// time_lost_contact_s, contact_losses, first_contact_loss_s), stroke use as fractions of
+/// the available stroke (stroke_used_extension, stroke_used_compression) and, active only,
+/// the actuator's time_saturated_s, command_reversals_per_s, limit_cycle (from_s,
+/// duration_s, frequency_Hz, amplitude_V; null without one), air_mass_used_kg,
+/// air_mass_returned_kg, air_mass_vented_kg and air_mass_from_atmosphere_kg (see
+/// metrics::RunMetrics).
 nlohmann::ordered_json summary_json(const std::vector<SummaryEntry>& entries);
 
 /// What the tables show, in a paragraph for the top of a summary.
@@ -37,9 +42,9 @@ inline constexpr const char* kSummaryIntroduction =
     "Maxima over each run; travel is positive in extension; pressure is absolute. Improvement = "
     "1 − |active| / |passive|, given only where both runs reached the same end time. Ride "
     "comfort after ISO 2631-1: a_w is the RMS of the body acceleration weighted by Wk, VDV = "
-    "(∫ a_w⁴ dt)^¼, the comfort band the highest whose lower limit a_w reaches. The tyre loses "
-    "contact while the dynamic load is below −(Mb + Mus) g; stroke use is the travel peak as a "
-    "fraction of the available stroke.";
+    "(∫ a_w⁴ dt)^¼, the comfort band the highest whose lower limit a_w reaches. The tyre is off "
+    "the road while its contact force is zero (the dynamic load then −(Mb + Mus) g); stroke use "
+    "is the travel peak as a fraction of the available stroke.";
 
 /// One row of a test's table, as display text.
 struct SummaryRow {
@@ -66,6 +71,9 @@ std::vector<SummaryTable> summary_tables(const std::vector<SummaryEntry>& entrie
 
 /// "ok at t = 3.0000 s": how a run ended.
 std::string run_end_text(const SummaryEntry& entry);
+
+/// The run's warnings in one line, "; " between them; empty when none.
+std::string warnings_text(const SummaryEntry& entry);
 
 /// One table per test (see summary_tables), with how each run ended.
 std::string summary_markdown(const std::vector<SummaryEntry>& entries);
