@@ -134,3 +134,29 @@ def test_simulate_takes_any_scenario_source():
     from_dict = airsusp.simulate(data, "passive")
     assert np.array_equal(from_path["body_accel_m_s2"], from_dict["body_accel_m_s2"])
     assert from_path.metrics == from_dict.metrics
+
+
+def test_a_wheel_dropped_off_a_step_flies_and_the_metrics_say_so():
+    """The unilateral tyre through Python: a 5 cm step down leaves the wheel in the air;
+    the contact force column is never negative, and summary.json's contact figures and
+    warnings come with the metrics."""
+    data = {
+        "name": "step_down",
+        "duration_s": 1.5,
+        "road": {"type": "step", "start_s": 0.5, "height_m": -0.05, "rise_time_s": 0.0},
+    }
+    r = airsusp.simulate(data, "passive")
+    contact = r["tyre_contact_force_N"]
+    static = (290.0 + 59.0) * 9.81
+    assert contact.min() == 0.0
+    np.testing.assert_allclose(contact - static, r["tyre_force_N"], atol=1e-9 * static)
+    m = r.metrics
+    assert m["contact_losses"] >= 1
+    assert m["first_contact_loss_s"] == 0.5
+    assert 0.02 < m["time_lost_contact_s"] < 0.2
+    assert m["warnings"] and m["warnings"][0].startswith("tyre off the road for ")
+    assert m["final_window"]["window_s"] == 1.5
+    active = airsusp.simulate(data, "active").metrics
+    for key in ("air_mass_returned_kg", "command_reversals_per_s", "limit_cycle",
+                "rms_body_accel_above_20Hz_m_s2"):
+        assert key in active
