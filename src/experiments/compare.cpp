@@ -158,31 +158,30 @@ CompareReport compare(const CompareOptions& options, const ProgressFn& progress)
       for (const std::string& w : m.warnings) warnings += (warnings.empty() ? "" : "; ") + w;
       const std::optional<double> cycle_Hz =
           m.limit_cycle ? std::optional<double>(m.limit_cycle->frequency_Hz) : std::nullopt;
-      add(csv, fmt::format("{},{},{},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{},{},{},"
-                           "{:.10g},{},{},{},{},{:.10g},{},\"{}\"",
-                           road.name, controller, m.status, m.t_end_s, m.max_abs_body_accel_m_s2,
-                           a_w, travel, share, m.max_abs_tyre_force_N,
-                           m.u_min_V ? fmt::format("{:.10g}", *m.u_min_V) : "",
-                           m.u_max_V ? fmt::format("{:.10g}", *m.u_max_V) : "",
-                           csv_number(m.rms_body_accel_above_20Hz_m_s2),
-                           m.final_window.rms_body_accel_m_s2,
-                           csv_number(m.final_window.max_abs_u_V),
-                           csv_number(m.command_reversals_per_s), csv_number(m.time_saturated_s),
-                           csv_number(cycle_Hz), m.time_lost_contact_s, m.contact_losses,
-                           warnings));
+      add(csv,
+          fmt::format("{},{},{},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{},{},{},"
+                      "{:.10g},{},{},{},{},{:.10g},{},\"{}\"",
+                      road.name, controller, m.status, m.t_end_s, m.max_abs_body_accel_m_s2, a_w,
+                      travel, share, m.max_abs_tyre_force_N,
+                      m.u_min_V ? fmt::format("{:.10g}", *m.u_min_V) : "",
+                      m.u_max_V ? fmt::format("{:.10g}", *m.u_max_V) : "",
+                      csv_number(m.rms_body_accel_above_20Hz_m_s2),
+                      m.final_window.rms_body_accel_m_s2, csv_number(m.final_window.max_abs_u_V),
+                      csv_number(m.command_reversals_per_s), csv_number(m.time_saturated_s),
+                      csv_number(cycle_Hz), m.time_lost_contact_s, m.contact_losses, warnings));
       std::string cell_warnings;
       for (const char c : warnings) {
         if (c == '|') cell_warnings += '\\';
         cell_warnings += c;
       }
-      add(hidden,
-          fmt::format("| {} | {} | {} | {:.3f}{} | {} | {} | {} | {:.4f} | {} |", road.name,
-                      controller, optional_text(m.rms_body_accel_above_20Hz_m_s2, "{:.3f}"),
-                      m.final_window.rms_body_accel_m_s2, m.final_window.settled ? " (settled)" : "",
-                      optional_text(m.final_window.max_abs_u_V, "{:.2f}"),
-                      optional_text(m.command_reversals_per_s, "{:.1f}"),
-                      optional_text(m.time_saturated_s, "{:.3f}"), m.time_lost_contact_s,
-                      cell_warnings.empty() ? "–" : cell_warnings));
+      add(hidden, fmt::format("| {} | {} | {} | {:.3f}{} | {} | {} | {} | {:.4f} | {} |", road.name,
+                              controller, optional_text(m.rms_body_accel_above_20Hz_m_s2, "{:.3f}"),
+                              m.final_window.rms_body_accel_m_s2,
+                              m.final_window.settled ? " (settled)" : "",
+                              optional_text(m.final_window.max_abs_u_V, "{:.2f}"),
+                              optional_text(m.command_reversals_per_s, "{:.1f}"),
+                              optional_text(m.time_saturated_s, "{:.3f}"), m.time_lost_contact_s,
+                              cell_warnings.empty() ? "–" : cell_warnings));
       if (m.status == "ok" && std::isfinite(a_w)) points[controller].push_back({travel, a_w});
     }
   }

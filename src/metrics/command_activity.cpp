@@ -26,8 +26,8 @@ struct Extremum {
 
 /// The command's extrema with hysteresis `swing` [V]: alternate maxima and minima, each
 /// swing between them at least `swing`.
-std::vector<Extremum> extrema_with_hysteresis(std::span<const double> t,
-                                              std::span<const double> u, double swing) {
+std::vector<Extremum> extrema_with_hysteresis(std::span<const double> t, std::span<const double> u,
+                                              double swing) {
   std::vector<Extremum> extrema;
   if (u.empty()) return extrema;
   int direction = 0;  // +1: the last extremum was a minimum (rising), −1: a maximum
@@ -89,8 +89,7 @@ double time_at_limit_s(std::span<const double> t_s, std::span<const double> requ
 }
 
 std::optional<LimitCycle> find_limit_cycle(std::span<const double> t_s,
-                                           std::span<const double> command_V,
-                                           double max_command_V,
+                                           std::span<const double> command_V, double max_command_V,
                                            const LimitCycleCriteria& criteria) {
   const double swing = 2.0 * criteria.min_amplitude_fraction * max_command_V;
   const std::vector<Extremum> e = extrema_with_hysteresis(t_s, command_V, swing);
@@ -104,7 +103,8 @@ std::optional<LimitCycle> find_limit_cycle(std::span<const double> t_s,
     if (duration < criteria.min_duration_s) return;
     if (best && duration <= best->duration_s) return;
     double swings = 0.0;
-    for (std::size_t k = first + 1; k <= last; ++k) swings += std::fabs(e[k].value_V - e[k - 1].value_V);
+    for (std::size_t k = first + 1; k <= last; ++k)
+      swings += std::fabs(e[k].value_V - e[k - 1].value_V);
     const auto halves = static_cast<double>(last - first);
     best = LimitCycle{e[first].t_s, duration, 0.5 * halves / duration, 0.5 * swings / halves};
   };

@@ -17,8 +17,8 @@ std::array<AnalogSection, 2> butterworth_high_pass_sections(double corner_Hz) {
   std::array<AnalogSection, 2> sections{};
   for (std::size_t k = 0; k < 2; ++k) {
     // Q_k = 1 / (2 cos((2k + 1) π / 8)); the section s² / (s² + (ω/Q) s + ω²), divided by ω².
-    const double q = 1.0 / (2.0 * std::cos((2.0 * static_cast<double>(k) + 1.0) *
-                                           std::numbers::pi / 8.0));
+    const double q =
+        1.0 / (2.0 * std::cos((2.0 * static_cast<double>(k) + 1.0) * std::numbers::pi / 8.0));
     sections[k] = AnalogSection{.n2 = 1.0 / (w * w),
                                 .n1 = 0.0,
                                 .n0 = 0.0,

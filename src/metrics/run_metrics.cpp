@@ -104,8 +104,7 @@ std::vector<std::string> warnings_of(const RunMetrics& m, const sim::RunResult& 
   if (m.limit_cycle) {
     const LimitCycle& c = *m.limit_cycle;
     w.push_back(fmt::format("limit cycle of the command at {:.0f} Hz from {:.2f} s ({}, ±{:.1f} V)",
-                            c.frequency_Hz, c.start_s, duration_text(c.duration_s),
-                            c.amplitude_V));
+                            c.frequency_Hz, c.start_s, duration_text(c.duration_s), c.amplitude_V));
   }
   if (m.contact_losses > 0) {
     // The longest flight, with its start.
@@ -123,8 +122,8 @@ std::vector<std::string> warnings_of(const RunMetrics& m, const sim::RunResult& 
       longest = result.t_end_s - *since;
       longest_from = *since;
     }
-    std::string text = fmt::format("tyre off the road for {} from {:.2f} s", duration_text(longest),
-                                   longest_from);
+    std::string text =
+        fmt::format("tyre off the road for {} from {:.2f} s", duration_text(longest), longest_from);
     if (m.contact_losses > 1) {
       text += fmt::format(" ({} times, {} in all)", m.contact_losses,
                           duration_text(m.time_lost_contact_s));
@@ -234,8 +233,8 @@ RunMetrics compute_metrics(const sim::RunResult& result, const MetricsContext& c
     const double end = t.back();
     w.window_s = std::min(kFinalWindow_s, end - t.front());
     const double from = end - w.window_s - 1e-9 * kFinalWindow_s;
-    const auto first = static_cast<std::size_t>(
-        std::lower_bound(t.begin(), t.end(), from) - t.begin());
+    const auto first =
+        static_cast<std::size_t>(std::lower_bound(t.begin(), t.end(), from) - t.begin());
     const std::size_t n = t.size() - first;
     w.rms_body_accel_m_s2 = rms(std::span<const double>(t.data() + first, n),
                                 std::span<const double>(accel.data() + first, n));
@@ -287,11 +286,13 @@ RunMetrics compute_metrics(const sim::RunResult& result, const MetricsContext& c
     m.time_saturated_s = time_at_limit_s(t, request, u, context.max_command_V);
     const double span = t.back() - t.front();
     m.command_reversals_per_s =
-        span > 0.0 ? command_reversals(u, kReversalHysteresisFraction * context.max_command_V) / span
-                   : 0.0;
+        span > 0.0
+            ? command_reversals(u, kReversalHysteresisFraction * context.max_command_V) / span
+            : 0.0;
     m.limit_cycle = find_limit_cycle(t, u, context.max_command_V);
     const std::vector<double> closed(t.size(), 0.0);
-    const AirMasses air = air_masses(t, flow, trace.has("valve_V") ? trace.column("valve_V") : closed);
+    const AirMasses air =
+        air_masses(t, flow, trace.has("valve_V") ? trace.column("valve_V") : closed);
     m.air_mass_used_kg = air.from_supply;
     m.air_mass_returned_kg = air.returned_to_supply;
     m.air_mass_vented_kg = air.vented;

@@ -129,8 +129,7 @@ ActivePlantJacobian ActivePlant::jacobian(const ActiveState& x, double command_V
   j.d_state[kBodyVelocity] = {force_travel / mb, force_rate / mb, -force_travel / mb,
                               -force_rate / mb, force_pressure / mb};
   // Off the road the tyre's force is the constant −F_static: no stiffness.
-  const double tyre_stiffness =
-      tyre(x, in.road_m).in_contact ? car.tyre_stiffness_N_m : 0.0;
+  const double tyre_stiffness = tyre(x, in.road_m).in_contact ? car.tyre_stiffness_N_m : 0.0;
   j.d_state[kWheelVelocity] = {-force_travel / mus, -force_rate / mus,
                                (force_travel - tyre_stiffness) / mus, force_rate / mus,
                                -force_pressure / mus};
@@ -203,10 +202,10 @@ double PassivePlant::energy_J(const PassiveState& x, double road_m) const {
   const double travel = x[kBodyPosition] - x[kWheelPosition];
   const double deflection = x[kWheelPosition] - road_m;  // δ, > 0 with the wheel risen
   const double lift_off = static_wheel_load_N_ / car.tyre_stiffness_N_m;  // δ_s
-  const double tyre = deflection <= lift_off
-                          ? 0.5 * car.tyre_stiffness_N_m * deflection * deflection
-                          : 0.5 * static_wheel_load_N_ * lift_off +
-                                static_wheel_load_N_ * (deflection - lift_off);
+  const double tyre =
+      deflection <= lift_off
+          ? 0.5 * car.tyre_stiffness_N_m * deflection * deflection
+          : 0.5 * static_wheel_load_N_ * lift_off + static_wheel_load_N_ * (deflection - lift_off);
   return 0.5 * car.sprung_mass_kg * x[kBodyVelocity] * x[kBodyVelocity] +
          0.5 * car.unsprung_mass_kg * x[kWheelVelocity] * x[kWheelVelocity] +
          0.5 * params_.spring_stiffness_N_m * travel * travel + tyre +

@@ -52,10 +52,10 @@ control::DesignModel design_model_of(const RunSetup& setup) {
 }
 
 std::vector<std::string> trace_columns(SuspensionSystem system, bool with_reservoir) {
-  std::vector<std::string> names = {"t_s",          "road_m",        "body_m",   "body_vel_m_s",
-                                    "wheel_m",      "wheel_vel_m_s", "travel_m", "body_accel_m_s2",
-                                    "tyre_force_N", "tyre_contact_force_N", "body_force_N",
-                                    "roll_deg"};
+  std::vector<std::string> names = {
+      "t_s",           "road_m",   "body_m",          "body_vel_m_s", "wheel_m",
+      "wheel_vel_m_s", "travel_m", "body_accel_m_s2", "tyre_force_N", "tyre_contact_force_N",
+      "body_force_N",  "roll_deg"};
   if (system == SuspensionSystem::kActive) {
     for (const char* n : {"pressure_Pa_abs", "u_V", "valve_V", "u_request_V", "mass_flow_kg_s",
                           "filter_m", "road_mode", "m1_m", "m2_m"}) {
@@ -352,8 +352,7 @@ class PassiveLoop final : public OdeSystem {
   /// PassivePlant::jacobian: constant, but for the bump stops' force while touched and the
   /// tyre's stiffness while the wheel is off the road.
   int jacobian(double t, const double* y, const double*, double* J) const override {
-    const physics::PassivePlantJacobian j =
-        plant_.jacobian({y[0], y[1], y[2], y[3]}, inputs.at(t));
+    const physics::PassivePlantJacobian j = plant_.jacobian({y[0], y[1], y[2], y[3]}, inputs.at(t));
     for (std::size_t row = 0; row < 4; ++row) {
       for (std::size_t column = 0; column < 4; ++column) J[row + 4 * column] = j[row][column];
     }

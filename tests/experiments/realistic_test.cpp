@@ -168,11 +168,13 @@ TEST(TyreContact, PassiveOnAClassDRoadAt90KmhLeavesTheRoadWithAWarning) {
     ASSERT_EQ(r.status, sim::RunStatus::kOk) << r.reason;
     const auto& contact = r.trace.column("tyre_contact_force_N");
     EXPECT_GE(*std::min_element(contact.begin(), contact.end()), 0.0);
-    const auto m = metrics::compute_metrics(r, metrics::metrics_context_for(s.setup_for(SuspensionSystem::kPassive)));
+    const auto m = metrics::compute_metrics(
+        r, metrics::metrics_context_for(s.setup_for(SuspensionSystem::kPassive)));
     EXPECT_GT(m.time_lost_contact_s, 0.0);
     EXPECT_GT(m.contact_losses, 0);
     ASSERT_FALSE(m.warnings.empty());
-    EXPECT_NE(m.warnings.front().find("tyre off the road"), std::string::npos) << m.warnings.front();
+    EXPECT_NE(m.warnings.front().find("tyre off the road"), std::string::npos)
+        << m.warnings.front();
     std::printf("%s: off the road %.1f ms in %d flights from %.3f s\n", preset,
                 1e3 * m.time_lost_contact_s, m.contact_losses, *m.first_contact_loss_s);
   }
@@ -195,8 +197,10 @@ TEST(Realistic, AirFlowsBackIntoASupplyBelowTheSpringsPressure) {
   double out = 0.0;
   for (std::size_t i = 1; i < t.size(); ++i) {
     const double a = -flow[i - 1], b = -flow[i], dt = t[i] - t[i - 1];
-    if (a >= 0.0 && b >= 0.0) out += 0.5 * (a + b) * dt;
-    else if (a > 0.0 || b > 0.0) out += 0.5 * std::max(a, b) * std::max(a, b) / std::fabs(a - b) * dt;
+    if (a >= 0.0 && b >= 0.0)
+      out += 0.5 * (a + b) * dt;
+    else if (a > 0.0 || b > 0.0)
+      out += 0.5 * std::max(a, b) * std::max(a, b) / std::fabs(a - b) * dt;
   }
   EXPECT_NEAR(*m.air_mass_returned_kg + *m.air_mass_vented_kg, out, 1e-12 * out);
   const auto normal = metrics::compute_metrics(
@@ -208,9 +212,9 @@ TEST(Realistic, AirFlowsBackIntoASupplyBelowTheSpringsPressure) {
 /// into a relay: its command cycles between the limits at about 47 Hz from the bump on. The
 /// detector finds it, and the run says so beside its status.
 TEST(Realistic, AFastPressureLoopBehindTheSpoolLimitCycles) {
-  const auto r = run("test2_bump_5cm.yaml", SuspensionSystem::kActive,
-                     {{"controller.type", "skyhook"},
-                      {"controller.skyhook.pressure_loop_1_s", "3000"}});
+  const auto r =
+      run("test2_bump_5cm.yaml", SuspensionSystem::kActive,
+          {{"controller.type", "skyhook"}, {"controller.skyhook.pressure_loop_1_s", "3000"}});
   ASSERT_EQ(r.status, sim::RunStatus::kOk) << r.reason;
   const auto m = metrics::compute_metrics(r);
   ASSERT_TRUE(m.limit_cycle);

@@ -79,8 +79,7 @@ TEST(SummaryMarkdown, ShowsTheWarningsBesideHowTheRunEnded) {
                     "(3 times, 25 ms in all); a \\| in a warning | | |"),
             std::string::npos)
       << md;
-  EXPECT_NE(md.find("| tyre contact losses | – | 3 (first at 1.310 s) |"), std::string::npos)
-      << md;
+  EXPECT_NE(md.find("| tyre contact losses | – | 3 (first at 1.310 s) |"), std::string::npos) << md;
   EXPECT_NE(md.find("| air mass returned to the supply | – | 0.100 g |"), std::string::npos);
   EXPECT_NE(md.find("| command reversals | – | 12.5 /s |"), std::string::npos);
   EXPECT_NE(md.find("| max \\|u\\| over the final 1.5 s | – | 5.00 V |"), std::string::npos) << md;

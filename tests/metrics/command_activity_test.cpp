@@ -42,7 +42,8 @@ TEST(CommandReversals, CountsSignChangesBeyondTheHysteresisOnly) {
   const Signal s = sampled(2.0, [](double t) { return 3.0 * std::sin(2.0 * kPi * 7.0 * t); });
   EXPECT_EQ(command_reversals(s.u, 0.05), 27);
   // Chatter around 0 inside ±h: none; the same chatter on a slow swing: only the swing's.
-  const Signal chatter = sampled(2.0, [](double t) { return 0.04 * std::sin(2.0 * kPi * 100.0 * t); });
+  const Signal chatter =
+      sampled(2.0, [](double t) { return 0.04 * std::sin(2.0 * kPi * 100.0 * t); });
   EXPECT_EQ(command_reversals(chatter.u, 0.05), 0);
   const Signal both = sampled(2.0, [](double t) {
     return 2.0 * std::sin(2.0 * kPi * 1.0 * t) + 0.04 * std::sin(2.0 * kPi * 100.0 * t);

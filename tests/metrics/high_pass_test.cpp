@@ -22,8 +22,7 @@ double butterworth_gain(double corner_Hz, double f_Hz) {
 
 TEST(HighPass, TheAnalogueSectionsAreAButterworthOfOrderFour) {
   for (double f : {1.0, 5.0, 10.0, 19.0, 20.0, 21.0, 40.0, 100.0, 400.0}) {
-    EXPECT_NEAR(std::abs(butterworth_high_pass_response(20.0, f)), butterworth_gain(20.0, f),
-                1e-12)
+    EXPECT_NEAR(std::abs(butterworth_high_pass_response(20.0, f)), butterworth_gain(20.0, f), 1e-12)
         << f << " Hz";
   }
   EXPECT_NEAR(std::abs(butterworth_high_pass_response(20.0, 20.0)), 1.0 / std::sqrt(2.0), 1e-12);
@@ -41,7 +40,8 @@ double steady_gain(double f_Hz, double rate_Hz) {
   const std::vector<double> y = high_pass(x, rate_Hz, 20.0);
   double sum = 0.0;
   const int last = static_cast<int>(rate_Hz);  // a whole number of periods for these f
-  for (int i = n - last; i < n; ++i) sum += y[static_cast<std::size_t>(i)] * y[static_cast<std::size_t>(i)];
+  for (int i = n - last; i < n; ++i)
+    sum += y[static_cast<std::size_t>(i)] * y[static_cast<std::size_t>(i)];
   return std::sqrt(2.0 * sum / last);
 }
 

@@ -151,13 +151,15 @@ TEST(RunMetrics, AirReturnedToTheSupplyIsNotVented) {
   const double q = 1.0e-3;
   const auto phases = [&](bool with_return) {
     return [=](double t) {
-      if (t < 0.5) return Signals{{"mass_flow_kg_s", q}, {"valve_V", 3.0}, {"pressure_Pa_abs", 5e5}};
+      if (t < 0.5)
+        return Signals{{"mass_flow_kg_s", q}, {"valve_V", 3.0}, {"pressure_Pa_abs", 5e5}};
       if (t < 1.0) {
         return Signals{{"mass_flow_kg_s", with_return ? -q : 0.0},
                        {"valve_V", 3.0},
                        {"pressure_Pa_abs", 10.5e5}};
       }
-      if (t < 1.5) return Signals{{"mass_flow_kg_s", -q}, {"valve_V", -3.0}, {"pressure_Pa_abs", 5e5}};
+      if (t < 1.5)
+        return Signals{{"mass_flow_kg_s", -q}, {"valve_V", -3.0}, {"pressure_Pa_abs", 5e5}};
       return Signals{{"mass_flow_kg_s", q}, {"valve_V", -3.0}, {"pressure_Pa_abs", 0.9e5}};
     };
   };
@@ -165,7 +167,8 @@ TEST(RunMetrics, AirReturnedToTheSupplyIsNotVented) {
   std::vector<double> t;
   for (int i = 0; i < 2000; ++i) t.push_back((i + 0.5) * 1e-3);
   const RunMetrics m = compute_metrics(synthetic_run(SuspensionSystem::kActive, t, phases(true)));
-  const RunMetrics without = compute_metrics(synthetic_run(SuspensionSystem::kActive, t, phases(false)));
+  const RunMetrics without =
+      compute_metrics(synthetic_run(SuspensionSystem::kActive, t, phases(false)));
   // Each plateau ∫ over 0.5 s less the half interval at the trace's ends, and the boundary
   // intervals split at the flow's zero crossing or between the paths.
   EXPECT_NEAR(*m.air_mass_used_kg, 0.5 * q, 1e-3 * q);
@@ -224,8 +227,8 @@ TEST(RunMetrics, CommandReversalsPerSecond) {
 /// through |H(5 Hz)| = 1/256, and the filter's start from rest (under 0.2 % over 20 s).
 TEST(RunMetrics, RmsAbove20HzOfTwoSinesBelowAndAboveIt) {
   const auto run = synthetic_run(SuspensionSystem::kPassive, grid(20.0), [](double t) {
-    return Signals{{"body_accel_m_s2",
-                    std::sin(2.0 * kPi * 5.0 * t) + 0.3 * std::sin(2.0 * kPi * 50.0 * t)}};
+    return Signals{
+        {"body_accel_m_s2", std::sin(2.0 * kPi * 5.0 * t) + 0.3 * std::sin(2.0 * kPi * 50.0 * t)}};
   });
   const RunMetrics m = compute_metrics(run);
   ASSERT_TRUE(m.rms_body_accel_above_20Hz_m_s2);
@@ -253,14 +256,16 @@ TEST(RunMetrics, FinalWindowJudgesTheSettling) {
                      {"pressure_Pa_abs", 5e5}};
     };
   };
-  const RunMetrics quiet = compute_metrics(synthetic_run(SuspensionSystem::kActive, grid(3.5), signals(0.5)));
+  const RunMetrics quiet =
+      compute_metrics(synthetic_run(SuspensionSystem::kActive, grid(3.5), signals(0.5)));
   EXPECT_EQ(quiet.final_window.window_s, 1.5);
   EXPECT_NEAR(quiet.final_window.rms_body_accel_m_s2, 0.02 / std::sqrt(2.0), 1e-6);
   ASSERT_TRUE(quiet.final_window.max_abs_u_V);
   EXPECT_NEAR(*quiet.final_window.max_abs_u_V, 0.5, 1e-4);  // the peak between samples
   EXPECT_TRUE(quiet.final_window.settled);
   // A command that comes within 2 % of umax in the window: not settled.
-  const RunMetrics busy = compute_metrics(synthetic_run(SuspensionSystem::kActive, grid(3.5), signals(4.95)));
+  const RunMetrics busy =
+      compute_metrics(synthetic_run(SuspensionSystem::kActive, grid(3.5), signals(4.95)));
   EXPECT_FALSE(busy.final_window.settled);
   // A run shorter than the window: its whole trace; passive: no command.
   const auto short_run = synthetic_run(SuspensionSystem::kPassive, grid(1.0), [](double t) {
@@ -277,8 +282,8 @@ TEST(RunMetrics, FinalWindowJudgesTheSettling) {
 /// has neither.
 TEST(RunMetrics, ALimitCycleOfTheCommandIsWarnedOf) {
   const auto run = synthetic_run(SuspensionSystem::kActive, grid(3.0), [](double t) {
-    const double u = t >= 0.9 ? std::clamp(8.0 * std::sin(2.0 * kPi * 52.0 * (t - 0.9)), -5.0, 5.0)
-                              : 0.0;
+    const double u =
+        t >= 0.9 ? std::clamp(8.0 * std::sin(2.0 * kPi * 52.0 * (t - 0.9)), -5.0, 5.0) : 0.0;
     return Signals{{"u_V", u}, {"u_request_V", u}, {"pressure_Pa_abs", 5e5}};
   });
   const RunMetrics m = compute_metrics(run);

@@ -60,8 +60,7 @@ struct LimitCycle {
 /// lasting at least min_duration_s. Random control on a rough road swings as far but not
 /// regularly, and not that fast for long.
 std::optional<LimitCycle> find_limit_cycle(std::span<const double> t_s,
-                                           std::span<const double> command_V,
-                                           double max_command_V,
+                                           std::span<const double> command_V, double max_command_V,
                                            const LimitCycleCriteria& criteria = {});
 
 }  // namespace airsusp::metrics

@@ -44,8 +44,8 @@ inline constexpr double kSettledCommandFraction = 0.98;
 inline constexpr double kSaturationWarning_s = 0.01;
 
 struct FinalWindow {
-  double window_s = 0.0;  ///< kFinalWindow_s, or the whole trace when shorter [s]
-  double rms_body_accel_m_s2 = 0.0;  ///< RMS body acceleration over it [m/s²]
+  double window_s = 0.0;              ///< kFinalWindow_s, or the whole trace when shorter [s]
+  double rms_body_accel_m_s2 = 0.0;   ///< RMS body acceleration over it [m/s²]
   std::optional<double> max_abs_u_V;  ///< largest |u_V| of its samples; active only [V]
   bool settled = false;               ///< see kFinalWindow_s
 };
@@ -86,9 +86,9 @@ struct RunMetrics {
   /// Time with the wheel off the road [s], exact: from the run's contact events
   /// (sim::RunResult::contact_changes), a flight still going at t_end counted to t_end.
   double time_lost_contact_s = 0.0;
-  int contact_losses = 0;                     ///< lift-offs of the tyre
+  int contact_losses = 0;                      ///< lift-offs of the tyre
   std::optional<double> first_contact_loss_s;  ///< the first lift-off [s]; none without one
-  double max_dynamic_load_ratio = 0.0;        ///< max |F| / static wheel load
+  double max_dynamic_load_ratio = 0.0;         ///< max |F| / static wheel load
 
   // Stroke use, as fractions of the available stroke (1 = at the limit; the model has no
   // bump stop, so more than 1 means the travel went past it).
