@@ -8,6 +8,7 @@
 #include <memory>
 #include <unsupported/Eigen/MatrixFunctions>
 
+#include "airsusp/analysis/balance.hpp"
 #include "airsusp/physics/spool.hpp"
 
 namespace airsusp::analysis {
@@ -146,7 +147,10 @@ LinearLoop linearise_loop(const sim::RunSetup& setup, ValveSide side) {
   Eigen::MatrixXd augmented = Eigen::MatrixXd::Zero(n + 1, n + 1);
   augmented.topLeftCorner(n, n) = plant.a;
   augmented.topRightCorner(n, 1) = plant.b;
-  const Eigen::MatrixXd held = (augmented * T).exp();
+  // Balanced first: the exponential is then accurate entry by entry (balance.hpp).
+  const BalancedMatrix balanced = balance(augmented * T);
+  const Eigen::MatrixXd held = balanced.scale.asDiagonal() * balanced.matrix.exp() *
+                               balanced.scale.cwiseInverse().asDiagonal();
   loop.plant_ad = held.topLeftCorner(n, n);
   loop.plant_bd = held.topRightCorner(n, 1);
   require_finite(loop.plant_ad, "the sampled plant");

@@ -7,6 +7,8 @@
 #include <limits>
 #include <numbers>
 
+#include "airsusp/analysis/balance.hpp"
+
 namespace airsusp::analysis {
 
 namespace {
@@ -47,7 +49,9 @@ std::vector<ClosedLoopPole> poles_of(const Eigen::MatrixXd& closed, double T, in
   at_origin = 0;
   radius = 0.0;
   if (closed.rows() == 0) return out;
-  const Eigen::EigenSolver<Eigen::MatrixXd> solver(closed, false);
+  // Balanced first: the eigenvalues are then accurate to rounding, not to rounding times
+  // the matrix's norm (balance.hpp).
+  const Eigen::EigenSolver<Eigen::MatrixXd> solver(balance(closed).matrix, false);
   for (const std::complex<double>& z : solver.eigenvalues()) {
     radius = std::max(radius, std::abs(z));
     if (std::abs(z) < 1e-9) {
