@@ -81,6 +81,7 @@ if(AIRSUSP_BUILD_TESTS)
     test_simulate
     test_parallel
     test_controller
+    test_margins
     test_reproduce
     test_plot
     test_examples
