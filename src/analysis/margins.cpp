@@ -54,7 +54,7 @@ std::vector<ClosedLoopPole> poles_of(const Eigen::MatrixXd& closed, double T, in
   const Eigen::EigenSolver<Eigen::MatrixXd> solver(balance(closed).matrix, false);
   for (const std::complex<double>& z : solver.eigenvalues()) {
     radius = std::max(radius, std::abs(z));
-    if (std::abs(z) < 1e-9) {
+    if (std::abs(z) < 1e-6) {
       ++at_origin;
       continue;
     }
