@@ -14,6 +14,7 @@
 
 #include "airsusp/experiments/compare.hpp"
 #include "airsusp/experiments/reproduce.hpp"
+#include "airsusp/experiments/robustness.hpp"
 #include "airsusp/experiments/run_scenarios.hpp"
 #include "airsusp/experiments/sweep.hpp"
 #include "airsusp/io/margins_report.hpp"
@@ -195,6 +196,12 @@ int main(int argc, char** argv) {
                    "A sampled key: key.path=normal(mu,sigma) or key.path=uniform(a,b) "
                    "(repeatable)")
       ->allow_extra_args(false);
+  std::vector<std::string> cases;
+  sweep
+      ->add_option("--case", cases,
+                   "A named set of overrides, NAME:key.path=value[,key.path=value...] "
+                   "(repeatable; the cases together are one axis, 'case', varying slowest)")
+      ->allow_extra_args(false);
   sweep->add_option("--samples", samples, "Random samples per grid point")->capture_default_str();
   sweep->add_option("--seed", seed, "Seed of the samples")->capture_default_str();
   sweep->add_option("--set", sets, "Override a key of every run: key.path=value (repeatable)")
@@ -262,6 +269,47 @@ int main(int argc, char** argv) {
       "  airsusp margins my.yaml --set ecu.delay_samples=2 --set vehicle.sprung_mass_kg=450\n"
       "  airsusp margins my.yaml --set preset=realistic --json > margins.json");
 
+  auto* robustness = app.add_subcommand(
+      "robustness",
+      "Run a scenario's controllers, each designed once, on perturbed plants (delay, spool, "
+      "body mass, sensor noise, valve size); a table of who settles, and figures");
+  std::string robustness_file;
+  std::string robustness_out = "robustness";
+  std::string robustness_controllers;
+  std::vector<std::string> robustness_cases;
+  std::vector<std::string> robustness_vary;
+  robustness->add_option("file", robustness_file, "Scenario file (YAML)")->required();
+  robustness->add_option("--set", sets, "Override a key of every run: key.path=value (repeatable)")
+      ->allow_extra_args(false);
+  robustness->add_option("--controllers", robustness_controllers,
+                         "Comma-separated controller.type values (default "
+                         "limited_backstepping,skyhook,lqr)");
+  robustness
+      ->add_option("--case", robustness_cases,
+                   "A perturbed plant, NAME:key.path=value[,key.path=value...] (repeatable; "
+                   "replaces the default cases)")
+      ->allow_extra_args(false);
+  robustness
+      ->add_option("--vary", robustness_vary,
+                   "A grid axis of perturbations, key.path=a,b,c or START:STOP:N[:log] "
+                   "(repeatable; without --case it replaces the default cases)")
+      ->allow_extra_args(false);
+  robustness->add_option("--threads", threads, "Worker threads; 0 = every core")
+      ->check(CLI::NonNegativeNumber);
+  robustness->add_option("--out", robustness_out, "Output folder")->capture_default_str();
+  robustness->add_flag("--no-figures", no_figures, "Skip the gnuplot figures");
+  robustness->add_flag("-q,--quiet", quiet, "Print nothing but errors; no progress bar");
+  robustness->footer(
+      "Keys set by a case or --vary are the plant's: the controller stays designed for the "
+      "design model\n(the scenario's plant and its design: section). Default cases: nominal, "
+      "ECU delay 1 and 2 samples,\nspool 45 and 40 Hz and damping 0.5, body 200 and 450 kg, "
+      "delay 1 + spool 45 Hz + 450 kg, sensor noise,\nvalve area x0.7 and x1.5.\n\n"
+      "Examples:\n"
+      "  airsusp robustness scenarios/test2_bump_5cm.yaml --set preset=realistic --set "
+      "duration_s=5\n"
+      "  airsusp robustness my.yaml --controllers lqr --vary vehicle.sprung_mass_kg=200:500:7 "
+      "--vary ecu.delay_samples=0,1,2,3");
+
   auto* defaults = app.add_subcommand(
       "defaults", "Print a complete, commented scenario with every key, default and unit");
   defaults->footer("Example:\n  airsusp defaults > my.yaml && airsusp run my.yaml");
@@ -276,6 +324,33 @@ int main(int argc, char** argv) {
   try {
     if (defaults->parsed()) {
       std::fputs(airsusp::io::default_scenario_yaml().c_str(), stdout);
+      return 0;
+    }
+    if (robustness->parsed()) {
+      airsusp::experiments::RobustnessOptions options;
+      options.scenario_file = robustness_file;
+      options.overrides = sets;
+      std::stringstream list(robustness_controllers);
+      for (std::string item; std::getline(list, item, ',');) {
+        if (!item.empty()) options.controllers.push_back(item);
+      }
+      options.cases = robustness_cases;
+      options.vary = robustness_vary;
+      options.threads = threads;
+      options.out_dir = robustness_out;
+      options.figures = !no_figures;
+      // Every run's scenario is valid before anything runs or is written.
+      airsusp::experiments::robustness_plan(options);
+      airsusp::app::ProgressBar bar(!quiet);
+      const auto report = airsusp::experiments::run_robustness(
+          options, [&](std::uint64_t done, std::uint64_t total) { bar.update_count(done, total); });
+      bar.finish();
+      if (!quiet) {
+        std::fputs(report.markdown.c_str(), stdout);
+        fmt::print("{} runs in {:.2f} s on {} thread{}; written to {}\n", report.stats.runs,
+                   report.stats.seconds, report.stats.threads, report.stats.threads == 1 ? "" : "s",
+                   robustness_out);
+      }
       return 0;
     }
     if (margins->parsed()) {
@@ -316,6 +391,7 @@ int main(int argc, char** argv) {
       spec.overrides = sets;
       spec.vary = vary;
       spec.distributions = distributions;
+      spec.cases = cases;
       spec.samples = samples;
       spec.seed = seed;
       const auto plan = airsusp::experiments::make_sweep_plan(spec);

@@ -57,6 +57,7 @@ add_library(airsusp_core
   experiments/reproduce.cpp
   experiments/compare.cpp
   experiments/sweep.cpp
+  experiments/robustness.cpp
   ${AIRSUSP_EMBEDDED}
 )
 add_library(airsusp::core ALIAS airsusp_core)

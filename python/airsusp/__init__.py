@@ -284,6 +284,32 @@ def _axis_text(key: str, values: Any) -> str:
     return f"{key}={','.join(texts)}"
 
 
+def _value_text(v: Any) -> str:
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, float):
+        return repr(v)  # shortest text that reads back to the same double
+    return str(v)
+
+
+def _case_list(cases: Any) -> list[str]:
+    """{"name": {"key.path": value, ...}} or ["name:key.path=value,...", ...] as --case texts."""
+    if cases is None:
+        return []
+    if isinstance(cases, str):
+        return [cases]
+    if isinstance(cases, Mapping):
+        texts = []
+        for name, sets in cases.items():
+            if isinstance(sets, Mapping):
+                body = ",".join(f"{k}={_value_text(v)}" for k, v in sets.items())
+            else:
+                body = ",".join(str(x) for x in sets)
+            texts.append(f"{name}:{body}")
+        return texts
+    return [str(c) for c in cases]
+
+
 def _spec_list(items: Any, what: str) -> list[str]:
     if items is None:
         return []
@@ -354,6 +380,7 @@ def sweep(
     vary: Any = None,
     *,
     distributions: Any = None,
+    cases: Any = None,
     samples: int = 1,
     seed: int = 1,
     overrides: Overrides = None,
@@ -370,6 +397,9 @@ def sweep(
             first key changes slowest.
         distributions: {"key.path": "normal(mu,sigma)" | "uniform(a,b)"} or
             ["key.path=normal(mu,sigma)", ...]: keys drawn per sample.
+        cases: named sets of overrides, together one axis "case" that varies slowest:
+            {"heavy": {"vehicle.sprung_mass_kg": 450, "ecu.delay_samples": 1}, ...} or the
+            command line's ["heavy:vehicle.sprung_mass_kg=450,ecu.delay_samples=1", ...].
         samples: random samples per grid point (run r is grid point r // samples).
         seed: of the samples; a sample depends only on (seed, sample index, key).
         overrides: applied to the scenario before the sweep, as ``--set``.
@@ -391,6 +421,7 @@ def sweep(
     spec = dict(_core._sweep_source(load_scenario(scenario, overrides)))
     spec["vary"] = _spec_list(vary, "vary")
     spec["distributions"] = _spec_list(distributions, "distributions")
+    spec["cases"] = _case_list(cases)
     spec["samples"] = int(samples)
     spec["seed"] = int(seed)
     plan = _core._sweep_plan(spec)

@@ -31,6 +31,7 @@ experiments::SweepSpec spec_from(const py::dict& d) {
   spec.overrides = d["overrides"].cast<std::vector<std::string>>();
   spec.vary = d["vary"].cast<std::vector<std::string>>();
   spec.distributions = d["distributions"].cast<std::vector<std::string>>();
+  if (d.contains("cases")) spec.cases = d["cases"].cast<std::vector<std::string>>();
   spec.samples = d["samples"].cast<std::uint64_t>();
   spec.seed = d["seed"].cast<std::uint64_t>();
   return spec;

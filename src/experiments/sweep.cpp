@@ -302,6 +302,55 @@ SweepAxis parse_vary(const std::string& text) {
   return axis;
 }
 
+SweepAxis parse_cases(const std::vector<std::string>& texts) {
+  SweepAxis axis;
+  axis.key = "case";
+  axis.argument = "--case";
+  for (const std::string& text : texts) {
+    auto fail = [&](const std::string& what) -> SweepError {
+      return SweepError(
+          fmt::format("--case {}: {}; expected NAME:key.path=value[,key.path=value...], e.g. "
+                      "heavy:vehicle.sprung_mass_kg=450,ecu.delay_samples=1",
+                      text, what));
+    };
+    const auto colon = text.find(':');
+    if (colon == std::string::npos) throw fail("no ':' after the name");
+    const std::string name = trim(text.substr(0, colon));
+    if (name.empty() || name.find_first_not_of(
+                            "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_.-") !=
+                            std::string::npos) {
+      throw fail(fmt::format("name '{}' is not a plain name (letters, digits, _ . -)", name));
+    }
+    for (const auto& v : axis.values) {
+      if (std::get<std::string>(v) == name)
+        throw fail(fmt::format("name '{}' is given twice", name));
+    }
+    std::vector<io::Override> overrides;
+    const std::string body = trim(text.substr(colon + 1));
+    if (!body.empty()) {
+      for (const std::string& raw : split(body, ',')) {
+        const std::string item = trim(raw);
+        if (item.empty()) throw fail("an empty key=value in the list");
+        io::Override o;
+        try {
+          o = io::parse_override(item);
+        } catch (const io::ScenarioError&) {
+          throw fail(fmt::format("'{}' is not key.path=value", item));
+        }
+        o.path = trim(o.path);
+        for (const auto& earlier : overrides) {
+          if (earlier.path == o.path) throw fail(fmt::format("key {} is set twice", o.path));
+        }
+        overrides.push_back(o);
+      }
+    }
+    axis.values.emplace_back(name);
+    axis.cases.push_back(std::move(overrides));
+    axis.case_arguments.push_back(text);
+  }
+  return axis;
+}
+
 SweepDistribution parse_distribution(const std::string& text) {
   auto fail = [&](const std::string& what) -> SweepError {
     return SweepError(fmt::format("--distribution {}: {}; {}", text, what, kDistributionForms));
@@ -414,8 +463,15 @@ std::vector<std::pair<io::Override, std::string>> labelled_overrides(const Sweep
   std::vector<std::pair<io::Override, std::string>> out;
   const auto idx = grid_indices(plan, run);
   for (std::size_t i = 0; i < plan.axes.size(); ++i) {
-    const std::string v = value_text(plan.axes[i].values[idx[i]]);
-    out.push_back({{plan.axes[i].key, v}, axis_label(plan.axes[i], v)});
+    const SweepAxis& axis = plan.axes[i];
+    if (!axis.cases.empty()) {
+      for (const io::Override& o : axis.cases[idx[i]]) {
+        out.push_back({o, "--case " + axis.case_arguments[idx[i]]});
+      }
+      continue;
+    }
+    const std::string v = value_text(axis.values[idx[i]]);
+    out.push_back({{axis.key, v}, axis_label(axis, v)});
   }
   const std::uint64_t sample = run % plan.samples;
   for (const auto& d : plan.distributions) {
@@ -455,10 +511,14 @@ std::string fingerprint_of(const SweepPlan& plan) {
   h.field("axes");
   for (const auto& a : plan.axes) {
     h.field(a.key);
-    for (const auto& v : a.values) {
+    for (std::size_t i = 0; i < a.values.size(); ++i) {
+      const auto& v = a.values[i];
       std::string tagged(std::holds_alternative<double>(v) ? "n" : "s");
       tagged += value_text(v);
       h.field(tagged);
+      if (!a.cases.empty()) {
+        for (const auto& o : a.cases[i]) h.field("=" + o.path + "=" + o.value);
+      }
     }
     h.field("end");
   }
@@ -504,6 +564,10 @@ SweepPlan make_sweep_plan(const SweepSpec& spec) {
                                    argument, key, it->second));
     }
   };
+  if (!spec.cases.empty()) {
+    plan.axes.push_back(parse_cases(spec.cases));
+    claim("case", "--case");
+  }
   for (const auto& v : spec.vary) {
     plan.axes.push_back(parse_vary(v));
     claim(plan.axes.back().key, "--vary " + v);
@@ -511,6 +575,21 @@ SweepPlan make_sweep_plan(const SweepSpec& spec) {
   for (const auto& d : spec.distributions) {
     plan.distributions.push_back(parse_distribution(d));
     claim(plan.distributions.back().key, "--distribution " + d);
+  }
+  // A key a case sets may be set by other cases, not by an axis or a distribution as well.
+  if (!plan.axes.empty() && !plan.axes.front().cases.empty()) {
+    const SweepAxis& cases = plan.axes.front();
+    for (std::size_t i = 0; i < cases.cases.size(); ++i) {
+      for (const auto& o : cases.cases[i]) {
+        const auto it = given.find(o.path);
+        if (it != given.end() && it->first != "case") {
+          throw SweepError(
+              fmt::format("--case {}: key {} is already varied by {}; give each "
+                          "key one source",
+                          cases.case_arguments[i], o.path, it->second));
+        }
+      }
+    }
   }
   if (spec.samples < 1) throw SweepError("--samples 0: expected a whole number of samples >= 1");
   if (spec.samples > 1 && plan.distributions.empty()) {
@@ -540,13 +619,18 @@ SweepPlan make_sweep_plan(const SweepSpec& spec) {
   const auto first = labelled_overrides(plan, 0);
   load_with(plan, first, run_context(plan, 0, first));
   for (std::size_t i = 0; i < plan.axes.size(); ++i) {
+    // The run with axis i at value j and every other axis at its first: its grid index.
+    std::uint64_t stride = plan.samples;
+    for (std::size_t k = i + 1; k < plan.axes.size(); ++k) stride *= plan.axes[k].values.size();
     for (std::size_t j = 1; j < plan.axes[i].values.size(); ++j) {
-      auto l = first;
-      const std::string v = value_text(plan.axes[i].values[j]);
-      l[i] = {{plan.axes[i].key, v}, axis_label(plan.axes[i], v)};
-      load_with(plan, l, l[i].second);
+      const auto l = labelled_overrides(plan, j * stride);
+      const SweepAxis& axis = plan.axes[i];
+      const std::string label = axis.cases.empty() ? axis_label(axis, value_text(axis.values[j]))
+                                                   : "--case " + axis.case_arguments[j];
+      load_with(plan, l, label);
     }
   }
+  const std::size_t first_distribution = first.size() - plan.distributions.size();
   for (std::size_t d = 0; d < plan.distributions.size(); ++d) {
     const SweepDistribution& dist = plan.distributions[d];
     std::uint64_t lowest = 0, highest = 0;
@@ -565,8 +649,8 @@ SweepPlan make_sweep_plan(const SweepSpec& spec) {
     for (const auto& [s, v] : {std::pair{lowest, lo}, std::pair{highest, hi}}) {
       auto l = first;
       const std::string text = number_text(v);
-      l[plan.axes.size() + d] = {{dist.key, text}, distribution_label(dist, s, text)};
-      load_with(plan, l, l[plan.axes.size() + d].second);
+      l[first_distribution + d] = {{dist.key, text}, distribution_label(dist, s, text)};
+      load_with(plan, l, l[first_distribution + d].second);
     }
   }
   return plan;

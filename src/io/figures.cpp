@@ -60,6 +60,14 @@ std::string gnuplot_script(const std::vector<Figure>& figures,
     add("set xlabel " + quoted(fig.x_label));
     add("set ylabel " + quoted(fig.y_label));
     add(fig.log_x ? "set logscale x" : "unset logscale x");
+    if (!fig.x_tick_labels.empty()) {
+      std::string tics;
+      for (std::size_t i = 0; i < fig.x_tick_labels.size(); ++i) {
+        tics += fmt::format("{}{} {}", i == 0 ? "" : ", ", quoted(fig.x_tick_labels[i]), i + 1);
+      }
+      add("set xtics rotate by -35 noenhanced (" + tics + ")");
+      add(fmt::format("set xrange [0.5:{}.5]", fig.x_tick_labels.size()));
+    }
     std::string plot = "plot ";
     for (std::size_t i = 0; i < fig.series.size(); ++i) {
       const Series& s = fig.series[i];
@@ -71,6 +79,10 @@ std::string gnuplot_script(const std::vector<Figure>& figures,
                           s.scale, style, kColours[i % std::size(kColours)], quoted(s.label));
     }
     add(plot);
+    if (!fig.x_tick_labels.empty()) {
+      add("set xtics autofreq norotate");
+      add("set autoscale x");
+    }
     add("unset output");
   }
   return fmt::to_string(out);

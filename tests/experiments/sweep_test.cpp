@@ -609,3 +609,67 @@ TEST(SweepReportTest, TheParetoFrontHoldsExactlyTheRunsNoOtherBeats) {
 }
 
 }  // namespace
+
+// ---- Cases: named sets of overrides as one axis ------------------------------------------
+
+namespace {
+
+TEST(SweepCases, AreOneAxisOfNamedSetsVaryingSlowest) {
+  SweepSpec spec = small_spec();
+  spec.vary = {"vehicle.damping_N_s_m=800,1200"};
+  spec.cases = {"nominal:", "heavy:vehicle.sprung_mass_kg=400,air_spring.stiffness_N_m=25000"};
+  const SweepPlan plan = make_sweep_plan(spec);
+  ASSERT_EQ(plan.axes.size(), 2u);
+  EXPECT_EQ(plan.axes[0].key, "case");
+  EXPECT_EQ(plan.run_count, 4u);
+  // Run 3: the second case, the second damping.
+  const std::vector<airsusp::io::Override> o = run_overrides(plan, 3);
+  ASSERT_EQ(o.size(), 3u);
+  EXPECT_EQ(o[0].path, "vehicle.sprung_mass_kg");
+  EXPECT_EQ(o[0].value, "400");
+  EXPECT_EQ(o[1].path, "air_spring.stiffness_N_m");
+  EXPECT_EQ(o[2].path, "vehicle.damping_N_s_m");
+  EXPECT_EQ(o[2].value, "1200");
+  EXPECT_EQ(run_overrides(plan, 0).size(), 1u);  // the nominal case sets nothing
+  const airsusp::sim::Scenario s = run_scenario(plan, 3);
+  EXPECT_EQ(s.setup.active.car.sprung_mass_kg, 400.0);
+  EXPECT_EQ(s.setup.active.spring.stiffness_N_m, 25000.0);
+  // The column holds the case's name.
+  const std::vector<std::string> columns = sweep_columns(plan);
+  EXPECT_EQ(columns[2], "case");
+  const std::vector<SweepRow> rows = run_rows(plan, 2);
+  EXPECT_EQ(std::get<std::string>(rows.at(0).values[2]), "heavy");
+  // The fingerprint covers what a case sets, not only its name.
+  SweepSpec other = spec;
+  other.cases[1] = "heavy:vehicle.sprung_mass_kg=410,air_spring.stiffness_N_m=25000";
+  EXPECT_NE(make_sweep_plan(other).fingerprint, plan.fingerprint);
+}
+
+TEST(SweepCases, MalformedCasesAreRefusedNamingThem) {
+  auto message = [](std::vector<std::string> cases, std::vector<std::string> vary = {}) {
+    SweepSpec spec = small_spec();
+    spec.vary = std::move(vary);
+    spec.cases = std::move(cases);
+    return error_of([&] { make_sweep_plan(spec); });
+  };
+  EXPECT_NE(message({"heavy"}).find("--case heavy: no ':' after the name"), std::string::npos);
+  EXPECT_NE(message({"a b:x=1"}).find("name 'a b' is not a plain name"), std::string::npos);
+  EXPECT_NE(message({"a:", "a:"}).find("name 'a' is given twice"), std::string::npos);
+  EXPECT_NE(message({"a:vehicle.sprung_mass_kg=1,vehicle.sprung_mass_kg=2"})
+                .find("key vehicle.sprung_mass_kg is set twice"),
+            std::string::npos);
+  EXPECT_NE(
+      message({"a:vehicle.sprung_mass_kg"}).find("'vehicle.sprung_mass_kg' is not key.path=value"),
+      std::string::npos);
+  EXPECT_NE(message({"a:vehicle.sprung_mass_kg=300"}, {"vehicle.sprung_mass_kg=200,300"})
+                .find("key vehicle.sprung_mass_kg is already varied by --vary"),
+            std::string::npos);
+  // A bad value is the loader's message, naming the case it came from.
+  const std::string bad = message({"ok:", "bad:vehicle.sprung_mass_kg=-1"});
+  EXPECT_NE(bad.find("--case bad:vehicle.sprung_mass_kg=-1: vehicle.sprung_mass_kg: value -1 is "
+                     "out of range"),
+            std::string::npos)
+      << bad;
+}
+
+}  // namespace

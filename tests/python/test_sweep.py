@@ -103,3 +103,17 @@ def test_bad_sweep_raises_the_command_lines_message():
     with pytest.raises(ValueError, match="normal"):
         airsusp.sweep(TEST2, None, distributions={"vehicle.sprung_mass_kg": "normal(1)"},
                       samples=2, overrides=SETS)
+
+
+def test_cases_are_the_command_lines_case_axis(tmp_path):
+    cases = {"nominal": {}, "heavy": {"vehicle.sprung_mass_kg": 400.0}}
+    result = airsusp.sweep(TEST2, cases=cases, overrides=SETS, threads=1)
+    assert list(result["case"]) == ["nominal", "heavy"]
+    run_cli(
+        "sweep", str(TEST2), "--case", "nominal:", "--case", "heavy:vehicle.sprung_mass_kg=400.0",
+        "--set", "systems=active", "--set", "duration_s=1.2",
+        "--out", str(tmp_path / "cli"), "--no-figures", "-q",
+    )
+    assert result.csv() == (tmp_path / "cli" / "sweep.csv").read_text(encoding="utf-8")
+    with pytest.raises(ValueError, match="--case heavy: no ':' after the name"):
+        airsusp.sweep(TEST2, cases=["heavy"], overrides=SETS)

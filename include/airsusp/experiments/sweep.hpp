@@ -44,17 +44,29 @@ struct SweepSpec {
   std::vector<std::string> overrides;      ///< "key.path=value", as `--set`
   std::vector<std::string> vary;           ///< "key.path=a,b,c" or "key.path=START:STOP:N[:log]"
   std::vector<std::string> distributions;  ///< "key.path=normal(mu,sigma)" or "=uniform(a,b)"
-  std::uint64_t samples = 1;               ///< random samples per grid point, ≥ 1
-  std::uint64_t seed = 1;                  ///< of the samples
+  /// "NAME:key.path=value[,key.path=value...]": named sets of overrides, together one axis
+  /// "case" (before the --vary axes, so it varies slowest).
+  std::vector<std::string> cases;
+  std::uint64_t samples = 1;  ///< random samples per grid point, ≥ 1
+  std::uint64_t seed = 1;     ///< of the samples
 };
 
 /// One grid axis: a key and its values. A value is a number (written in its shortest
-/// round-trip form) or a YAML scalar kept as text (e.g. a controller type).
+/// round-trip form) or a YAML scalar kept as text (e.g. a controller type). A case axis
+/// (key "case") holds named sets of overrides instead: value i is the name of case i and
+/// `cases[i]` its overrides, applied together.
 struct SweepAxis {
   std::string key;
   std::vector<std::variant<double, std::string>> values;
-  std::string argument;  ///< as given, for messages
+  std::string argument;                          ///< as given, for messages
+  std::vector<std::vector<io::Override>> cases;  ///< a case axis only
+  std::vector<std::string> case_arguments;       ///< each case as given
 };
+
+/// Parses `--case` arguments ("NAME:key=value[,key=value...]") into one case axis. Throws
+/// SweepError naming the argument when one is malformed, a name is not [A-Za-z0-9_.-]+ or
+/// is given twice, or a case sets a key twice.
+SweepAxis parse_cases(const std::vector<std::string>& texts);
 
 enum class DistributionKind { kNormal, kUniform };
 

@@ -25,6 +25,9 @@ struct Figure {
   std::string y_label;  ///< with unit
   std::vector<Series> series;
   bool log_x = false;  ///< logarithmic x axis
+  /// Names for x = 1, 2, … (categories such as the cases of a robustness study) instead of
+  /// numbers; empty: a numeric axis.
+  std::vector<std::string> x_tick_labels{};
 };
 
 /// Draws every figure into `folder` with one gnuplot process. Each SVG is written under a
