@@ -49,6 +49,7 @@ __all__ = [
     "margins",
     "plot",
     "reproduce",
+    "robustness",
     "run",
     "scenario_yaml",
     "simulate",
@@ -436,3 +437,49 @@ def sweep(
     futures = [executor.submit(_sweep_shard, spec, i, count, per_shard) for i in range(count)]
     return SweepResult(merge_sweep_tables([f.result() for f in futures]))
 
+
+def robustness(
+    scenario: ScenarioSource,
+    controllers: Optional[Sequence[str]] = None,
+    *,
+    cases: Any = None,
+    vary: Any = None,
+    overrides: Overrides = None,
+    threads: int = 0,
+) -> SweepResult:
+    """A scenario's controllers, each designed once from its design model, on perturbed
+    plants, as ``airsusp robustness`` runs them (without writing files).
+
+    Args:
+        scenario: a path, YAML text, a dict or a Scenario (as ``load_scenario``).
+        controllers: controller.type values; None: limited_backstepping, skyhook and lqr.
+        cases: named perturbed plants as ``sweep``'s ``cases``; None: the command line's
+            default cases (nominal, delay 1 and 2 samples, spool 45 and 40 Hz and damping
+            0.5, body 200 and 450 kg, the three together, sensor noise, valve x0.7 and x1.5)
+            unless ``vary`` is given.
+        vary: a grid of perturbations as ``sweep``'s ``vary``.
+        overrides: for every run, as ``--set``.
+
+    Returns:
+        The SweepResult: a row per run with ``case``, ``controller.type``, ``settled`` (1.0
+        when over the last 1.5 s the RMS body acceleration is below 0.02 m/s² and no command
+        sample is within 2 % of the limit), ``design_fingerprint`` (one per controller) and
+        every metric of summary.json.
+    """
+    default_cases, default_controllers = _core._robustness_defaults()
+    chosen = list(controllers) if controllers is not None else default_controllers
+    if not chosen:
+        raise ValueError("controllers: give at least one controller")
+    if cases is None and vary is None:
+        cases = default_cases
+    if isinstance(vary, Mapping):
+        vary_list: Any = {"controller.type": chosen, **vary}
+    else:
+        vary_list = [_axis_text("controller.type", chosen)] + _spec_list(vary, "vary")
+    if overrides is None:
+        sets: Overrides = ["systems=active"]
+    elif isinstance(overrides, Mapping):
+        sets = {**overrides, "systems": "active"}
+    else:
+        sets = [*overrides, "systems=active"]
+    return sweep(scenario, vary_list, cases=cases, overrides=sets, threads=threads)

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "airsusp/experiments/robustness.hpp"
 #include "airsusp/experiments/sweep.hpp"
 #include "bindings.hpp"
 #include "scenario_bindings.hpp"
@@ -122,6 +123,10 @@ the table of the whole sweep, which ``csv()`` writes with the bytes of ``airsusp
             return t;
           }));
 
+  m.def("_robustness_defaults", [] {
+    return py::make_tuple(experiments::default_robustness_cases(),
+                          experiments::default_robustness_controllers());
+  });
   m.def("shard_range", &experiments::shard_range, py::arg("run_count"), py::arg("index"),
         py::arg("count"), R"doc(
 The runs of shard `index` of `count`, as `airsusp sweep --shard index/count` runs them:

@@ -117,3 +117,23 @@ def test_cases_are_the_command_lines_case_axis(tmp_path):
     assert result.csv() == (tmp_path / "cli" / "sweep.csv").read_text(encoding="utf-8")
     with pytest.raises(ValueError, match="--case heavy: no ':' after the name"):
         airsusp.sweep(TEST2, cases=["heavy"], overrides=SETS)
+
+
+def test_robustness_is_the_command_lines_study(tmp_path):
+    sets = {"preset": "realistic", "duration_s": 5.0}
+    cases = {"nominal": {}, "delay_2": {"ecu.delay_samples": 2}}
+    result = airsusp.robustness(TEST2, ["lqr", "skyhook"], cases=cases, overrides=sets)
+    assert list(result["case"]) == ["nominal", "nominal", "delay_2", "delay_2"]
+    assert list(result["controller.type"]) == ["lqr", "skyhook", "lqr", "skyhook"]
+    assert list(result["settled"]) == [1.0] * 4
+    fingerprints = result["design_fingerprint"]
+    assert fingerprints[0] == fingerprints[2] and fingerprints[1] == fingerprints[3]
+    assert fingerprints[0] != fingerprints[1]
+    run_cli(
+        "robustness", str(TEST2), "--set", "preset=realistic", "--set", "duration_s=5.0",
+        "--controllers", "lqr,skyhook", "--case", "nominal:", "--case", "delay_2:ecu.delay_samples=2",
+        "--out", str(tmp_path / "cli"), "--no-figures", "-q",
+    )
+    cli = (tmp_path / "cli" / "robustness.csv").read_text(encoding="utf-8")
+    # The same runs and figures; the plans differ only in how the overrides were spelled.
+    assert cli.splitlines()[1:] == result.csv().splitlines()[1:]
