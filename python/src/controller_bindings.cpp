@@ -119,7 +119,8 @@ Attributes:
 
   py::class_<Controller>(m, "Controller", R"doc(
 The scenario's sampled controller on its own (``controller.type``: backstepping,
-limited_backstepping, skyhook or lqr, with the scenario's parameters and nominal plant), as
+limited_backstepping, skyhook or lqr, with the scenario's parameters, designed from its
+design model: the plant with its ``design:`` section over it), as
 the simulator's ECU builds and runs it: call ``step`` once per sample period with the
 measured state and hold the command it returns until the next call.
 

@@ -177,7 +177,8 @@ LoopMargins loop_margins(const LinearLoop& loop) {
   } else {
     m.disk_margin_Hz = f[peak];
   }
-  m.disk_margin = 2.0 / peak_value;
+  // The disk's guarantee starts from a stable loop: an unstable one tolerates no disk.
+  m.disk_margin = m.stable ? 2.0 / peak_value : 0.0;
   if (m.disk_margin < 2.0) {
     m.disk_gain_margin_dB = to_dB((2.0 + m.disk_margin) / (2.0 - m.disk_margin));
   }

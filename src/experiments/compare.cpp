@@ -7,6 +7,7 @@
 #include <iterator>
 #include <map>
 
+#include "airsusp/analysis/margins.hpp"
 #include "airsusp/experiments/thesis_tests.hpp"
 #include "airsusp/io/atomic_file.hpp"
 #include "airsusp/io/figures.hpp"
@@ -185,8 +186,70 @@ CompareReport compare(const CompareOptions& options, const ProgressFn& progress)
       if (m.status == "ok" && std::isfinite(a_w)) points[controller].push_back({travel, a_w});
     }
   }
-  report.table_markdown = fmt::to_string(md) + fmt::to_string(hidden);
+  // The third table: each controller's stability margins on the first road's car (the
+  // preset's nominal car), from the loop linearised as `airsusp margins` does.
+  fmt::memory_buffer margins;
+  fmt::memory_buffer margins_csv;
+  add(margins, "");
+  add(margins,
+      fmt::format("Stability margins of each sampled loop at the nominal car (`airsusp margins`, "
+                  "{} preset): broken at the valve command, the worse of the valve's two sides.",
+                  options.preset));
+  add(margins, "");
+  add(margins,
+      "| controller | closed loop | gain margin up [dB] | gain margin down [dB] | phase margin "
+      "[°] | delay margin [ms] | disk margin α | lowest damping of a pole |");
+  add(margins, "|---|---|---|---|---|---|---|---|");
+  add(margins_csv,
+      "controller,stable,gain_margin_up_dB,gain_margin_down_dB,phase_margin_deg,delay_margin_ms,"
+      "disk_margin,min_damping,min_damping_Hz");
+  for (const sim::Scenario& s : scenarios) {
+    if (s.name.rfind(cell_name(roads.front().name, ""), 0) != 0) continue;
+    if (std::find(s.systems.begin(), s.systems.end(), sim::SuspensionSystem::kActive) ==
+        s.systems.end()) {
+      continue;
+    }
+    const std::string controller = s.name.substr(cell_name(roads.front().name, "").size());
+    analysis::MarginsReport r;
+    try {
+      r = analysis::margins_report(s.setup_for(sim::SuspensionSystem::kActive));
+    } catch (const analysis::LinearisationError& e) {
+      add(margins, fmt::format("| {} | not linearised: {} | | | | | | |", controller, e.what()));
+      continue;
+    }
+    const analysis::LoopMargins& w = r.worst;
+    const analysis::ClosedLoopPole* least = nullptr;
+    for (const auto& p : w.poles) {
+      if (!least || p.damping < least->damping) least = &p;
+    }
+    const auto db = [](const std::optional<double>& v) {
+      return v ? fmt::format("{:.1f}", *v) : std::string("unbounded");
+    };
+    // An unstable loop has no margin to speak of: only its least damped pole is shown.
+    add(margins,
+        fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} |", controller,
+                    w.stable ? "stable" : "**unstable**",
+                    w.stable ? db(w.gain_margin_up_dB) : "–",
+                    w.stable ? db(w.gain_margin_down_dB) : "–",
+                    w.stable && w.phase_margin_deg ? fmt::format("{:.1f}", *w.phase_margin_deg)
+                                                   : "–",
+                    w.stable && w.delay_margin_s
+                        ? fmt::format("{:.2f}", *w.delay_margin_s * 1e3)
+                        : "–",
+                    w.stable ? fmt::format("{:.3f}", w.disk_margin) : "–",
+                    least ? fmt::format("{:.3f} at {:.1f} Hz", least->damping, least->frequency_Hz)
+                          : std::string("–")));
+    add(margins_csv,
+        fmt::format("{},{},{},{},{},{},{:.10g},{},{}", controller, w.stable ? 1 : 0,
+                    csv_number(w.gain_margin_up_dB), csv_number(w.gain_margin_down_dB),
+                    csv_number(w.phase_margin_deg),
+                    w.delay_margin_s ? fmt::format("{:.10g}", *w.delay_margin_s * 1e3) : "",
+                    w.disk_margin, least ? fmt::format("{:.10g}", least->damping) : "",
+                    least ? fmt::format("{:.10g}", least->frequency_Hz) : ""));
+  }
+  report.table_markdown = fmt::to_string(md) + fmt::to_string(hidden) + fmt::to_string(margins);
   io::write_file_atomically(options.out_dir / "compare.md", report.table_markdown);
+  io::write_file_atomically(options.out_dir / "compare_margins.csv", fmt::to_string(margins_csv));
   io::write_file_atomically(options.out_dir / "compare.csv", fmt::to_string(csv));
 
   if (options.figures) {

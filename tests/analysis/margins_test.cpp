@@ -74,6 +74,7 @@ TEST(Margins, AnUnstableLoopIsReportedUnstableWithItsGainMarginBelowOne) {
   EXPECT_FALSE(m.gain_margin_up_dB);
   ASSERT_TRUE(m.gain_margin_down_dB);
   EXPECT_NEAR(*m.gain_margin_down_dB, -20.0 * std::log10(2.0 / 2.5), 1e-9);
+  EXPECT_EQ(m.disk_margin, 0.0) << "an unstable loop tolerates no disk of perturbations";
 }
 
 sim::Scenario realistic(const std::vector<io::Override>& extra = {}) {

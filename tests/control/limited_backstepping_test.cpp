@@ -17,6 +17,7 @@
 #include <array>
 #include <atomic>
 #include <cmath>
+#include <cstdio>
 #include <cstddef>
 #include <cstdlib>
 #include <functional>
@@ -570,6 +571,11 @@ TEST_F(LimitedBacksteppingTest, CompensationStaysWithinItsIssBounds) {
           << t;
       y = rk4_continuous(plant_, law_, y, band_, t, h, amplitude);
     }
+    std::printf(
+        "ISS bounds, bump amplitude %.3f m: sup |dw| %.1f kN/s, sup |xi3| %.0f N (bound %.0f N), "
+        "sup |xi3| + |d3| %.0f N\n",
+        amplitude, sup_valve_gap / 1e3, peak_xi3, sup_valve_gap / params_.c3_1_s,
+        sup_xi3_plus_filter_gap);
     EXPECT_GT(peak_xi3, 100.0) << "the valve saturated, a = " << amplitude;
     EXPECT_LT(std::fabs(y.s.xi3_N), 1e-3 * peak_xi3)
         << "ξ3 decays after the bump, a = " << amplitude;
@@ -604,6 +610,10 @@ TEST_F(LimitedBacksteppingTest, SampledLoopApproachesTheDesignAtFirstOrder) {
   LimitedBacksteppingController faster(model_, params_, 2.0 * kSampleRate_Hz, no_levelling);
   const SampledRun fine = run_sampled(model_, faster, 0.025, 3.0);
   const double ratio = run.max_lyapunov_m2_s2 / fine.max_lyapunov_m2_s2;
+  std::printf("sampled at 1 kHz: max |v3| %.1f N against max |e3| %.0f N; max V %.2e m2/s2, at "
+              "2 kHz %.2e (ratio %.2f)\n",
+              run.max_abs_v3_N, run.max_abs_e3_N, run.max_lyapunov_m2_s2, fine.max_lyapunov_m2_s2,
+              ratio);
   EXPECT_GT(ratio, 2.5);  // ≈ 4: V of second order, v of first order in dt
   EXPECT_LT(ratio, 6.0);
 }

@@ -153,6 +153,14 @@ TEST(Compare, WritesOneTableAndOnePlot) {
   EXPECT_NE(report.table_markdown.find("What a_w does not show"), std::string::npos);
   EXPECT_EQ(report.table_markdown.find("limit cycle of the command"), std::string::npos)
       << report.table_markdown;
+  // The third table: the margins of each sampled loop at the nominal car, the preset's
+  // default LQR with at least the 6 dB, 40° and 2 ms the robustness issue asks.
+  const auto margins = report.table_markdown.find("Stability margins of each sampled loop");
+  ASSERT_NE(margins, std::string::npos);
+  EXPECT_NE(report.table_markdown.find("| lqr | stable | 11.1 | unbounded | 65.0 | 6.48 |", margins),
+            std::string::npos)
+      << report.table_markdown.substr(margins);
+  EXPECT_TRUE(std::filesystem::exists(options.out_dir / "compare_margins.csv"));
 }
 
 /// The passive car on an ISO 8608 class D road at 90 km/h (3 s, seed 1) lifts its wheel off the
