@@ -227,18 +227,15 @@ CompareReport compare(const CompareOptions& options, const ProgressFn& progress)
     };
     // An unstable loop has no margin to speak of: only its least damped pole is shown.
     add(margins,
-        fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} |", controller,
-                    w.stable ? "stable" : "**unstable**",
-                    w.stable ? db(w.gain_margin_up_dB) : "–",
-                    w.stable ? db(w.gain_margin_down_dB) : "–",
-                    w.stable && w.phase_margin_deg ? fmt::format("{:.1f}", *w.phase_margin_deg)
-                                                   : "–",
-                    w.stable && w.delay_margin_s
-                        ? fmt::format("{:.2f}", *w.delay_margin_s * 1e3)
-                        : "–",
-                    w.stable ? fmt::format("{:.3f}", w.disk_margin) : "–",
-                    least ? fmt::format("{:.3f} at {:.1f} Hz", least->damping, least->frequency_Hz)
-                          : std::string("–")));
+        fmt::format(
+            "| {} | {} | {} | {} | {} | {} | {} | {} |", controller,
+            w.stable ? "stable" : "**unstable**", w.stable ? db(w.gain_margin_up_dB) : "–",
+            w.stable ? db(w.gain_margin_down_dB) : "–",
+            w.stable && w.phase_margin_deg ? fmt::format("{:.1f}", *w.phase_margin_deg) : "–",
+            w.stable && w.delay_margin_s ? fmt::format("{:.2f}", *w.delay_margin_s * 1e3) : "–",
+            w.stable ? fmt::format("{:.3f}", w.disk_margin) : "–",
+            least ? fmt::format("{:.3f} at {:.1f} Hz", least->damping, least->frequency_Hz)
+                  : std::string("–")));
     add(margins_csv,
         fmt::format("{},{},{},{},{},{},{:.10g},{},{}", controller, w.stable ? 1 : 0,
                     csv_number(w.gain_margin_up_dB), csv_number(w.gain_margin_down_dB),

@@ -157,8 +157,9 @@ TEST(Compare, WritesOneTableAndOnePlot) {
   // default LQR with at least the 6 dB, 40° and 2 ms the robustness issue asks.
   const auto margins = report.table_markdown.find("Stability margins of each sampled loop");
   ASSERT_NE(margins, std::string::npos);
-  EXPECT_NE(report.table_markdown.find("| lqr | stable | 11.1 | unbounded | 65.0 | 6.48 |", margins),
-            std::string::npos)
+  EXPECT_NE(
+      report.table_markdown.find("| lqr | stable | 11.1 | unbounded | 65.0 | 6.48 |", margins),
+      std::string::npos)
       << report.table_markdown.substr(margins);
   EXPECT_TRUE(std::filesystem::exists(options.out_dir / "compare_margins.csv"));
 }

@@ -6,10 +6,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -670,6 +672,40 @@ TEST(SweepCases, MalformedCasesAreRefusedNamingThem) {
                      "out of range"),
             std::string::npos)
       << bad;
+}
+
+}  // namespace
+
+namespace {
+
+TEST(SweepDesign, ASweepOverThePlantsBodyMassKeepsOneControllerDesign) {
+  // The body mass is a key of the design model: varied, it perturbs the plant and leaves the
+  // LQR as designed for the file's car, so every row carries the same fingerprint; varying the
+  // design's own mass gives one design per value.
+  SweepSpec spec;
+  spec.scenario_yaml = thesis_text("test2_bump_5cm.yaml");
+  spec.origin = "test2";
+  spec.overrides = {"preset=realistic", "systems=active", "duration_s=0.2"};
+  spec.vary = {"vehicle.sprung_mass_kg=200,290,450"};
+  const SweepPlan plan = make_sweep_plan(spec);
+  const SweepTable table = run_sweep_table(plan, {0, plan.run_count});
+  const auto column = std::find(table.columns.begin(), table.columns.end(), "design_fingerprint") -
+                      table.columns.begin();
+  ASSERT_EQ(table.rows.size(), 3u);
+  const std::string first = std::get<std::string>(table.rows[0].values[column]);
+  EXPECT_EQ(first.size(), 16u);
+  for (const SweepRow& row : table.rows) {
+    EXPECT_EQ(std::get<std::string>(row.values[column]), first);
+  }
+  spec.vary = {"design.vehicle.sprung_mass_kg=200,290,450"};
+  const SweepPlan designs = make_sweep_plan(spec);
+  const SweepTable redesigned = run_sweep_table(designs, {0, designs.run_count});
+  std::set<std::string> fingerprints;
+  for (const SweepRow& row : redesigned.rows) {
+    fingerprints.insert(std::get<std::string>(row.values[column]));
+  }
+  EXPECT_EQ(fingerprints.size(), 3u);
+  EXPECT_EQ(fingerprints.count(first), 1u) << "the file's own car is the 290 kg design";
 }
 
 }  // namespace
