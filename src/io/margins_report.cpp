@@ -137,7 +137,18 @@ std::string margins_text(const sim::Scenario& scenario, const analysis::MarginsR
           ? fmt::format("spool {:.4g} Hz, damping {:.3g}", s.valve_drive.natural_frequency_Hz,
                         s.valve_drive.damping_ratio)
           : std::string("no spool lag"));
-  out += "  loop broken at the valve command; both sides of the valve (charging, venting)\n\n";
+  out += "  loop broken at the valve command; both sides of the valve (charging, venting)\n";
+  if (s.valve_drive.dead_band_V > 0.0) {
+    out += fmt::format(
+        "  note: the valve drive's dead band of {:.3g} V is taken as its slope beyond it (1): "
+        "inside it small commands do not reach the valve, which no linearisation shows\n",
+        s.valve_drive.dead_band_V);
+  }
+  if (s.ecu.noise_position_m > 0.0 || s.ecu.noise_velocity_m_s > 0.0 ||
+      s.ecu.noise_pressure_Pa > 0.0) {
+    out += "  note: sensor noise does not enter the linearisation\n";
+  }
+  out += "\n";
   out += fmt::format("| {:<22} | {:<24} | {:<24} |\n", "", "charging", "venting");
   out += fmt::format("|{:-<24}|{:-<26}|{:-<26}|\n", "", "", "");
   auto row = [&](const std::string& name, const std::string& c, const std::string& v) {

@@ -1314,6 +1314,13 @@ Scenario read_tree(YAML::Node root, const std::string& origin,
                                "runs in continuous time)",
                                control::to_string(scenario.setup.controller.type)));
   }
+  // A design that assumes a delay carries a predictor whose memory is sized once.
+  if (!prefix.empty() && scenario.setup.ecu.delay_samples > control::kMaxDesignDelaySamples) {
+    reader.fail_at("ecu.delay_samples",
+                   fmt::format("value {} is out of range for a design model; accepted [0, {}] "
+                               "(the memory of the predictor a designed delay needs)",
+                               scenario.setup.ecu.delay_samples, control::kMaxDesignDelaySamples));
+  }
   if (scenario.setup.spool_dynamics && !scenario.setup.ecu.sampled) {
     reader.fail_at("valve.spool_dynamics",
                    "value true needs ecu.sampled: true (the spool lag is integrated between "

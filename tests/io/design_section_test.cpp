@@ -133,6 +133,9 @@ TEST(DesignSection, BadDesignKeysAreRefusedNamingThem) {
             "range; accepted (0, inf) m^2");
   EXPECT_EQ(error_of(realistic, {{"design", "3"}}).rfind("--set design=3: expected design.", 0),
             0u);
+  EXPECT_EQ(error_of(realistic + "design:\n  ecu: {delay_samples: 65}\n"),
+            "s.yaml:4:24: design.ecu.delay_samples: value 65 is out of range for a design model; "
+            "accepted [0, 64] (the memory of the predictor a designed delay needs)");
 }
 
 TEST(DesignSection, AControllerThatCannotBeDesignedIsRefusedAtLoad) {
