@@ -66,6 +66,7 @@ std::string gnuplot_script(const std::vector<Figure>& figures,
         tics += fmt::format("{}{} {}", i == 0 ? "" : ", ", quoted(fig.x_tick_labels[i]), i + 1);
       }
       add("set xtics rotate by -35 noenhanced (" + tics + ")");
+      add("set key outside right top box opaque");  // categories fill the whole width
       add(fmt::format("set xrange [0.5:{}.5]", fig.x_tick_labels.size()));
     }
     std::string plot = "plot ";
@@ -82,6 +83,7 @@ std::string gnuplot_script(const std::vector<Figure>& figures,
     if (!fig.x_tick_labels.empty()) {
       add("set xtics autofreq norotate");
       add("set autoscale x");
+      add("set key top right box opaque");
     }
     add("unset output");
   }
