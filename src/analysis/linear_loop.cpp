@@ -256,37 +256,32 @@ LinearLoop linearise_loop(const sim::RunSetup& setup, ValveSide side) {
     loop.controller_inversion_V_kg_s = ratio;
   }
 
-  // The open loop broken at the valve command: z = (x, y_{k−1}, …, y_{k−d}, ξ).
+  // The open loop broken at the valve command, without the delay: z = (x, ξ), the law fed
+  // y_k. The delay, the same d samples on every measured channel of a loop with one input,
+  // is the factor z^{−d} of L; in the closed loop it is a chain of d past commands.
   const int d = loop.delay_samples;
-  const int size = n + kMeasured * d + m;
-  const int delay0 = n;
-  const int xi0 = n + kMeasured * d;
-  Eigen::MatrixXd measure = Eigen::MatrixXd::Zero(kMeasured, size);  // y_{k−d} from z
-  if (d == 0) {
-    measure.leftCols(kMeasured) = Eigen::MatrixXd::Identity(kMeasured, kMeasured);
-  } else {
-    measure.block(0, delay0 + kMeasured * (d - 1), kMeasured, kMeasured) =
-        Eigen::MatrixXd::Identity(kMeasured, kMeasured);
-  }
+  const int size = n + m;
   loop.open_a = Eigen::MatrixXd::Zero(size, size);
   loop.open_a.topLeftCorner(n, n) = loop.plant_ad;
-  if (d > 0) {
-    loop.open_a.block(delay0, 0, kMeasured, kMeasured) =
-        Eigen::MatrixXd::Identity(kMeasured, kMeasured);
-    for (int i = 1; i < d; ++i) {
-      loop.open_a.block(delay0 + kMeasured * i, delay0 + kMeasured * (i - 1), kMeasured,
-                        kMeasured) = Eigen::MatrixXd::Identity(kMeasured, kMeasured);
-    }
-  }
   if (m > 0) {
-    loop.open_a.block(xi0, 0, m, size) += loop.controller_b * measure;
-    loop.open_a.block(xi0, xi0, m, m) += loop.controller_a;
+    loop.open_a.block(n, 0, m, kMeasured) = loop.controller_b;
+    loop.open_a.block(n, n, m, m) = loop.controller_a;
   }
   loop.open_b = Eigen::VectorXd::Zero(size);
   loop.open_b.head(n) = loop.plant_bd;
-  loop.open_c = loop.controller_inversion_V_kg_s * (loop.controller_d * measure);
-  if (m > 0) loop.open_c.segment(xi0, m) += loop.controller_inversion_V_kg_s * loop.controller_c;
-  loop.closed_a = loop.open_a + loop.open_b * loop.open_c;
+  loop.open_c = Eigen::RowVectorXd::Zero(size);
+  loop.open_c.head(kMeasured) = loop.controller_inversion_V_kg_s * loop.controller_d;
+  if (m > 0) loop.open_c.segment(n, m) = loop.controller_inversion_V_kg_s * loop.controller_c;
+  // Closed: (z, w_1, …, w_d) with w_i = u_c of i samples ago and the plant driven by w_d.
+  loop.closed_a = Eigen::MatrixXd::Zero(size + d, size + d);
+  if (d == 0) {
+    loop.closed_a = loop.open_a + loop.open_b * loop.open_c;
+  } else {
+    loop.closed_a.topLeftCorner(size, size) = loop.open_a;
+    loop.closed_a.block(0, size + d - 1, size, 1) = loop.open_b;
+    loop.closed_a.block(size, 0, 1, size) = loop.open_c;
+    for (int i = 1; i < d; ++i) loop.closed_a(size + i, size + i - 1) = 1.0;
+  }
   return loop;
 }
 
@@ -296,7 +291,9 @@ std::complex<double> loop_response(const LinearLoop& loop, double frequency_Hz) 
   const Eigen::MatrixXcd shifted =
       z * Eigen::MatrixXcd::Identity(n, n) - loop.open_a.cast<std::complex<double>>();
   const Eigen::VectorXcd x = shifted.partialPivLu().solve(loop.open_b.cast<std::complex<double>>());
-  return -(loop.open_c.cast<std::complex<double>>() * x)(0);
+  const std::complex<double> delay =
+      std::polar(1.0, -2.0 * M_PI * frequency_Hz * loop.sample_period_s * loop.delay_samples);
+  return -(loop.open_c.cast<std::complex<double>>() * x)(0) * delay;
 }
 
 }  // namespace airsusp::analysis

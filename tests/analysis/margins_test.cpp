@@ -140,19 +140,63 @@ TEST(LinearLoop, TheLqrLinearisesToItsOwnGain) {
   EXPECT_NEAR(loop.controller_b(0, 4), 0.0, 1e-9);
 }
 
-TEST(LinearLoop, ADelayAddsItsLineToTheLoop) {
-  const sim::Scenario s = realistic({{"ecu.delay_samples", "3"}});
-  const LinearLoop loop =
-      linearise_loop(s.setup_for(sim::SuspensionSystem::kActive), ValveSide::kCharging);
-  EXPECT_EQ(loop.open_a.rows(), 7 + 5 * 3 + loop.controller_states);
-  // Three samples late: the response to an impulse at the command reaches the law's output
-  // no sooner than the fourth sample (the hold gives the first, the delay three more).
-  Eigen::VectorXd z = loop.open_b;
-  for (int k = 1; k <= 3; ++k) {
-    EXPECT_EQ(loop.open_c.dot(z), 0.0) << k;
-    z = loop.open_a * z;
+TEST(LinearLoop, ADelayIsTheFactorZToTheMinusDAndItsChainInTheClosedLoop) {
+  const sim::Scenario nominal = realistic();
+  const sim::Scenario late = realistic({{"ecu.delay_samples", "3"}});
+  const LinearLoop l0 =
+      linearise_loop(nominal.setup_for(sim::SuspensionSystem::kActive), ValveSide::kCharging);
+  const LinearLoop l3 =
+      linearise_loop(late.setup_for(sim::SuspensionSystem::kActive), ValveSide::kCharging);
+  const int size = 7 + l0.controller_states;
+  EXPECT_EQ(l3.open_a.rows(), size) << "the open loop is the undelayed one";
+  EXPECT_EQ(l3.closed_a.rows(), size + 3);
+  for (double hz : {0.1, 1.5, 9.0, 28.0, 85.0, 400.0}) {
+    const std::complex<double> expected =
+        loop_response(l0, hz) * std::polar(1.0, -2.0 * kPi * hz * 3e-3);
+    EXPECT_LT(std::abs(loop_response(l3, hz) - expected), 1e-12 * std::abs(expected)) << hz;
   }
-  EXPECT_NE(loop.open_c.dot(z), 0.0);
+  // The closed loop's poles are those of three delays on each of the five measurements
+  // (the realisation the simulator's ECU has), but for poles at z = 0.
+  const int n = 7;
+  const int m = l0.controller_states;
+  const int big = n + 15 + m;
+  Eigen::MatrixXd f = Eigen::MatrixXd::Zero(big, big);
+  f.topLeftCorner(n, n) = l0.plant_ad;
+  f.block(n, 0, 5, 5) = Eigen::MatrixXd::Identity(5, 5);
+  f.block(n + 5, n, 10, 10) = Eigen::MatrixXd::Identity(10, 10);
+  Eigen::MatrixXd seen = Eigen::MatrixXd::Zero(5, big);
+  seen.block(0, n + 10, 5, 5) = Eigen::MatrixXd::Identity(5, 5);
+  f.block(n + 15, 0, m, big) += l0.controller_b * seen;
+  f.block(n + 15, n + 15, m, m) += l0.controller_a;
+  Eigen::RowVectorXd h = l0.controller_inversion_V_kg_s * (l0.controller_d * seen);
+  h.segment(n + 15, m) += l0.controller_inversion_V_kg_s * l0.controller_c;
+  Eigen::VectorXd g = Eigen::VectorXd::Zero(big);
+  g.head(n) = l0.plant_bd;
+  LinearLoop measured = l3;
+  measured.closed_a = f + g * h;
+  // Poles at z = 0 (defective chains) scatter by rounding into rings of radius up to
+  // eps^(1/chain length): those within 1e-3 are compared by count.
+  auto resolved = [](const LoopMargins& lm) {
+    std::vector<std::complex<double>> out;
+    int near_origin = 0;
+    for (const auto& p : lm.poles) {
+      if (std::abs(p.z) > 1e-3) {
+        out.push_back(p.z);
+      } else {
+        near_origin += p.z.imag() > 0.0 ? 2 : 1;
+      }
+    }
+    return std::pair{out, near_origin + lm.poles_at_origin};
+  };
+  const auto [a, a_origin] = resolved(loop_margins(l3));
+  const auto [b, b_origin] = resolved(loop_margins(measured));
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) EXPECT_LT(std::abs(a[i] - b[i]), 1e-9) << i;
+  EXPECT_EQ(b_origin - a_origin, 15 - 3);
+  // A long delay stays a small problem: the frequency response is the undelayed loop's.
+  const sim::Scenario very_late = realistic({{"ecu.delay_samples", "300"}});
+  const MarginsReport r = margins_report(very_late.setup_for(sim::SuspensionSystem::kActive));
+  EXPECT_FALSE(r.worst.stable);
 }
 
 TEST(LinearLoop, AContinuousLoopIsRefusedSayingWhy) {

@@ -3,7 +3,8 @@
 From the blocks the C++ exports (the continuous plant, the controller linearised by finite
 differences and its valve inversion) this file recomputes, its own way:
  - the zero-order hold (scipy.signal.cont2discrete);
- - the loop broken at the valve command, assembled here with a delay line of its own, and
+ - the loop broken at the valve command, assembled here with a delay line of its own (on
+   the five measurements, where the C++ delays the one command), and
    its frequency response as the product of the controller's and the plant's transfer
    functions, L(z) = −(1/G̃) (Dc + Cc (zI − Ac)⁻¹ Bc) z^{−d} C (zI − Ad)⁻¹ Bd;
  - the closed-loop poles (numpy.linalg.eigvals) and every margin: crossings on a dense
@@ -352,10 +353,13 @@ def test_the_loop_assembled_here_is_the_cpps_and_its_response_the_product(case: 
     b = blocks(loop)
     f, g, h = assemble(b)
     assert f.shape == (b.n + MEASURED * b.d + b.m,) * 2
-    # The same products of the same blocks: equal to rounding (measured: equal bit for bit).
-    np.testing.assert_allclose(np.array(loop["open_a"]), f, rtol=1e-14, atol=0)
-    np.testing.assert_allclose(np.array(loop["open_b"]), g, rtol=1e-14, atol=0)
-    np.testing.assert_allclose(np.array(loop["open_c"]), h, rtol=1e-14, atol=0)
+    # The C++'s open loop is the undelayed one (its delay is the factor z^−d): the same
+    # products of the same blocks as this assembly without the delay line, equal to rounding
+    # (measured: equal bit for bit).
+    f0, g0, h0 = assemble(Blocks(**{**b.__dict__, "d": 0}))
+    np.testing.assert_allclose(np.array(loop["open_a"]), f0, rtol=1e-14, atol=0)
+    np.testing.assert_allclose(np.array(loop["open_b"]), g0, rtol=1e-14, atol=0)
+    np.testing.assert_allclose(np.array(loop["open_c"]), h0, rtol=1e-14, atol=0)
     # −h (zI − F)⁻¹ g against the transfer functions' product: measured ≤ 1.2e-12 apart.
     hz = np.array([1e-3, 0.1, 1.5, 9.0, 27.0, 85.0, 300.0, 499.0])
     state_space = np.array(
@@ -374,12 +378,13 @@ def test_closed_loop_poles_are_the_eigenvalues_of_the_loop_assembled_here(case: 
     assert cpp["spectral_radius"] == pytest.approx(np.max(np.abs(mine)), abs=1e-12)
     assert cpp["stable"] is bool(np.max(np.abs(mine)) < 1.0) is True
     # Poles at z ≈ 0 (the delay line's, defective) split by rounding into a ring of radius
-    # ~ sqrt(eps): compared by count. The C++ lists one of each conjugate pair.
+    # ~ sqrt(eps): compared by count. The C++ lists one of each conjugate pair. Its closed
+    # loop delays the one command, d states, where this one delays the five measurements.
     listed = [complex(p["z_real"], p["z_imag"]) for p in cpp["poles"]]
     near_origin = cpp["poles_at_origin"] + sum(
         2 if z.imag > 0 else 1 for z in listed if abs(z) <= 1e-3
     )
-    assert near_origin == np.sum(np.abs(mine) <= 1e-3)
+    assert near_origin == np.sum(np.abs(mine) <= 1e-3) - (MEASURED - 1) * b.d
     resolved = [z for z in listed if abs(z) > 1e-3]
     upper = mine[(np.abs(mine) > 1e-3) & (mine.imag >= 0)]
     assert len(resolved) == len(upper)

@@ -13,7 +13,8 @@ namespace airsusp::io {
 
 /// The report as JSON: scenario, controller, design_fingerprint, the plant's and the
 /// design's body mass, the ECU, "worst" and per side ("charging", "venting") the margins
-/// and poles, and under "loops" each side's linearised blocks (matrices as lists of rows).
+/// and poles, and under "loops" each side's linearised blocks (matrices as lists of rows;
+/// open_a/b/c the loop without its delay: L(z) = −h (zI − F)⁻¹ g z^{−d}).
 nlohmann::ordered_json margins_json(const sim::Scenario& scenario,
                                     const analysis::MarginsReport& report);
 
