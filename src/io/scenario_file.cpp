@@ -591,7 +591,8 @@ Section<Scenario> scenario_schema() {
       number<S>("levelling_time_s", "s",
                 "levelling time: the sampled laws (limited_backstepping, skyhook, lqr) learn "
                 "the static pressure by integrating the travel; inf: the first measurement",
-                positive(), [](S& s) -> double& { return s.setup.controller.levelling_time_s; }),
+                open_closed(0, kInf),
+                [](S& s) -> double& { return s.setup.controller.levelling_time_s; }),
   };
 
   Section<S> limited{
@@ -928,6 +929,32 @@ std::string child_path(const std::string& prefix, const std::string& key) {
                                                 : "; known keys here: " + join(known)));
 }
 
+/// Refuses a key given twice in one mapping, anywhere in the tree: YAML leaves which copy
+/// counts to the reader, and the plant and the design model would each read one.
+void reject_duplicate_keys(const Reader& reader, const YAML::Node& node, const std::string& path) {
+  if (node.IsSequence()) {
+    for (std::size_t i = 0; i < node.size(); ++i) {
+      reject_duplicate_keys(reader, node[i], fmt::format("{}[{}]", path, i));
+    }
+    return;
+  }
+  if (!node.IsMap()) return;
+  std::map<std::string, YAML::Mark> seen;
+  for (const auto& item : node) {
+    if (!item.first.IsScalar()) continue;
+    const std::string key = item.first.Scalar();
+    const std::string child = path.empty() ? key : path + "." + key;
+    const auto [it, fresh] = seen.emplace(key, item.first.Mark());
+    if (!fresh) {
+      reader.fail(child, item.first,
+                  fmt::format("key given twice in one mapping (first at line {}); give each key "
+                              "once",
+                              it->second.line + 1));
+    }
+    reject_duplicate_keys(reader, item.second, child);
+  }
+}
+
 /// Reads a mapping into fields of T; `extra` handles keys outside the schema (returns
 /// false when it does not know the key either).
 template <class T>
@@ -1221,6 +1248,7 @@ Scenario read_tree(YAML::Node root, const std::string& origin,
     } catch (const YAML::Exception& e) {
       throw ScenarioError(fmt::format("--set {}: malformed value: {}", text, e.msg));
     }
+    reject_duplicate_keys(Reader("--set " + text, {}), value, o.path);
     if (!root.IsMap()) break;
     // Walk the key path; body_force[i] indexes the list of forces.
     YAML::Node node = root;
@@ -1328,9 +1356,19 @@ Scenario read_tree(YAML::Node root, const std::string& origin,
   }
 
   if (scenario.spring_characteristic == "double_convoluted") {
-    a.spring_table =
-        std::make_shared<physics::TabulatedAirSpring>(physics::default_double_convoluted_table(
-            a.spring.effective_area_m2, a.spring.static_volume_m3, scenario.spring_table_stroke_m));
+    try {
+      a.spring_table =
+          std::make_shared<physics::TabulatedAirSpring>(physics::default_double_convoluted_table(
+              a.spring.effective_area_m2, a.spring.static_volume_m3,
+              scenario.spring_table_stroke_m));
+    } catch (const std::invalid_argument& e) {
+      reader.fail_at(
+          "air_spring.static_volume_m3",
+          fmt::format("the double_convoluted table of air_spring.effective_area_m2 = {} m^2, "
+                      "static_volume_m3 = {} m^3 and table_stroke_m = {} m cannot be built: {}",
+                      a.spring.effective_area_m2, a.spring.static_volume_m3,
+                      scenario.spring_table_stroke_m, e.what()));
+    }
   } else if (scenario.spring_characteristic == "table") {
     if (scenario.spring_table_file.empty()) {
       reader.fail_at("air_spring.characteristic",
@@ -1528,6 +1566,7 @@ Scenario read_scenario(YAML::Node root, YAML::Node design_root, const std::strin
                        const std::vector<Override>& overrides) {
   if (!root || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
   if (!design_root || design_root.IsNull()) design_root = YAML::Node(YAML::NodeType::Map);
+  reject_duplicate_keys(Reader(origin, {}), root, "");
   std::vector<TreeOverride> plant_overrides;
   std::vector<TreeOverride> design_overrides;
   for (const Override& o : overrides) {

@@ -191,9 +191,14 @@ std::vector<SummaryTable> summary_tables(const std::vector<SummaryEntry>& entrie
     auto window_rms = [](const SummaryEntry* e) {
       if (!e) return std::string("–");
       const metrics::FinalWindow& w = e->metrics.final_window;
-      return fmt::format("{:.3f} m/s²{}", w.rms_body_accel_m_s2, w.settled ? " (settled)" : "");
+      // A run shorter than the window (one that ended early) is measured over all of it.
+      const std::string over = w.window_s < metrics::kFinalWindow_s * (1.0 - 1e-9)
+                                   ? fmt::format(" over its {:.2f} s", w.window_s)
+                                   : std::string();
+      return fmt::format("{:.3f} m/s²{}{}", w.rms_body_accel_m_s2, over,
+                         w.settled ? " (settled)" : "");
     };
-    const double window_s = (a ? a : p) ? (a ? a : p)->metrics.final_window.window_s : 0.0;
+    const double window_s = metrics::kFinalWindow_s;
     SummaryRow settling{fmt::format("RMS body acceleration over the final {:.1f} s", window_s),
                         window_rms(p), window_rms(a), "", std::nullopt};
     if (comparable) {

@@ -66,6 +66,26 @@ int command_reversals(std::span<const double> command_V, double hysteresis_V) {
   return reversals;
 }
 
+std::optional<double> input_oscillation_Hz(std::span<const double> t_s, std::span<const double> x,
+                                           double from_s, double to_s, double still) {
+  const auto first =
+      static_cast<std::size_t>(std::lower_bound(t_s.begin(), t_s.end(), from_s) - t_s.begin());
+  const auto last =
+      static_cast<std::size_t>(std::upper_bound(t_s.begin(), t_s.end(), to_s) - t_s.begin());
+  if (last <= first + 1 || !(to_s > from_s)) return std::nullopt;
+  const auto [lo, hi] = std::minmax_element(x.begin() + static_cast<long>(first),
+                                            x.begin() + static_cast<long>(last));
+  if (!(*hi - *lo > still)) return std::nullopt;
+  double mean = 0.0;
+  for (std::size_t i = first; i < last; ++i) mean += x[i];
+  mean /= static_cast<double>(last - first);
+  std::vector<double> centred(x.begin() + static_cast<long>(first),
+                              x.begin() + static_cast<long>(last));
+  for (double& v : centred) v -= mean;
+  const int reversals = command_reversals(centred, 0.1 * (*hi - *lo));
+  return reversals / (2.0 * (to_s - from_s));
+}
+
 double time_at_limit_s(std::span<const double> t_s, std::span<const double> request_V,
                        std::span<const double> command_V, double max_command_V) {
   const double at_limit = max_command_V * (1.0 - 1e-9);

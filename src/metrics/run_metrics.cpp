@@ -238,7 +238,10 @@ RunMetrics compute_metrics(const sim::RunResult& result, const MetricsContext& c
     const std::size_t n = t.size() - first;
     w.rms_body_accel_m_s2 = rms(std::span<const double>(t.data() + first, n),
                                 std::span<const double>(accel.data() + first, n));
-    w.settled = w.rms_body_accel_m_s2 < kSettledRms_m_s2;
+    // Settled says something only of a run that ended as expected of a whole window long.
+    const bool whole =
+        end - t.front() >= kFinalWindow_s * (1.0 - 1e-9) && result.status == sim::RunStatus::kOk;
+    w.settled = whole && w.rms_body_accel_m_s2 < kSettledRms_m_s2;
     if (active_trace) {
       const auto& u = trace.column("u_V");
       w.max_abs_u_V = max_abs(std::vector<double>(u.begin() + static_cast<long>(first), u.end()));
@@ -290,6 +293,21 @@ RunMetrics compute_metrics(const sim::RunResult& result, const MetricsContext& c
             ? command_reversals(u, kReversalHysteresisFraction * context.max_command_V) / span
             : 0.0;
     m.limit_cycle = find_limit_cycle(t, u, context.max_command_V);
+    if (m.limit_cycle) {
+      // A command that cycles at the frequency the road or a body force oscillates at over the
+      // same stretch follows that input: a forced response, no limit cycle.
+      const LimitCycle& c = *m.limit_cycle;
+      const double to = c.start_s + c.duration_s;
+      for (const auto& [column, still] :
+           {std::pair{"road_m", 1e-6}, std::pair{"body_force_N", 1e-3}}) {
+        if (!trace.has(column)) continue;
+        const auto f = input_oscillation_Hz(t, trace.column(column), c.start_s, to, still);
+        if (f && std::fabs(*f - c.frequency_Hz) <= 0.25 * c.frequency_Hz) {
+          m.limit_cycle.reset();
+          break;
+        }
+      }
+    }
     const std::vector<double> closed(t.size(), 0.0);
     const AirMasses air =
         air_masses(t, flow, trace.has("valve_V") ? trace.column("valve_V") : closed);

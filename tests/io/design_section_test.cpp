@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -150,6 +151,56 @@ TEST(DesignSection, AControllerThatCannotBeDesignedIsRefusedAtLoad) {
   // The same car as the plant alone is a perturbation the loader accepts.
   EXPECT_NO_THROW(load(std::string(kRealistic) + "controller: {type: skyhook}\n",
                        {{"vehicle.sprung_mass_kg", "450"}}));
+}
+
+TEST(DesignSection, ASpringTableThatCannotBeBuiltIsABadValueNamingItsKeys) {
+  // The realistic preset's double_convoluted table needs the volume to stay positive over
+  // its stroke: a small V0 is bad input (file, line and key), not a failure of the program.
+  const std::string realistic(kRealistic);
+  const std::string plant = error_of(realistic + "air_spring: {static_volume_m3: 0.0007}\n");
+  EXPECT_EQ(plant.rfind("s.yaml:3:32: air_spring.static_volume_m3: the double_convoluted table of "
+                        "air_spring.effective_area_m2 = 0.0075 m^2, static_volume_m3 = 0.0007 m^3 "
+                        "and table_stroke_m = 0.1 m cannot be built",
+                        0),
+            0u)
+      << plant;
+  const std::string design =
+      error_of(realistic + "design: {air_spring: {static_volume_m3: 0.0007}}\n");
+  EXPECT_NE(design.find("design.air_spring.static_volume_m3: the double_convoluted table"),
+            std::string::npos)
+      << design;
+}
+
+TEST(DesignSection, LevellingCanBeSwitchedOffWithAnInfiniteTime) {
+  for (const char* value : {"inf", ".inf"}) {
+    const sim::Scenario s = load(kRealistic, {{"controller.levelling_time_s", value}});
+    EXPECT_TRUE(std::isinf(s.setup.controller.levelling_time_s)) << value;
+  }
+  EXPECT_NE(
+      error_of(kRealistic, {{"controller.levelling_time_s", "0"}}).find("accepted (0, inf] s"),
+      std::string::npos);
+}
+
+TEST(DesignSection, AKeyGivenTwiceIsRefusedWhereverItStands) {
+  // YAML leaves the copy that counts to the reader: the plant and the design model read one
+  // each, so a second section would have perturbed the plant against the design silently.
+  const std::string realistic(kRealistic);
+  EXPECT_EQ(error_of(realistic + "valve: {max_area_m2: 3e-5}\nvalve: {max_area_m2: 6e-5}\n"),
+            "s.yaml:4:1: valve: key given twice in one mapping (first at line 3); give each key "
+            "once");
+  EXPECT_EQ(error_of(realistic + "vehicle:\n  sprung_mass_kg: 290\n  sprung_mass_kg: 300\n"),
+            "s.yaml:5:3: vehicle.sprung_mass_kg: key given twice in one mapping (first at line "
+            "4); give each key once");
+  EXPECT_EQ(error_of("name: t\npreset: realistic\npreset: thesis\n"),
+            "s.yaml:3:1: preset: key given twice in one mapping (first at line 2); give each key "
+            "once");
+  EXPECT_EQ(error_of(realistic +
+                     "design: {ecu: {delay_samples: 1}}\ndesign: {ecu: {delay_samples: 2}}\n"),
+            "s.yaml:4:1: design: key given twice in one mapping (first at line 3); give each key "
+            "once");
+  EXPECT_NE(error_of(realistic, {{"vehicle", "{sprung_mass_kg: 1, sprung_mass_kg: 2}"}})
+                .find("vehicle.sprung_mass_kg: key given twice"),
+            std::string::npos);
 }
 
 }  // namespace

@@ -300,6 +300,50 @@ TEST(RunMetrics, ALimitCycleOfTheCommandIsWarnedOf) {
   EXPECT_TRUE(c.warnings.empty());
 }
 
+TEST(RunMetrics, ACommandThatFollowsAnOscillatingRoadIsNoLimitCycle) {
+  // The same 20 Hz swing of the command, once on a flat road (a limit cycle of the loop) and
+  // once on a road that oscillates at 20 Hz (a forced response: the law follows the road).
+  auto with_road = [](double road_amplitude_m) {
+    return synthetic_run(SuspensionSystem::kActive, grid(3.0), [=](double t) {
+      const double u = 3.0 * std::sin(2.0 * kPi * 20.0 * t);
+      return Signals{{"u_V", u},
+                     {"u_request_V", u},
+                     {"pressure_Pa_abs", 5e5},
+                     {"road_m", road_amplitude_m * std::sin(2.0 * kPi * 20.0 * t + 0.3)}};
+    });
+  };
+  const RunMetrics free = compute_metrics(with_road(0.0));
+  ASSERT_TRUE(free.limit_cycle);
+  EXPECT_NEAR(free.limit_cycle->frequency_Hz, 20.0, 0.5);
+  const RunMetrics forced = compute_metrics(with_road(0.003));
+  EXPECT_FALSE(forced.limit_cycle);
+  for (const std::string& w : forced.warnings) {
+    EXPECT_EQ(w.find("limit cycle"), std::string::npos) << w;
+  }
+  // A road at another frequency forces nothing at 20 Hz.
+  const auto other = synthetic_run(SuspensionSystem::kActive, grid(3.0), [](double t) {
+    const double u = 3.0 * std::sin(2.0 * kPi * 20.0 * t);
+    return Signals{
+        {"u_V", u}, {"pressure_Pa_abs", 5e5}, {"road_m", 0.003 * std::sin(2.0 * kPi * 3.0 * t)}};
+  });
+  EXPECT_TRUE(compute_metrics(other).limit_cycle);
+}
+
+TEST(RunMetrics, ARunShorterThanTheWindowOrEndedEarlyHasNotSettled) {
+  const auto still = [](double duration_s, sim::RunStatus status) {
+    sim::RunResult r = synthetic_run(SuspensionSystem::kActive, grid(duration_s), [](double) {
+      return Signals{{"pressure_Pa_abs", 5e5}};
+    });
+    r.status = status;
+    return compute_metrics(r);
+  };
+  EXPECT_TRUE(still(2.0, sim::RunStatus::kOk).final_window.settled);
+  const RunMetrics short_run = still(0.3, sim::RunStatus::kOk);
+  EXPECT_NEAR(short_run.final_window.window_s, 0.3, 1e-12);
+  EXPECT_FALSE(short_run.final_window.settled) << "0.3 s say nothing of settling";
+  EXPECT_FALSE(still(2.0, sim::RunStatus::kActuatorLimit).final_window.settled);
+}
+
 TEST(RunMetrics, PassiveRunsHaveNoActuatorFigures) {
   const auto run = synthetic_run(SuspensionSystem::kPassive, grid(0.2), [](double t) {
     return Signals{{"body_accel_m_s2", t}};

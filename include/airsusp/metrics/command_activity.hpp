@@ -63,4 +63,12 @@ std::optional<LimitCycle> find_limit_cycle(std::span<const double> t_s,
                                            std::span<const double> command_V, double max_command_V,
                                            const LimitCycleCriteria& criteria = {});
 
+/// The frequency at which an input x (the road's height, a body force) oscillates over the
+/// samples of [from_s, to_s] [Hz]: its reversals about its mean there, with a hysteresis of
+/// a fifth of its half range, per twice the interval; none where it does not move (range at
+/// most `still`, in x's unit). A command that cycles at the frequency of such an input
+/// follows it: a forced response, not a limit cycle.
+std::optional<double> input_oscillation_Hz(std::span<const double> t_s, std::span<const double> x,
+                                           double from_s, double to_s, double still);
+
 }  // namespace airsusp::metrics

@@ -33,9 +33,9 @@ MetricsContext table_a1_metrics_context();
 /// system it runs), umax from its valve, the default strokes.
 MetricsContext metrics_context_for(const sim::RunSetup& setup);
 
-/// The final window of a run, where "settled" is judged: a run has settled when the body's
-/// RMS acceleration there is below kSettledRms_m_s2 and no command sample comes within
-/// 2 % of umax (kSettledCommandFraction).
+/// The final window of a run, where "settled" is judged: a run has settled when it ended ok
+/// and lasted the whole window, the body's RMS acceleration there is below kSettledRms_m_s2,
+/// and no command sample comes within 2 % of umax (kSettledCommandFraction).
 inline constexpr double kFinalWindow_s = 1.5;
 inline constexpr double kSettledRms_m_s2 = 0.02;
 inline constexpr double kSettledCommandFraction = 0.98;
