@@ -183,6 +183,18 @@ LoopMargins loop_margins(const LinearLoop& loop) {
     m.disk_gain_margin_dB = to_dB((2.0 + m.disk_margin) / (2.0 - m.disk_margin));
   }
   m.disk_phase_margin_deg = 2.0 * std::atan(0.5 * m.disk_margin) * 180.0 / kPi;
+  if (!m.stable) {
+    // A margin is how far a stable loop is from instability: an unstable loop has none.
+    // Its crossovers stay listed, for a diagnosis.
+    m.gain_margin_up_dB.reset();
+    m.gain_margin_up_Hz.reset();
+    m.gain_margin_down_dB.reset();
+    m.gain_margin_down_Hz.reset();
+    m.phase_margin_deg.reset();
+    m.phase_margin_Hz.reset();
+    m.delay_margin_s.reset();
+    m.delay_margin_Hz.reset();
+  }
   return m;
 }
 

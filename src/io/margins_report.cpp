@@ -106,6 +106,15 @@ ordered_json margins_json(const sim::Scenario& scenario, const analysis::Margins
   j["design_fingerprint"] = r.design_fingerprint;
   j["plant_sprung_mass_kg"] = scenario.setup.active.car.sprung_mass_kg;
   j["design_sprung_mass_kg"] = design.plant.car.sprung_mass_kg;
+  j["plant_max_area_m2"] = scenario.setup.active.valve.max_area_m2;
+  j["design_max_area_m2"] = design.plant.valve.max_area_m2;
+  j["design_ecu_rate_Hz"] = design.sample_rate_Hz;
+  j["design_delay_samples"] = design.delay_samples;
+  j["design_spool_natural_frequency_Hz"] =
+      design.spool ? ordered_json(design.spool->natural_frequency_Hz) : ordered_json(nullptr);
+  j["design_spool_damping_ratio"] =
+      design.spool ? ordered_json(design.spool->damping_ratio) : ordered_json(nullptr);
+  j["notes"] = margins_notes(scenario);
   j["ecu_rate_Hz"] = scenario.setup.ecu.sample_rate_Hz;
   j["delay_samples"] = scenario.setup.ecu.delay_samples;
   j["spool_natural_frequency_Hz"] =
@@ -121,6 +130,29 @@ ordered_json margins_json(const sim::Scenario& scenario, const analysis::Margins
   return j;
 }
 
+std::vector<std::string> margins_notes(const sim::Scenario& scenario) {
+  const sim::RunSetup& s = scenario.setup;
+  std::vector<std::string> notes;
+  if (s.valve_drive.dead_band_V > 0.0) {
+    notes.push_back(fmt::format(
+        "the valve drive's dead band of {:.3g} V is taken as its slope beyond it (1): inside it "
+        "small commands do not reach the valve, which no linearisation shows",
+        s.valve_drive.dead_band_V));
+  }
+  if (s.ecu.noise_position_m > 0.0 || s.ecu.noise_velocity_m_s > 0.0 ||
+      s.ecu.noise_pressure_Pa > 0.0) {
+    notes.emplace_back("sensor noise does not enter the linearisation");
+  }
+  const control::DesignModel design = sim::design_model_of(s);
+  if (design.sample_rate_Hz != s.ecu.sample_rate_Hz) {
+    notes.push_back(
+        fmt::format("the controller is designed for {:.4g} Hz and runs at the ECU's {:.4g} Hz (set "
+                    "design.ecu.sample_rate_Hz too to design it for that rate)",
+                    design.sample_rate_Hz, s.ecu.sample_rate_Hz));
+  }
+  return notes;
+}
+
 std::string margins_text(const sim::Scenario& scenario, const analysis::MarginsReport& r) {
   const sim::RunSetup& s = scenario.setup;
   const control::DesignModel design = sim::design_model_of(s);
@@ -128,26 +160,25 @@ std::string margins_text(const sim::Scenario& scenario, const analysis::MarginsR
   out += fmt::format("{}: the {} controller (design {}) on the plant linearised at rest\n",
                      scenario.name, r.controller,
                      r.design_fingerprint.empty() ? "-" : r.design_fingerprint);
+  auto spool = [](const std::optional<physics::SpoolParams>& sp) {
+    return sp ? fmt::format("spool {:.4g} Hz, damping {:.3g}", sp->natural_frequency_Hz,
+                            sp->damping_ratio)
+              : std::string("no spool lag");
+  };
+  const std::optional<physics::SpoolParams> plant_spool =
+      s.spool_dynamics && s.ecu.sampled ? std::optional(s.valve_drive) : std::nullopt;
   out += fmt::format(
-      "  plant: body {:.4g} kg (design {:.4g} kg), ECU {:.4g} Hz with {} sample{} of delay, "
+      "  plant:  body {:.4g} kg, valve {:.4g} m^2, ECU {:.4g} Hz with {} sample{} of delay, "
       "{}\n",
-      s.active.car.sprung_mass_kg, design.plant.car.sprung_mass_kg, s.ecu.sample_rate_Hz,
-      s.ecu.delay_samples, s.ecu.delay_samples == 1 ? "" : "s",
-      s.spool_dynamics
-          ? fmt::format("spool {:.4g} Hz, damping {:.3g}", s.valve_drive.natural_frequency_Hz,
-                        s.valve_drive.damping_ratio)
-          : std::string("no spool lag"));
+      s.active.car.sprung_mass_kg, s.active.valve.max_area_m2, s.ecu.sample_rate_Hz,
+      s.ecu.delay_samples, s.ecu.delay_samples == 1 ? "" : "s", spool(plant_spool));
+  out += fmt::format(
+      "  design: body {:.4g} kg, valve {:.4g} m^2, ECU {:.4g} Hz with {} sample{} of delay, "
+      "{}\n",
+      design.plant.car.sprung_mass_kg, design.plant.valve.max_area_m2, design.sample_rate_Hz,
+      design.delay_samples, design.delay_samples == 1 ? "" : "s", spool(design.spool));
   out += "  loop broken at the valve command; both sides of the valve (charging, venting)\n";
-  if (s.valve_drive.dead_band_V > 0.0) {
-    out += fmt::format(
-        "  note: the valve drive's dead band of {:.3g} V is taken as its slope beyond it (1): "
-        "inside it small commands do not reach the valve, which no linearisation shows\n",
-        s.valve_drive.dead_band_V);
-  }
-  if (s.ecu.noise_position_m > 0.0 || s.ecu.noise_velocity_m_s > 0.0 ||
-      s.ecu.noise_pressure_Pa > 0.0) {
-    out += "  note: sensor noise does not enter the linearisation\n";
-  }
+  for (const std::string& note : margins_notes(scenario)) out += "  note: " + note + "\n";
   out += "\n";
   out += fmt::format("| {:<22} | {:<24} | {:<24} |\n", "", "charging", "venting");
   out += fmt::format("|{:-<24}|{:-<26}|{:-<26}|\n", "", "", "");
@@ -157,22 +188,26 @@ std::string margins_text(const sim::Scenario& scenario, const analysis::MarginsR
   const auto& c = r.charging;
   const auto& v = r.venting;
   row("closed loop", c.stable ? "stable" : "UNSTABLE", v.stable ? "stable" : "UNSTABLE");
-  row("gain margin up", db_text(c.gain_margin_up_dB, c.gain_margin_up_Hz),
-      db_text(v.gain_margin_up_dB, v.gain_margin_up_Hz));
-  row("gain margin down", db_text(c.gain_margin_down_dB, c.gain_margin_down_Hz),
-      db_text(v.gain_margin_down_dB, v.gain_margin_down_Hz));
+  // An unstable loop has no margin: its rows say so rather than "none" (unbounded).
+  const auto or_unstable = [](const analysis::LoopMargins& m, std::string text) {
+    return m.stable ? text : std::string("– (unstable)");
+  };
+  row("gain margin up", or_unstable(c, db_text(c.gain_margin_up_dB, c.gain_margin_up_Hz)),
+      or_unstable(v, db_text(v.gain_margin_up_dB, v.gain_margin_up_Hz)));
+  row("gain margin down", or_unstable(c, db_text(c.gain_margin_down_dB, c.gain_margin_down_Hz)),
+      or_unstable(v, db_text(v.gain_margin_down_dB, v.gain_margin_down_Hz)));
   auto phase = [](const analysis::LoopMargins& m) {
     return m.phase_margin_deg
                ? fmt::format("{:.1f}° at {:.1f} Hz", *m.phase_margin_deg, *m.phase_margin_Hz)
                : std::string("none");
   };
-  row("phase margin", phase(c), phase(v));
+  row("phase margin", or_unstable(c, phase(c)), or_unstable(v, phase(v)));
   auto delay = [](const analysis::LoopMargins& m) {
     return m.delay_margin_s
                ? fmt::format("{:.2f} ms at {:.1f} Hz", *m.delay_margin_s * 1e3, *m.delay_margin_Hz)
                : std::string("none");
   };
-  row("delay margin", delay(c), delay(v));
+  row("delay margin", or_unstable(c, delay(c)), or_unstable(v, delay(v)));
   auto disk = [](const analysis::LoopMargins& m) {
     return fmt::format("{:.3f}: {} {:.1f}°", m.disk_margin,
                        m.disk_gain_margin_dB ? fmt::format("±{:.1f} dB", *m.disk_gain_margin_dB)
@@ -182,13 +217,20 @@ std::string margins_text(const sim::Scenario& scenario, const analysis::MarginsR
   row("disk margin", disk(c), disk(v));
 
   const analysis::LoopMargins& w = r.worst;
-  out += fmt::format(
-      "\nworst of both: gain {} up, {} down; phase {}; delay {}; disk {}\n",
-      w.gain_margin_up_dB ? fmt::format("{:.1f} dB", *w.gain_margin_up_dB) : "unbounded",
-      w.gain_margin_down_dB ? fmt::format("{:.1f} dB", *w.gain_margin_down_dB) : "unbounded",
-      w.phase_margin_deg ? fmt::format("{:.1f}°", *w.phase_margin_deg) : "none",
-      w.delay_margin_s ? fmt::format("{:.2f} ms", *w.delay_margin_s * 1e3) : "none",
-      fmt::format("{:.3f}", w.disk_margin));
+  if (!w.stable) {
+    out += fmt::format(
+        "\nworst of both: the closed loop is UNSTABLE (spectral radius {:.4f}): no margin; the "
+        "poles with negative damping below grow\n",
+        w.spectral_radius);
+  } else {
+    out += fmt::format(
+        "\nworst of both: gain {} up, {} down; phase {}; delay {}; disk {}\n",
+        w.gain_margin_up_dB ? fmt::format("{:.1f} dB", *w.gain_margin_up_dB) : "unbounded",
+        w.gain_margin_down_dB ? fmt::format("{:.1f} dB", *w.gain_margin_down_dB) : "unbounded",
+        w.phase_margin_deg ? fmt::format("{:.1f}°", *w.phase_margin_deg) : "none",
+        w.delay_margin_s ? fmt::format("{:.2f} ms", *w.delay_margin_s * 1e3) : "none",
+        fmt::format("{:.3f}", w.disk_margin));
+  }
   const analysis::LoopMargins& p = c.spectral_radius >= v.spectral_radius ? c : v;
   out += fmt::format("\nclosed-loop poles ({} side), s-plane equivalents:\n", to_string(p.side));
   out += "| frequency [Hz] | damping | s [1/s] |\n|---|---|---|\n";

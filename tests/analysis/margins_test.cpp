@@ -66,15 +66,20 @@ TEST(Margins, OfADiscreteIntegratorMatchTheClosedForm) {
   EXPECT_NEAR(m.poles[0].damping, 1.0, 1e-12);
 }
 
-TEST(Margins, AnUnstableLoopIsReportedUnstableWithItsGainMarginBelowOne) {
-  // a = 2.5: the closed loop z = −1.5 is outside the circle; the crossover at θ = π is at
-  // the gain 2/a < 1: the loop is stable only for gains below 0.8.
+TEST(Margins, AnUnstableLoopIsReportedUnstableWithNoMargin) {
+  // a = 2.5: the closed loop z = −1.5 is outside the circle (the loop is stable only for
+  // gains below 0.8, the phase crossover at θ = π). A margin is a stable loop's distance from
+  // instability: none is given, only the poles and the crossovers.
   const LoopMargins m = loop_margins(integrator_loop(2.5, 1e-3));
   EXPECT_FALSE(m.stable);
+  EXPECT_NEAR(m.spectral_radius, 1.5, 1e-12);
   EXPECT_FALSE(m.gain_margin_up_dB);
-  ASSERT_TRUE(m.gain_margin_down_dB);
-  EXPECT_NEAR(*m.gain_margin_down_dB, -20.0 * std::log10(2.0 / 2.5), 1e-9);
+  EXPECT_FALSE(m.gain_margin_down_dB);
+  EXPECT_FALSE(m.phase_margin_deg);
+  EXPECT_FALSE(m.delay_margin_s);
   EXPECT_EQ(m.disk_margin, 0.0) << "an unstable loop tolerates no disk of perturbations";
+  ASSERT_EQ(m.phase_crossovers_Hz.size(), 1u);
+  EXPECT_NEAR(m.phase_crossovers_Hz[0], 500.0, 1e-6);
 }
 
 sim::Scenario realistic(const std::vector<io::Override>& extra = {}) {

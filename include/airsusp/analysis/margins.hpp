@@ -7,8 +7,12 @@
 ///    the phase crossovers (L(e^{jωT}) real and negative: k = −1 / L), the nearest above 1
 ///    (up) and below 1 (down), in dB; none where no crossover bounds that direction;
 ///  - phase margin at the gain crossovers (|L| = 1): 180° + ∠L wrapped into (−180°, 180°],
-///    the one nearest zero; the delay margin, the smallest lag that closes the gap at any
-///    crossover, (∠L + 180° mod 360°) / ω_c;
+///    the one nearest zero — the smallest phase change that puts L on −1 there, positive a
+///    lag, negative a lead (a stable loop with several crossovers can have a negative one:
+///    a lead of that much destabilises it); the delay margin, the smallest lag that closes
+///    the gap at any crossover, (∠L + 180° mod 360°) / ω_c;
+///  - none of these for an unstable closed loop (a margin is a stable loop's distance from
+///    instability): only its poles and crossovers;
 ///  - the balanced disk margin (Seiler, Packard and Gahinet, IEEE Control Systems 40(5),
 ///    2020): α = 1 / max_ω |S − ½| = 2 / max_ω |(1 − L) / (1 + L)|, the loop tolerating any
 ///    simultaneous gain and phase change in the disk through [(2 − α)/(2 + α),

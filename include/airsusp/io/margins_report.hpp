@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "airsusp/analysis/margins.hpp"
 #include "airsusp/sim/scenario.hpp"
@@ -17,6 +18,10 @@ namespace airsusp::io {
 /// open_a/b/c the loop without its delay: L(z) = −h (zI − F)⁻¹ g z^{−d}).
 nlohmann::ordered_json margins_json(const sim::Scenario& scenario,
                                     const analysis::MarginsReport& report);
+
+/// What the linearisation leaves out for this scenario, one sentence each (a dead band,
+/// sensor noise, a design rate other than the ECU's).
+std::vector<std::string> margins_notes(const sim::Scenario& scenario);
 
 /// The report as text: what was linearised, the margins of both sides and of the worse,
 /// and the closed-loop poles of the worse side.
