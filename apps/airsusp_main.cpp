@@ -301,9 +301,10 @@ int main(int argc, char** argv) {
   robustness->add_flag("-q,--quiet", quiet, "Print nothing but errors; no progress bar");
   robustness->footer(
       "Keys set by a case or --vary are the plant's: the controller stays designed for the "
-      "design model\n(the scenario's plant and its design: section). Default cases: nominal, "
-      "ECU delay 1 and 2 samples,\nspool 45 and 40 Hz and damping 0.5, body 200 and 450 kg, "
-      "delay 1 + spool 45 Hz + 450 kg, sensor noise,\nvalve area x0.7 and x1.5.\n\n"
+      "design model\n(the scenario's plant and its design: section). Default cases, from the "
+      "scenario's own car: nominal, ECU\ndelay 1 and 2 samples, spool 45 and 40 Hz and damping "
+      "0.5, the body at 200/290 and 450/290 of its\nmass (200 and 450 kg for the thesis' car), "
+      "delay 1 + spool 45 Hz + the heavy body, sensor noise,\nvalve area x0.7 and x1.5.\n\n"
       "Examples:\n"
       "  airsusp robustness scenarios/test2_bump_5cm.yaml --set preset=realistic --set "
       "duration_s=5\n"
@@ -331,8 +332,11 @@ int main(int argc, char** argv) {
       options.scenario_file = robustness_file;
       options.overrides = sets;
       std::stringstream list(robustness_controllers);
-      for (std::string item; std::getline(list, item, ',');) {
-        if (!item.empty()) options.controllers.push_back(item);
+      for (std::string item; std::getline(list, item, ',');) options.controllers.push_back(item);
+      if (robustness->count("--controllers") > 0 && options.controllers.empty()) {
+        throw airsusp::experiments::SweepError(
+            "--controllers: an empty list; give at least one of limited_backstepping, skyhook, "
+            "lqr, backstepping");
       }
       options.cases = robustness_cases;
       options.vary = robustness_vary;

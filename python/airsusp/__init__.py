@@ -304,8 +304,13 @@ def _case_list(cases: Any) -> list[str]:
         for name, sets in cases.items():
             if isinstance(sets, Mapping):
                 body = ",".join(f"{k}={_value_text(v)}" for k, v in sets.items())
+            elif isinstance(sets, (list, tuple)) and all(isinstance(x, str) for x in sets):
+                body = ",".join(sets)
             else:
-                body = ",".join(str(x) for x in sets)
+                raise ValueError(
+                    f"cases[{name!r}]: expected a mapping {{'key.path': value}} or a list of "
+                    f"'key.path=value' strings, not {type(sets).__name__}"
+                )
             texts.append(f"{name}:{body}")
         return texts
     return [str(c) for c in cases]
@@ -466,20 +471,27 @@ def robustness(
         sample is within 2 % of the limit), ``design_fingerprint`` (one per controller) and
         every metric of summary.json.
     """
-    default_cases, default_controllers = _core._robustness_defaults()
-    chosen = list(controllers) if controllers is not None else default_controllers
-    if not chosen:
-        raise ValueError("controllers: give at least one controller")
-    if cases is None and vary is None:
-        cases = default_cases
-    if isinstance(vary, Mapping):
-        vary_list: Any = {"controller.type": chosen, **vary}
-    else:
-        vary_list = [_axis_text("controller.type", chosen)] + _spec_list(vary, "vary")
     if overrides is None:
         sets: Overrides = ["systems=active"]
     elif isinstance(overrides, Mapping):
         sets = {**overrides, "systems": "active"}
     else:
         sets = [*overrides, "systems=active"]
+    default_cases, default_controllers = _core._robustness_defaults(load_scenario(scenario, sets))
+    if isinstance(controllers, str):
+        controllers = [controllers]
+    chosen = list(controllers) if controllers is not None else default_controllers
+    if not chosen:
+        raise ValueError("controllers: give at least one controller")
+    for i, c in enumerate(chosen):
+        if c in chosen[:i]:
+            raise ValueError(f"controllers: {c} is given twice; give each controller once")
+    if cases is not None and len(cases) == 0:
+        raise ValueError("cases: give at least one case, or None for the default cases")
+    if cases is None and vary is None:
+        cases = default_cases
+    if isinstance(vary, Mapping):
+        vary_list: Any = {"controller.type": chosen, **vary}
+    else:
+        vary_list = [_axis_text("controller.type", chosen)] + _spec_list(vary, "vary")
     return sweep(scenario, vary_list, cases=cases, overrides=sets, threads=threads)

@@ -123,8 +123,8 @@ the table of the whole sweep, which ``csv()`` writes with the bytes of ``airsusp
             return t;
           }));
 
-  m.def("_robustness_defaults", [] {
-    return py::make_tuple(experiments::default_robustness_cases(),
+  m.def("_robustness_defaults", [](const LoadedScenario& scenario) {
+    return py::make_tuple(experiments::default_robustness_cases(scenario.scenario),
                           experiments::default_robustness_controllers());
   });
   m.def("shard_range", &experiments::shard_range, py::arg("run_count"), py::arg("index"),

@@ -5,31 +5,40 @@
 #include <algorithm>
 #include <chrono>
 #include <map>
+#include <sstream>
 #include <variant>
 
 #include "airsusp/io/atomic_file.hpp"
 #include "airsusp/io/figures.hpp"
+#include "airsusp/io/scenario_file.hpp"
 
 namespace airsusp::experiments {
 
-const std::vector<std::string>& default_robustness_cases() {
-  static const std::vector<std::string> cases = {
+std::vector<std::string> default_robustness_cases(const sim::Scenario& nominal) {
+  // Relative to the scenario's own car: the body at 200/290 and 450/290 of its mass (200 and
+  // 450 kg for the thesis' 290 kg), the valve at 0.7 and 1.5 times its area.
+  const double mass = nominal.setup.active.car.sprung_mass_kg;
+  const double light = mass * 200.0 / 290.0;
+  const double heavy = mass * 450.0 / 290.0;
+  const double area = nominal.setup.active.valve.max_area_m2;
+  const std::string heavy_name = fmt::format("body_{:.0f}kg", heavy);
+  return {
       "nominal:",
       "delay_1:ecu.delay_samples=1",
       "delay_2:ecu.delay_samples=2",
       "spool_45Hz:valve.spool_natural_frequency_Hz=45",
       "spool_40Hz:valve.spool_natural_frequency_Hz=40",
       "spool_damping_0.5:valve.spool_damping_ratio=0.5",
-      "body_200kg:vehicle.sprung_mass_kg=200",
-      "body_450kg:vehicle.sprung_mass_kg=450",
-      "delay_1.spool_45Hz.450kg:ecu.delay_samples=1,valve.spool_natural_frequency_Hz=45,"
-      "vehicle.sprung_mass_kg=450",
+      fmt::format("body_{:.0f}kg:vehicle.sprung_mass_kg={}", light, light),
+      fmt::format("{}:vehicle.sprung_mass_kg={}", heavy_name, heavy),
+      fmt::format("delay_1.spool_45Hz.{}:ecu.delay_samples=1,valve.spool_natural_frequency_Hz=45,"
+                  "vehicle.sprung_mass_kg={}",
+                  heavy_name, heavy),
       "sensor_noise:ecu.noise_position_m=0.0005,ecu.noise_velocity_m_s=0.005,"
       "ecu.noise_pressure_bar=0.005",
-      "valve_x0.7:valve.max_area_m2=2.1e-05",
-      "valve_x1.5:valve.max_area_m2=4.5e-05",
+      fmt::format("valve_x0.7:valve.max_area_m2={}", area * 0.7),
+      fmt::format("valve_x1.5:valve.max_area_m2={}", area * 1.5),
   };
-  return cases;
 }
 
 const std::vector<std::string>& default_robustness_controllers() {
@@ -92,16 +101,55 @@ SweepPlan robustness_plan(const RobustnessOptions& options) {
   spec.scenario_file = options.scenario_file;
   spec.overrides = options.overrides;
   spec.overrides.push_back("systems=active");
-  spec.cases = options.cases;
-  if (spec.cases.empty() && options.vary.empty()) spec.cases = default_robustness_cases();
   const std::vector<std::string>& controllers =
       options.controllers.empty() ? default_robustness_controllers() : options.controllers;
-  if (controllers.empty()) throw SweepError("--controllers: give at least one controller");
+  for (std::size_t i = 0; i < controllers.size(); ++i) {
+    if (controllers[i].empty()) throw SweepError("--controllers: an empty name in the list");
+    for (std::size_t j = 0; j < i; ++j) {
+      if (controllers[i] == controllers[j]) {
+        throw SweepError(fmt::format("--controllers: {} is given twice; give each controller once",
+                                     controllers[i]));
+      }
+    }
+  }
+  spec.cases = options.cases;
+  if (spec.cases.empty() && options.vary.empty()) {
+    // The defaults follow the scenario's own car (as every run loads it).
+    std::vector<io::Override> sets;
+    for (const auto& o : spec.overrides) sets.push_back(io::parse_override(o));
+    spec.cases = default_robustness_cases(io::load_scenario_file(options.scenario_file, sets));
+  }
+  // A case perturbs the plant: the design is the scenario's (--set design.* for every run).
+  for (const std::string& c : spec.cases) {
+    const auto colon = c.find(':');
+    if (colon == std::string::npos) continue;  // the sweep's parser says what is wrong
+    std::stringstream items(c.substr(colon + 1));
+    for (std::string item; std::getline(items, item, ',');) {
+      const auto start = item.find_first_not_of(' ');
+      if (start != std::string::npos && item.compare(start, 7, "design.") == 0) {
+        throw SweepError(fmt::format(
+            "--case {}: {} is a key of the design model; a robustness study runs each "
+            "controller designed once on perturbed plants: set the design for every run with "
+            "--set {}",
+            c, item.substr(start, item.find('=') - start), item.substr(start)));
+      }
+    }
+  }
   spec.vary.push_back("controller.type=" + join(controllers, ","));
   spec.vary.insert(spec.vary.end(), options.vary.begin(), options.vary.end());
-  SweepPlan plan = make_sweep_plan(spec);
-  validate_sweep_runs(plan, {0, plan.run_count}, options.threads);
-  return plan;
+  try {
+    SweepPlan plan = make_sweep_plan(spec);
+    validate_sweep_runs(plan, {0, plan.run_count}, options.threads);
+    return plan;
+  } catch (const io::ScenarioError& e) {
+    // The controllers' axis is the --controllers the user gave, not a --vary of theirs.
+    std::string message = e.what();
+    const std::string axis = "--vary controller.type=" + join(controllers, ",");
+    for (auto at = message.find(axis); at != std::string::npos; at = message.find(axis)) {
+      message.replace(at, axis.size(), "--controllers " + join(controllers, ","));
+    }
+    throw SweepError(message);
+  }
 }
 
 RobustnessReport run_robustness(const RobustnessOptions& options, const SweepProgressFn& progress) {
@@ -200,6 +248,20 @@ RobustnessReport run_robustness(const RobustnessOptions& options, const SweepPro
   report.markdown = md;
   io::write_file_atomically(options.out_dir / "robustness.md", md);
 
+  // The figures of an earlier study in this folder go: what is there is this study's.
+  {
+    std::error_code ec;
+    const std::filesystem::path folder = options.out_dir / "figures";
+    if (std::filesystem::is_directory(folder, ec)) {
+      for (const auto& entry : std::filesystem::directory_iterator(folder, ec)) {
+        const std::string name = entry.path().filename().string();
+        if (name.rfind("robustness_", 0) == 0 &&
+            (entry.path().extension() == ".svg" || entry.path().extension() == ".csv")) {
+          std::filesystem::remove(entry.path(), ec);
+        }
+      }
+    }
+  }
   if (options.figures && !labels.empty()) {
     // One data file per controller: case index, then the four figures.
     const std::filesystem::path folder = options.out_dir / "figures";

@@ -816,6 +816,12 @@ class Reader {
       if (it != overridden_.end()) return "--set " + it->second;
       if (p.find('.') == std::string::npos) break;
     }
+    // A section that an override made (--set foo.bar=1 makes foo): that override.
+    const auto below = overridden_.lower_bound(path + ".");
+    if (below != overridden_.end() && below->first.rfind(path + ".", 0) == 0 &&
+        node.Mark().line < 0) {
+      return "--set " + below->second;
+    }
     const YAML::Mark mark = node.Mark();
     if (mark.line < 0) return origin_;
     return fmt::format("{}:{}:{}", origin_, mark.line + 1, mark.column + 1);

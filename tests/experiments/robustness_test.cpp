@@ -90,4 +90,88 @@ TEST(Robustness, AVaryGridReplacesTheDefaultCasesAndBadInputWritesNothing) {
   EXPECT_FALSE(fs::exists(options.out_dir));
 }
 
+TEST(Robustness, TheDefaultCasesFollowTheScenariosOwnCar) {
+  // The thesis' car: 200 and 450 kg, a valve of 0.7 and 1.5 times 3e-5 m^2.
+  RobustnessOptions options;
+  options.scenario_file = kTest2;
+  options.overrides = {"preset=realistic"};
+  const SweepPlan thesis = robustness_plan(options);
+  const SweepAxis& cases = thesis.axes.front();
+  ASSERT_EQ(cases.key, "case");
+  const auto value_of = [&](const std::string& name, const std::string& key) -> std::string {
+    for (std::size_t i = 0; i < cases.values.size(); ++i) {
+      if (std::get<std::string>(cases.values[i]) != name) continue;
+      for (const auto& o : cases.cases[i]) {
+        if (o.path == key) return o.value;
+      }
+    }
+    return "(none)";
+  };
+  EXPECT_EQ(value_of("body_200kg", "vehicle.sprung_mass_kg"), "200");
+  EXPECT_EQ(value_of("body_450kg", "vehicle.sprung_mass_kg"), "450");
+  EXPECT_NEAR(std::stod(value_of("valve_x0.7", "valve.max_area_m2")), 2.1e-5, 1e-18);
+  // A car with a larger valve and body gets cases relative to its own.
+  options.overrides = {"preset=realistic", "valve.max_area_m2=6e-5", "vehicle.sprung_mass_kg=580"};
+  const SweepPlan own = robustness_plan(options);
+  const SweepAxis& own_cases = own.axes.front();
+  bool light = false;
+  for (std::size_t i = 0; i < own_cases.values.size(); ++i) {
+    const std::string name = std::get<std::string>(own_cases.values[i]);
+    if (name == "body_400kg") light = true;
+    if (name == "valve_x1.5") {
+      EXPECT_NEAR(std::stod(own_cases.cases[i].front().value), 9e-5, 1e-17);
+    }
+  }
+  EXPECT_TRUE(light) << "200/290 of 580 kg";
+}
+
+TEST(Robustness, RefusesWhatAStudyOfOneDesignCannotMean) {
+  RobustnessOptions options;
+  options.scenario_file = kTest2;
+  options.overrides = {"preset=realistic"};
+  auto message = [&](RobustnessOptions o) {
+    try {
+      robustness_plan(o);
+    } catch (const airsusp::io::ScenarioError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  };
+  RobustnessOptions twice = options;
+  twice.controllers = {"lqr", "lqr"};
+  EXPECT_EQ(message(twice), "--controllers: lqr is given twice; give each controller once");
+  RobustnessOptions typo = options;
+  typo.controllers = {"lqr", "skyhok"};
+  EXPECT_EQ(message(typo).rfind("--controllers lqr,skyhok (value skyhok): controller.type: value "
+                                "'skyhok' is not one of",
+                                0),
+            0u)
+      << message(typo);
+  RobustnessOptions design = options;
+  design.cases = {"b:design.vehicle.sprung_mass_kg=200"};
+  EXPECT_EQ(message(design).rfind("--case b:design.vehicle.sprung_mass_kg=200: "
+                                  "design.vehicle.sprung_mass_kg is a key of the design model",
+                                  0),
+            0u)
+      << message(design);
+}
+
+TEST(Robustness, AStudyLeavesOnlyItsOwnFiguresInItsFolder) {
+  RobustnessOptions options;
+  options.scenario_file = kTest2;
+  options.overrides = {"preset=realistic", "duration_s=0.5"};
+  options.cases = {"nominal:"};
+  options.out_dir = fresh_folder("stale");
+  options.figures = std::system("gnuplot --version >/dev/null 2>&1") == 0;
+  options.controllers = {"lqr", "skyhook"};
+  run_robustness(options);
+  options.controllers = {"lqr"};
+  options.figures = false;
+  run_robustness(options);
+  EXPECT_FALSE(fs::exists(options.out_dir / "figures" / "robustness_skyhook.csv"));
+  EXPECT_FALSE(fs::exists(options.out_dir / "figures" / "robustness_a_w.svg"));
+  EXPECT_TRUE(fs::exists(options.out_dir / "robustness.csv"));
+  fs::remove_all(options.out_dir);
+}
+
 }  // namespace

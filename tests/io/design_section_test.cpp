@@ -171,6 +171,14 @@ TEST(DesignSection, ASpringTableThatCannotBeBuiltIsABadValueNamingItsKeys) {
       << design;
 }
 
+TEST(DesignSection, AnUnknownSectionAnOverrideMadeIsBlamedOnThatOverride) {
+  // --set foo.bar=1 makes a section foo the file never had: the message names the --set, not
+  // the file.
+  EXPECT_EQ(error_of(kRealistic, {{"foo.bar", "1"}}).rfind("--set foo.bar=1: foo: unknown key", 0),
+            0u)
+      << error_of(kRealistic, {{"foo.bar", "1"}});
+}
+
 TEST(DesignSection, LevellingCanBeSwitchedOffWithAnInfiniteTime) {
   for (const char* value : {"inf", ".inf"}) {
     const sim::Scenario s = load(kRealistic, {{"controller.levelling_time_s", value}});

@@ -137,3 +137,18 @@ def test_robustness_is_the_command_lines_study(tmp_path):
     cli = (tmp_path / "cli" / "robustness.csv").read_text(encoding="utf-8")
     # The same runs and figures; the plans differ only in how the overrides were spelled.
     assert cli.splitlines()[1:] == result.csv().splitlines()[1:]
+
+
+def test_robustness_takes_one_controller_as_a_string_and_refuses_odd_cases():
+    sets = {"preset": "realistic", "duration_s": 0.5}
+    one = airsusp.robustness(TEST2, "lqr", cases={"nominal": {}}, overrides=sets)
+    assert list(one["controller.type"]) == ["lqr"]
+    with pytest.raises(ValueError, match="cases: give at least one case"):
+        airsusp.robustness(TEST2, "lqr", cases={}, overrides=sets)
+    with pytest.raises(ValueError, match=r"cases\['x'\]: expected a mapping"):
+        airsusp.robustness(TEST2, "lqr", cases={"x": 5}, overrides=sets)
+    with pytest.raises(ValueError, match="controllers: lqr is given twice"):
+        airsusp.robustness(TEST2, ["lqr", "lqr"], cases={"nominal": {}}, overrides=sets)
+    # The default cases follow the scenario's car: 200/290 of a 580 kg body is 400 kg.
+    heavy = airsusp.robustness(TEST2, "lqr", overrides={**sets, "vehicle.sprung_mass_kg": 580.0})
+    assert "body_400kg" in list(heavy["case"])

@@ -19,10 +19,12 @@
 
 namespace airsusp::experiments {
 
-/// The default cases, as --case texts: the nominal plant; an ECU delay of 1 and 2 samples;
-/// the spool at 45 and 40 Hz and with damping 0.5; a body of 200 and 450 kg; delay 1, spool
-/// 45 Hz and 450 kg together; sensor noise; a valve of 0.7 and 1.5 times the area.
-const std::vector<std::string>& default_robustness_cases();
+/// The default cases for a scenario's car, as --case texts: the nominal plant (the scenario
+/// as given); an ECU delay of 1 and 2 samples; the spool at 45 and 40 Hz and with damping
+/// 0.5; the body at 200/290 and 450/290 of the scenario's mass (200 and 450 kg for the
+/// thesis' 290 kg, named by their masses); delay 1, spool 45 Hz and the heavy body together;
+/// sensor noise (0.5 mm, 5 mm/s, 5 mbar); a valve of 0.7 and 1.5 times the scenario's area.
+std::vector<std::string> default_robustness_cases(const sim::Scenario& nominal);
 
 /// The controllers a robustness study compares by default: the sampled laws designed for
 /// a real valve.
