@@ -852,6 +852,7 @@ class Reader {
 };
 
 std::string scalar_text(const YAML::Node& node) {
+  if (!node || node.IsNull()) return "nothing (an empty value)";
   return node.IsScalar() ? node.Scalar() : std::string("a ") + (node.IsMap() ? "mapping" : "list");
 }
 
@@ -1330,15 +1331,16 @@ Scenario read_tree(YAML::Node root, const std::string& origin,
   if (a.valve.supply_pressure_Pa <= a.gas.atmospheric_pressure_Pa) {
     reader.fail_at(
         "valve.supply_pressure_bar",
-        fmt::format("value {} is not above gas.atmospheric_pressure_bar = {}; "
+        fmt::format("value {} is not above {}gas.atmospheric_pressure_bar = {}; "
                     "accepted (Patm, inf) bar",
-                    a.valve.supply_pressure_Pa / 1e5, a.gas.atmospheric_pressure_Pa / 1e5));
+                    a.valve.supply_pressure_Pa / 1e5, prefix, a.gas.atmospheric_pressure_Pa / 1e5));
   }
   if (a.spring.min_pressure_Pa >= a.spring.max_pressure_Pa) {
     reader.fail_at("air_spring.max_pressure_bar",
-                   fmt::format("value {} is not above air_spring.min_pressure_bar = {}; accepted "
+                   fmt::format("value {} is not above {}air_spring.min_pressure_bar = {}; accepted "
                                "(min_pressure_bar, inf) bar",
-                               a.spring.max_pressure_Pa / 1e5, a.spring.min_pressure_Pa / 1e5));
+                               a.spring.max_pressure_Pa / 1e5, prefix,
+                               a.spring.min_pressure_Pa / 1e5));
   }
 
   if (scenario.setup.controller.type != control::ControllerType::kBackstepping &&
