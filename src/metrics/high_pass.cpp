@@ -47,14 +47,7 @@ std::vector<double> high_pass(std::span<const double> x, double sample_rate_Hz, 
   std::vector<double> y(x.size());
   for (std::size_t n = 0; n < x.size(); ++n) {
     double v = x[n];
-    for (std::size_t i = 0; i < 2; ++i) {
-      const Biquad& q = biquads[i];
-      auto& s = state[i];
-      const double out = q.b0 * v + s[0];
-      s[0] = q.b1 * v - q.a1 * out + s[1];
-      s[1] = q.b2 * v - q.a2 * out;
-      v = out;
-    }
+    for (std::size_t i = 0; i < 2; ++i) v = biquads[i].step(v, state[i]);
     y[n] = v;
   }
   return y;

@@ -131,14 +131,7 @@ WkFilter::WkFilter(double sample_rate_Hz) : sample_rate_Hz_(sample_rate_Hz), biq
 
 double WkFilter::step(double accel_m_s2) {
   double x = accel_m_s2;
-  for (std::size_t i = 0; i < biquads_.size(); ++i) {
-    const Biquad& q = biquads_[i];
-    auto& s = state_[i];
-    const double y = q.b0 * x + s[0];
-    s[0] = q.b1 * x - q.a1 * y + s[1];
-    s[1] = q.b2 * x - q.a2 * y;
-    x = y;
-  }
+  for (std::size_t i = 0; i < biquads_.size(); ++i) x = biquads_[i].step(x, state_[i]);
   return x;
 }
 

@@ -62,6 +62,13 @@ std::complex<double> wk_response(double f_Hz);
 struct Biquad {
   double b0, b1, b2;
   double a1, a2;
+  /// One sample through the section in transposed direct form II, its two delays `state`.
+  double step(double x, std::array<double, 2>& state) const {
+    const double y = b0 * x + state[0];
+    state[0] = b1 * x - a1 * y + state[1];
+    state[1] = b2 * x - a2 * y;
+    return y;
+  }
 };
 
 /// Bilinear transform of one analogue section at sample rate fs, pre-warped at the
