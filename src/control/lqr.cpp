@@ -227,22 +227,9 @@ LqrDesign design_lqr(const DesignModel& design, const LqrWeights& weights) {
   return d;
 }
 
-LqrDesign design_lqr(const physics::ActivePlantParams& model, const LqrWeights& weights,
-                     double sample_rate_Hz) {
-  DesignModel design;
-  design.plant = model;
-  design.sample_rate_Hz = sample_rate_Hz;
-  return design_lqr(design, weights);
-}
-
-Eigen::MatrixXd dare_residual(const LqrDesign& d, const Eigen::MatrixXd& x) {
-  const Eigen::RowVectorXd coupling = d.b_d.transpose() * x * d.a_d + d.n_d.transpose();
-  const double gram = d.r_d + d.b_d.dot(x * d.b_d);
-  return d.a_d.transpose() * x * d.a_d - x - coupling.transpose() * coupling / gram + d.q_d;
-}
-
 namespace {
 
+/// The design model of a plant without spool or delay, at `sample_rate_Hz`.
 DesignModel plain_design(const physics::ActivePlantParams& model, double sample_rate_Hz) {
   DesignModel design;
   design.plant = model;
@@ -251,6 +238,17 @@ DesignModel plain_design(const physics::ActivePlantParams& model, double sample_
 }
 
 }  // namespace
+
+LqrDesign design_lqr(const physics::ActivePlantParams& model, const LqrWeights& weights,
+                     double sample_rate_Hz) {
+  return design_lqr(plain_design(model, sample_rate_Hz), weights);
+}
+
+Eigen::MatrixXd dare_residual(const LqrDesign& d, const Eigen::MatrixXd& x) {
+  const Eigen::RowVectorXd coupling = d.b_d.transpose() * x * d.a_d + d.n_d.transpose();
+  const double gram = d.r_d + d.b_d.dot(x * d.b_d);
+  return d.a_d.transpose() * x * d.a_d - x - coupling.transpose() * coupling / gram + d.q_d;
+}
 
 LqrController::LqrController(const DesignModel& design, const LqrWeights& weights,
                              double max_command_V, double levelling_time_s)

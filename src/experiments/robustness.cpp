@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <chrono>
 #include <map>
-#include <sstream>
 #include <variant>
 
 #include "airsusp/io/atomic_file.hpp"
@@ -120,18 +119,17 @@ SweepPlan robustness_plan(const RobustnessOptions& options) {
     spec.cases = default_robustness_cases(io::load_scenario_file(options.scenario_file, sets));
   }
   // A case perturbs the plant: the design is the scenario's (--set design.* for every run).
-  for (const std::string& c : spec.cases) {
-    const auto colon = c.find(':');
-    if (colon == std::string::npos) continue;  // the sweep's parser says what is wrong
-    std::stringstream items(c.substr(colon + 1));
-    for (std::string item; std::getline(items, item, ',');) {
-      const auto start = item.find_first_not_of(' ');
-      if (start != std::string::npos && item.compare(start, 7, "design.") == 0) {
+  // The sweep's own parser reads the cases (and says what is wrong with a malformed one).
+  if (!spec.cases.empty()) {
+    const SweepAxis cases = parse_cases(spec.cases);
+    for (std::size_t i = 0; i < cases.cases.size(); ++i) {
+      for (const io::Override& o : cases.cases[i]) {
+        if (o.path.rfind("design.", 0) != 0) continue;
         throw SweepError(fmt::format(
             "--case {}: {} is a key of the design model; a robustness study runs each "
             "controller designed once on perturbed plants: set the design for every run with "
-            "--set {}",
-            c, item.substr(start, item.find('=') - start), item.substr(start)));
+            "--set {}={}",
+            cases.case_arguments[i], o.path, o.path, o.value));
       }
     }
   }

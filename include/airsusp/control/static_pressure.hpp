@@ -56,7 +56,6 @@ class StaticPressureEstimate {
   void reset() { started_ = false; }
 
   double estimate_Pa() const { return estimate_Pa_; }
-  bool started() const { return started_; }
   /// For a linearisation: the estimate, and that it has started.
   void set_estimate_Pa(double p) {
     estimate_Pa_ = p;
