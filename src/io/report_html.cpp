@@ -182,6 +182,33 @@ void add_figure(Page& page, const std::string& file, const std::string& caption)
   page.add("</figure>");
 }
 
+void add_lead_section(Page& page, const ReportSection& section) {
+  page.add(fmt::format("<section id=\"{}\">", html_escaped(id_of(section.id))));
+  page.add("<h2>" + html_escaped(section.heading) + "</h2>");
+  for (const std::string& p : section.paragraphs) {
+    page.add("<p class=\"description\">" + html_escaped(p) + "</p>");
+  }
+  for (const ReportTable& table : section.tables) {
+    page.add("<table>");
+    if (!table.caption.empty()) page.add("<caption>" + html_escaped(table.caption) + "</caption>");
+    page.add("<thead><tr>");
+    for (const std::string& h : table.header) page.add("<th>" + html_escaped(h) + "</th>");
+    page.add("</tr></thead><tbody>");
+    for (const auto& row : table.rows) {
+      std::string line = "<tr>";
+      for (const std::string& cell : row) line += "<td>" + html_escaped(cell) + "</td>";
+      page.add(line + "</tr>");
+    }
+    page.add("</tbody></table>");
+  }
+  if (!section.figures.empty()) {
+    page.add("<div class=\"figures\">");
+    for (const ReportFigure& f : section.figures) add_figure(page, f.file, f.caption);
+    page.add("</div>");
+  }
+  page.add("</section>");
+}
+
 }  // namespace
 
 std::string html_escaped(const std::string& text) {
@@ -212,8 +239,10 @@ std::string html_escaped(const std::string& text) {
 }
 
 std::string index_html(const std::string& title, const std::vector<SummaryEntry>& entries,
-                       const std::vector<std::string>& figure_files) {
-  const std::vector<SummaryTable> tables = summary_tables(entries);
+                       const std::vector<std::string>& figure_files,
+                       const ReportOptions& options) {
+  const std::vector<SummaryTable> tables =
+      options.run_tables ? summary_tables(entries) : std::vector<SummaryTable>{};
   std::vector<std::string> order;
   for (const SummaryTable& t : tables) order.push_back(t.test);
   // Each figure goes to the test whose name is the longest prefix of its file name + '_'.
@@ -246,14 +275,19 @@ std::string index_html(const std::string& title, const std::vector<SummaryEntry>
   page.add("<body>");
   page.add("<h1>" + html_escaped(title) + "</h1>");
   page.add("<p class=\"note\">" + html_escaped(kSummaryIntroduction) + "</p>");
-  if (order.size() > 1) {
+  if (order.size() + options.lead_sections.size() > 1) {
     page.add("<nav><ul>");
+    for (const ReportSection& section : options.lead_sections) {
+      page.add(fmt::format("<li><a href=\"#{}\">{}</a></li>", html_escaped(id_of(section.id)),
+                           html_escaped(section.heading)));
+    }
     for (const std::string& test : order) {
       page.add(fmt::format("<li><a href=\"#{}\">{}</a></li>", html_escaped(id_of(test)),
                            html_escaped(test)));
     }
     page.add("</ul></nav>");
   }
+  for (const ReportSection& section : options.lead_sections) add_lead_section(page, section);
   for (const SummaryTable& table : tables) {
     const std::string& test = table.test;
     page.add(fmt::format("<section id=\"{}\">", html_escaped(id_of(test))));
@@ -290,9 +324,11 @@ std::string index_html(const std::string& title, const std::vector<SummaryEntry>
 
 void write_index_html(const std::filesystem::path& folder, const std::string& title,
                       const std::vector<SummaryEntry>& entries,
-                      const std::vector<std::string>& figure_files) {
+                      const std::vector<std::string>& figure_files,
+                      const ReportOptions& options) {
   std::filesystem::create_directories(folder);
-  write_file_atomically(folder / "index.html", index_html(title, entries, figure_files));
+  write_file_atomically(folder / "index.html",
+                        index_html(title, entries, figure_files, options));
 }
 
 }  // namespace airsusp::io

@@ -11,6 +11,34 @@
 
 namespace airsusp::io {
 
+/// A table of a lead section: a header row and rows of cell texts (escaped when written).
+struct ReportTable {
+  std::string caption;
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+};
+
+/// A figure of a lead section: its file (relative to the page's folder) and caption.
+struct ReportFigure {
+  std::string file;
+  std::string caption;
+};
+
+/// A section written before the per-run tables, e.g. compare's comparison.
+struct ReportSection {
+  std::string id;  ///< anchor, letters, digits, '-', '_' (others become '-')
+  std::string heading;
+  std::vector<std::string> paragraphs;
+  std::vector<ReportTable> tables;
+  std::vector<ReportFigure> figures;
+};
+
+struct ReportOptions {
+  std::vector<ReportSection> lead_sections;
+  /// The summary.md table of every scenario (off for pages whose lead sections say it all).
+  bool run_tables = true;
+};
+
 /// The page. Tests appear in the order of their first entry in `entries`; each figure of
 /// `figure_files` (paths relative to the page's folder, e.g.
 /// "figures/test2_bump_5cm_body_accel.svg") is shown under the test whose name is the
@@ -20,13 +48,15 @@ namespace airsusp::io {
 /// An inline script sets `data-figures-loaded="<loaded>/<total>"` on <body> once the page
 /// has loaded, counting the <img> elements that decoded (for a headless browser).
 std::string index_html(const std::string& title, const std::vector<SummaryEntry>& entries,
-                       const std::vector<std::string>& figure_files);
+                       const std::vector<std::string>& figure_files,
+                       const ReportOptions& options = {});
 
 /// Writes index_html(...) to `folder`/index.html atomically (see atomic_file.hpp),
 /// creating `folder` if needed. Throws std::runtime_error naming the path on failure.
 void write_index_html(const std::filesystem::path& folder, const std::string& title,
                       const std::vector<SummaryEntry>& entries,
-                      const std::vector<std::string>& figure_files);
+                      const std::vector<std::string>& figure_files,
+                      const ReportOptions& options = {});
 
 /// `text` with & < > " ' replaced by their character references, safe in element content
 /// and in quoted attribute values.
