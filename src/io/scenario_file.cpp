@@ -17,6 +17,7 @@
 #include <sstream>
 #include <type_traits>
 
+#include "airsusp/io/atomic_file.hpp"
 #include "airsusp/io/fingerprint.hpp"
 #include "airsusp/io/profile_csv.hpp"
 #include "airsusp/physics/iso8608.hpp"
@@ -179,6 +180,7 @@ struct RoadSpec {
   bool logarithmic = true;
   std::string road_class = "C";
   double speed_m_s = 20.0;
+  double speed_km_h = 72.0;  ///< read as speed_m_s = speed_km_h / 3.6; never written
   double seed = 1.0;
   double n_min_cycles_m = 0.01;
   double n_max_cycles_m = 10.0;
@@ -220,6 +222,11 @@ const std::vector<std::string>& force_types() {
 std::vector<Field<RoadSpec>> road_fields(const std::string& type) {
   using F = Field<RoadSpec>;
   std::vector<F> f;
+  // The same speed in km/h, for the roads that have one; the loader turns it into speed_m_s.
+  auto speed_km_h = [] {
+    return number<RoadSpec>("speed_km_h", "km/h", "vehicle speed in km/h, instead of speed_m_s",
+                            positive(), [](RoadSpec& r) -> double& { return r.speed_km_h; });
+  };
   auto start = [](std::string doc) {
     return number<RoadSpec>("start_s", "s", std::move(doc), non_negative(),
                             [](RoadSpec& r) -> double& { return r.start_s; });
@@ -278,8 +285,10 @@ std::vector<Field<RoadSpec>> road_fields(const std::string& type) {
         "road_class", "ISO 8608 class, A (best) to H", {"A", "B", "C", "D", "E", "F", "G", "H"},
         [](const RoadSpec& r) { return r.road_class; },
         [](RoadSpec& r, const std::string& v) { r.road_class = v; }));
-    f.push_back(number<RoadSpec>("speed_m_s", "m/s", "vehicle speed v; time frequency f = n v",
+    f.push_back(number<RoadSpec>("speed_m_s", "m/s",
+                                 "vehicle speed v; time frequency f = n v (or speed_km_h)",
                                  positive(), [](RoadSpec& r) -> double& { return r.speed_m_s; }));
+    f.push_back(speed_km_h());
     f.push_back(integer<RoadSpec>("seed", "", "random phases; same seed, same road",
                                   closed(0, 9007199254740992.0),
                                   [](RoadSpec& r) -> double& { return r.seed; }));
@@ -308,11 +317,21 @@ std::vector<Field<RoadSpec>> road_fields(const std::string& type) {
                                [](RoadSpec& r) -> std::string& { return r.height_column; }));
     f.push_back(number<RoadSpec>("height_scale", "m per unit", "factor on the height column",
                                  Range{}, [](RoadSpec& r) -> double& { return r.height_scale; }));
-    f.push_back(number<RoadSpec>("speed_m_s", "m/s", "speed over a profile given by distance",
+    f.push_back(number<RoadSpec>("speed_m_s", "m/s",
+                                 "speed over a profile given by distance (or speed_km_h)",
                                  positive(), [](RoadSpec& r) -> double& { return r.speed_m_s; }));
+    f.push_back(speed_km_h());
     f.push_back(start("time of the profile's first sample (with distance_column)"));
   }
   return f;
+}
+
+/// The keys of a road type as written out (`defaults`, resolved scenarios): speed_km_h is
+/// only another way in to speed_m_s.
+std::vector<Field<RoadSpec>> written_road_fields(const std::string& type) {
+  std::vector<Field<RoadSpec>> fields = road_fields(type);
+  std::erase_if(fields, [](const Field<RoadSpec>& f) { return f.key == "speed_km_h"; });
+  return fields;
 }
 
 /// Defaults of each road type, so that `type: X` alone is a sensible road.
@@ -399,7 +418,7 @@ Section<Scenario> scenario_schema() {
       [](S& s, const std::string& v) { s.preset = v; }));
   root.fields.push_back(text<S>("name", "names the outputs: letters, digits, _ . -",
                                 [](S& s) -> std::string& { return s.name; }));
-  root.fields.push_back(text<S>("description", "one line for tables",
+  root.fields.push_back(text<S>("description", "one line for tables; empty: said of the road",
                                 [](S& s) -> std::string& { return s.description; }));
   root.fields.push_back(choice<S>(
       "systems", "which suspensions run", {"both", "active", "passive"},
@@ -1002,6 +1021,55 @@ void read_section(Reader& reader, const Section<T>& section, const YAML::Node& n
 // ---------------------------------------------------------------------------------------
 // Roads and forces.
 
+/// A length in cm as a table would write it: "5 cm", "2.5 cm".
+std::string cm_text(double m) { return fmt::format("{:g} cm", 100.0 * m); }
+
+/// The one-line description of a scenario that gives none: its road and body forces.
+std::string said_of(const RoadSpec& r, const std::vector<ForceSpec>& forces) {
+  std::string text;
+  const std::string from = fmt::format("from {:g} s", r.start_s);
+  if (r.type == "flat") {
+    text = "flat road";
+  } else if (r.type == "bump") {
+    text = fmt::format("single {} cosine bump at {:g} Hz {}", cm_text(r.height_m), r.frequency_Hz,
+                       from);
+  } else if (r.type == "bumps") {
+    text = fmt::format("{} cosine bumps of {} at {:g} Hz, {:g} s apart, {}", r.count,
+                       cm_text(r.height_m), r.frequency_Hz, r.spacing_s, from);
+  } else if (r.type == "step") {
+    text = fmt::format("{} step {} at {:g} s", cm_text(std::abs(r.height_m)),
+                       r.height_m < 0 ? "down" : "up", r.start_s);
+  } else if (r.type == "pothole") {
+    text = fmt::format("{} deep pothole of {:g} s at {:g} s", cm_text(r.depth_m), r.duration_s,
+                       r.start_s);
+  } else if (r.type == "sine") {
+    text = fmt::format("sine road of {} amplitude at {:g} Hz {}", cm_text(r.amplitude_m),
+                       r.frequency_Hz, from);
+  } else if (r.type == "swept_sine") {
+    text = fmt::format("{} swept sine of {} from {:g} to {:g} Hz in {:g} s",
+                       r.logarithmic ? "logarithmic" : "linear", cm_text(r.amplitude_m),
+                       r.f_start_Hz, r.f_end_Hz, r.duration_s);
+  } else if (r.type == "iso8608") {
+    text = fmt::format("ISO 8608 class {} road at {:g} m/s ({:.4g} km/h), seed {:g}",
+                       r.road_class, r.speed_m_s, 3.6 * r.speed_m_s, r.seed);
+  } else if (r.type == "profile") {
+    text = "measured road profile " + std::filesystem::path(r.file).filename().string();
+  } else {
+    text = r.type + " road";
+  }
+  for (const ForceSpec& f : forces) {
+    if (f.type == "pulse") {
+      text += fmt::format("; body force {:g} N from {:g} to {:g} s", f.force_N, f.start_s, f.end_s);
+    } else if (f.type == "ramp") {
+      text += fmt::format("; body force ramp {:g} to {:g} N from {:g} to {:g} s", f.from_N, f.to_N,
+                          f.start_s, f.end_s);
+    } else {
+      text += "; body force from " + std::filesystem::path(f.file).filename().string();
+    }
+  }
+  return text;
+}
+
 RoadSpec read_road(Reader& reader, const YAML::Node& node) {
   if (!node.IsMap()) reader.fail("road", node, "expects a mapping with a 'type' key");
   std::string type = "bump";
@@ -1022,6 +1090,15 @@ RoadSpec read_road(Reader& reader, const YAML::Node& node) {
   read_section<RoadSpec>(reader, section, node, "road", road,
                          [](const std::string& key, const YAML::Node&) { return key == "type"; },
                          {"type"});
+  if (const YAML::Node km_h = node["speed_km_h"]) {
+    if (const YAML::Node m_s = node["speed_m_s"]) {
+      reader.fail("road.speed_km_h", km_h,
+                  fmt::format("give the speed once: road.speed_km_h ({} km/h) and road.speed_m_s "
+                              "({} m/s, line {}) are both set",
+                              scalar_text(km_h), scalar_text(m_s), m_s.Mark().line + 1));
+    }
+    road.speed_m_s = road.speed_km_h / 3.6;
+  }
   return road;
 }
 
@@ -1179,7 +1256,7 @@ void apply_preset(Scenario& s, const std::string& preset) {
 Scenario default_scenario() {
   Scenario s;
   s.name = "test2_bump_5cm";
-  s.description = "single 5 cm cosine bump at 4 Hz from 0.5 s";
+  s.description = "";  // said of the road when the file gives none
   s.setup.duration_s = 3.0;
   return s;
 }
@@ -1232,6 +1309,40 @@ void collect_paths(std::vector<std::string>& out, const Section<T>& s, const std
   for (const auto& c : s.children) collect_paths(out, c, child_path(prefix, c.key));
 }
 
+/// The type key of a typed section: `road.type` or `body_force[i].type`.
+bool is_type_key(const std::string& path) {
+  if (path == "road.type") return true;
+  return path.rfind("body_force[", 0) == 0 && path.size() > 5 &&
+         path.compare(path.size() - 5, 5, ".type") == 0 &&
+         path.find('.') == path.size() - 5;
+}
+
+/// A file name as a resolved scenario writes it: absolute.
+std::string absolute_file(const std::string& base_dir, const std::string& file) {
+  if (file.empty()) return file;
+  return resolve(base_dir, file).lexically_normal().string();
+}
+
+/// The `road:` and `body_force:` blocks of a resolved scenario.
+std::string road_and_forces_yaml(RoadSpec road, std::vector<ForceSpec> forces,
+                                 const std::string& base_dir) {
+  std::string out = fmt::format("\n{:<44} # one of {}\n", "road:", join(road_types()));
+  out += "  type: " + road.type + "\n";
+  road.file = absolute_file(base_dir, road.file);
+  write_fields(out, written_road_fields(road.type), road, "  ");
+  if (forces.empty()) {
+    out += fmt::format("\n{:<44} # list of forces on the body, summed\n", "body_force: []");
+    return out;
+  }
+  out += fmt::format("\n{:<44} # list of forces on the body, summed\n", "body_force:");
+  for (ForceSpec& f : forces) {
+    f.file = absolute_file(base_dir, f.file);
+    out += "  - type: " + f.type + "\n";
+    write_fields(out, force_fields(f.type), f, "    ");
+  }
+  return out;
+}
+
 /// A `--set` to write into a tree, and the text that names it in messages.
 struct TreeOverride {
   Override set;
@@ -1245,7 +1356,17 @@ Scenario read_tree(YAML::Node root, const std::string& origin,
                    const std::vector<TreeOverride>& overrides, const std::string& prefix) {
   std::map<std::string, std::string> overridden;
   if (!root || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
+  // A typed section (the road, a body force) switched to another type starts from that
+  // type's defaults: its old keys are dropped, so the type's `--set` goes first and the
+  // section's other `--set`s, in any order on the command line, apply to the new type.
+  std::vector<TreeOverride> ordered;
   for (const TreeOverride& given : overrides) {
+    if (is_type_key(given.set.path)) ordered.push_back(given);
+  }
+  for (const TreeOverride& given : overrides) {
+    if (!is_type_key(given.set.path)) ordered.push_back(given);
+  }
+  for (const TreeOverride& given : ordered) {
     const Override& o = given.set;
     const std::string& text = given.text;
     overridden[o.path] = text;
@@ -1280,6 +1401,23 @@ Scenario read_tree(YAML::Node root, const std::string& origin,
         throw ScenarioError(fmt::format("--set {}: '{}' is a value, not a section", text, p));
       }
       node.reset(node[p]);
+    }
+    // The road's speed is given once, in m/s or km/h: a `--set` of one drops the other.
+    if (node.IsMap() && (o.path == "road.speed_km_h" || o.path == "road.speed_m_s")) {
+      node.remove(o.path == "road.speed_km_h" ? "speed_m_s" : "speed_km_h");
+    }
+    if (is_type_key(o.path) && node.IsMap()) {
+      // The road's type defaults to bump; a force's has no default (the file gives it).
+      const std::string old_type = node["type"] && node["type"].IsScalar()
+                                       ? node["type"].Scalar()
+                                       : (o.path == "road.type" ? "bump" : "");
+      if (!value.IsScalar() || value.Scalar() != old_type) {
+        std::vector<std::string> keys;
+        for (const auto& item : node) {
+          if (item.first.IsScalar()) keys.push_back(item.first.Scalar());
+        }
+        for (const std::string& key : keys) node.remove(key);
+      }
     }
     node[parts.back()] = value;
   }
@@ -1428,7 +1566,10 @@ Scenario read_tree(YAML::Node root, const std::string& origin,
   // The passive reference shares the vehicle.
   scenario.setup.passive.car = a.car;
   scenario.setup.road = build_road(reader, road, base_dir);
+  if (scenario.description.empty()) scenario.description = said_of(road, forces);
   scenario.setup.body_force = build_forces(reader, forces, base_dir);
+  scenario.base_dir = std::filesystem::absolute(base_dir).lexically_normal().string();
+  scenario.resolved_road_yaml = road_and_forces_yaml(road, forces, scenario.base_dir);
   scenario.setup.name = scenario.name;
   return scenario;
 }
@@ -1565,6 +1706,33 @@ std::string design_fingerprint(const Scenario& design) {
   return fmt::format("{:016x}", hash.value());
 }
 
+/// The `design:` block of a resolved scenario: the design model's keys whose values differ
+/// from the plant's (a key left out is the plant's), or nothing when the design is the plant.
+std::string design_differences_yaml(const Scenario& plant, const Scenario& design) {
+  const Section<Scenario> schema = scenario_schema();
+  std::string out;
+  for (const auto& [name, keys] : design_keys()) {
+    const auto section = std::find_if(schema.children.begin(), schema.children.end(),
+                                      [&](const auto& c) { return c.key == name; });
+    std::string lines;
+    for (const auto& f : section->fields) {
+      if (std::find(keys.begin(), keys.end(), f.key) == keys.end()) continue;
+      std::string theirs = value_text(f, design);
+      std::string ours = value_text(f, plant);
+      if (f.key == "table_file") {
+        theirs = absolute_file(plant.base_dir, design.spring_table_file);
+        ours = absolute_file(plant.base_dir, plant.spring_table_file);
+      }
+      if (theirs == ours) continue;
+      lines += fmt::format("{:<44} # {}\n", fmt::format("    {}: {}", f.key, theirs),
+                           field_comment(f));
+    }
+    if (!lines.empty()) out += "  " + name + ":\n" + lines;
+  }
+  if (out.empty()) return out;
+  return fmt::format("\n{:<44} # the model the controller is designed from\n", "design:") + out;
+}
+
 /// Reads the scenario: the plant from the file and every override, the controller's design
 /// model from the file's plant sections with its `design:` section on top and only the
 /// overrides of the design (`design.*`) and of what both share (preset, controller). `root`
@@ -1666,6 +1834,7 @@ Scenario read_scenario(YAML::Node root, YAML::Node design_root, const std::strin
   model.delay_samples = design.setup.ecu.delay_samples;
   scenario.setup.design = model;
   scenario.setup.design_fingerprint = design_fingerprint(design);
+  scenario.resolved_design_yaml = design_differences_yaml(scenario, design);
 
   // A controller that cannot be designed for its model is refused here, not at t = 0.
   if (scenario.setup.ecu.sampled) {
@@ -1763,7 +1932,7 @@ std::string default_scenario_yaml() {
   const RoadSpec road = road_defaults("bump");
   out += fmt::format("\n{:<44} # one of {}\n", "road:", join(road_types()));
   out += "  type: bump\n";
-  write_fields(out, road_fields("bump"), road, "  ");
+  write_fields(out, written_road_fields("bump"), road, "  ");
   out += "# The other road types and their keys, with their defaults:\n";
   for (const auto& type : road_types()) {
     if (type == "bump") continue;
@@ -1779,6 +1948,30 @@ std::string default_scenario_yaml() {
     write_fields(out, force_fields(type), f, "     ", "#");
   }
   return out;
+}
+
+std::string resolved_scenario_yaml(const Scenario& scenario,
+                                   const std::vector<std::string>& header) {
+  Scenario s = scenario;
+  s.spring_table_file = absolute_file(s.base_dir, s.spring_table_file);
+  const Section<Scenario> schema = scenario_schema();
+  std::string out;
+  for (const std::string& line : header) out += "# " + line + "\n";
+  out += "# airsusp scenario as run: every key with its value, unit and accepted range.\n";
+  out += "# Run it again with: airsusp run scenario.resolved.yaml\n\n";
+  write_fields(out, schema.fields, s, "");
+  for (const auto& c : schema.children) {
+    out += fmt::format("\n{:<44} # {}\n", c.key + ":", c.doc);
+    write_section(out, c, s, "  ");
+  }
+  out += scenario.resolved_road_yaml;
+  out += scenario.resolved_design_yaml;
+  return out;
+}
+
+void write_resolved_scenario(const std::filesystem::path& file, const Scenario& scenario,
+                             const std::vector<std::string>& header) {
+  write_file_atomically(file, resolved_scenario_yaml(scenario, header));
 }
 
 std::vector<std::string> scenario_key_paths() {

@@ -78,6 +78,98 @@ TEST(ScenarioFile, EveryRoadTypeLoadsFromItsTypeAlone) {
   }
 }
 
+// The README's rough-road example on the defaults' file: the bump's keys must not follow
+// the road to its new type, and the description must say the new road.
+TEST(ScenarioFile, RoadTypeSetOnTheDefaultsStartsFromTheNewTypesDefaults) {
+  const std::string yaml = io::default_scenario_yaml();
+  const auto s = io::load_scenario_text(
+      yaml, "my.yaml", ".",
+      {{"road.type", "iso8608"}, {"road.road_class", "D"}, {"road.speed_m_s", "25"}});
+  EXPECT_EQ(s.description, "ISO 8608 class D road at 25 m/s (90 km/h), seed 1");
+  // The order of the --set flags does not matter: the type goes first.
+  const auto t = io::load_scenario_text(
+      yaml, "my.yaml", ".",
+      {{"road.road_class", "D"}, {"road.speed_m_s", "25"}, {"road.type", "iso8608"}});
+  EXPECT_EQ(t.description, s.description);
+  for (double time = 0.0; time < 3.0; time += 0.01) {
+    ASSERT_EQ(s.setup.road->height_m(time), t.setup.road->height_m(time));
+  }
+  // Setting the type it already has keeps the file's keys.
+  const auto same = io::load_scenario_text("road: {type: bump, height_m: 0.08}\n", "x.yaml", ".",
+                                           {{"road.type", "bump"}});
+  EXPECT_NEAR(same.setup.road->height_m(0.625), 0.08, 1e-12);
+  // A body force switched to another type drops the old type's keys too.
+  const auto force = io::load_scenario_text(
+      "body_force:\n  - {type: pulse, start_s: 1, end_s: 2, force_N: -100}\n", "x.yaml", ".",
+      {{"body_force[0].type", "ramp"}, {"body_force[0].to_N", "-50"}});
+  EXPECT_EQ(force.description, "single 5 cm cosine bump at 4 Hz from 0.5 s; body force ramp 0 to "
+                               "-50 N from 1 to 4 s");
+}
+
+TEST(ScenarioFile, DescriptionFollowsTheRoadUnlessGiven) {
+  EXPECT_EQ(io::load_scenario_text("name: x\n", "x.yaml").description,
+            "single 5 cm cosine bump at 4 Hz from 0.5 s");
+  EXPECT_EQ(io::load_scenario_text("road: {type: step, height_m: -0.03}\n", "x.yaml").description,
+            "3 cm step down at 0.5 s");
+  EXPECT_EQ(io::load_scenario_text("description: mine\nroad: {type: flat}\n", "x.yaml")
+                .description,
+            "mine");
+}
+
+TEST(ScenarioFile, RoadSpeedInKmPerHourIsTheSameRoad) {
+  const auto m_s = io::load_scenario_text("road: {type: iso8608, speed_m_s: 25}\n", "x.yaml");
+  const auto km_h = io::load_scenario_text("road: {type: iso8608, speed_km_h: 90}\n", "x.yaml");
+  for (double time = 0.0; time < 3.0; time += 0.01) {
+    ASSERT_EQ(m_s.setup.road->height_m(time), km_h.setup.road->height_m(time));
+  }
+  EXPECT_EQ(km_h.description, "ISO 8608 class C road at 25 m/s (90 km/h), seed 1");
+  // A --set of one replaces the file's other.
+  const auto set = io::load_scenario_text("road: {type: iso8608, speed_m_s: 10}\n", "x.yaml", ".",
+                                          {{"road.speed_km_h", "90"}});
+  EXPECT_EQ(set.description, km_h.description);
+  EXPECT_EQ(error_of("road: {type: iso8608, speed_m_s: 25, speed_km_h: 90}\n"),
+            "x.yaml:1:50: road.speed_km_h: give the speed once: road.speed_km_h (90 km/h) and "
+            "road.speed_m_s (25 m/s, line 1) are both set");
+  EXPECT_EQ(error_of("road: {type: iso8608, speed_km_h: -1}\n"),
+            "x.yaml:1:35: road.speed_km_h: value -1 is out of range; accepted (0, inf) km/h");
+  EXPECT_EQ(error_of("road: {type: bump, speed_km_h: 50}\n"),
+            "x.yaml:1:20: road.speed_km_h: unknown key; known keys here: start_s, height_m, "
+            "frequency_Hz, type");
+}
+
+// scenario.resolved.yaml: loaded again it is the same scenario, whatever the file left out.
+TEST(ScenarioFile, ResolvedScenarioLoadsBackAsTheSameScenario) {
+  const fs::path dir = fs::temp_directory_path() / "airsusp_resolved_test";
+  fs::create_directories(dir);
+  const std::string yaml =
+      "preset: realistic\nname: mine\ncontroller: {type: lqr}\nvehicle: {sprung_mass_kg: 450}\n"
+      "design: {vehicle: {sprung_mass_kg: 400}}\nroad: {type: iso8608, road_class: D, "
+      "speed_km_h: 80}\nbody_force:\n  - {type: ramp, start_s: 1, end_s: 2, to_N: -300}\n";
+  const auto s = io::load_scenario_text(yaml, "mine.yaml", ".", {{"valve.max_area_m2", "6e-5"}});
+  const std::string resolved = io::resolved_scenario_yaml(s, {"airsusp test"});
+  EXPECT_EQ(resolved.rfind("# airsusp test\n", 0), 0u);
+  const auto again = io::load_scenario_text(resolved, "scenario.resolved.yaml", dir);
+  EXPECT_EQ(io::resolved_scenario_yaml(again, {"airsusp test"}), resolved);
+  EXPECT_EQ(again.setup.design_fingerprint, s.setup.design_fingerprint);
+  EXPECT_EQ(again.description, s.description);
+  EXPECT_EQ(again.setup.active.valve.max_area_m2, 6e-5);
+  EXPECT_EQ(again.setup.design->plant.car.sprung_mass_kg, 400.0);
+  for (double time = 0.0; time < 3.0; time += 0.01) {
+    ASSERT_EQ(again.setup.road->height_m(time), s.setup.road->height_m(time));
+    ASSERT_EQ(again.setup.body_force.force_N(time), s.setup.body_force.force_N(time));
+  }
+  // A file it names is written absolute, so the resolved file runs from anywhere.
+  std::ofstream(dir / "road.csv") << "t_s,height_m\n0,0\n1,0.01\n";
+  const auto profile = io::load_scenario_text("road: {type: profile, file: road.csv}\n",
+                                              (dir / "p.yaml").string(), dir);
+  const std::string text = io::resolved_scenario_yaml(profile);
+  EXPECT_NE(text.find("file: " + (dir / "road.csv").lexically_normal().string()),
+            std::string::npos);
+  const auto moved = io::load_scenario_text(text, "elsewhere.yaml", "/");
+  EXPECT_EQ(moved.setup.road->height_m(0.5), profile.setup.road->height_m(0.5));
+  fs::remove_all(dir);
+}
+
 TEST(ScenarioFile, BarAtTheBoundarySiInside) {
   const auto s = io::load_scenario_text("valve: {supply_pressure_bar: 12}\n", "x.yaml");
   EXPECT_DOUBLE_EQ(s.setup.active.valve.supply_pressure_Pa, 12e5);

@@ -42,6 +42,17 @@ sim::Scenario load_scenario_text(const std::string& yaml, const std::string& ori
 /// Run as it is, it is test 2 of the thesis (the 5 cm bump), active and passive.
 std::string default_scenario_yaml();
 
+/// The scenario as run: every key with its value (and the unit and range as comments),
+/// the road's and the forces' keys of their types, file names absolute, and the design
+/// section's keys that differ from the plant's. Loaded again, it is the same scenario
+/// (same outputs, same design fingerprint); `header` lines are written first as comments.
+std::string resolved_scenario_yaml(const sim::Scenario& scenario,
+                                   const std::vector<std::string>& header = {});
+
+/// Writes resolved_scenario_yaml(...) to `file` atomically. Throws std::runtime_error.
+void write_resolved_scenario(const std::filesystem::path& file, const sim::Scenario& scenario,
+                             const std::vector<std::string>& header = {});
+
 /// Every key path the loader accepts (road and force keys per type as "road.<type>.key").
 std::vector<std::string> scenario_key_paths();
 

@@ -33,6 +33,12 @@ struct Scenario {
   bool reservoir_enabled = false;
   physics::ReservoirParams reservoir;
 
+  // What the loader read of the road, the body forces and the design section, as YAML
+  // with every key (file names absolute), for the scenario as run (scenario.resolved.yaml).
+  std::string resolved_road_yaml;
+  std::string resolved_design_yaml;
+  std::string base_dir;  ///< absolute folder the file's relative paths are relative to
+
   RunSetup setup_for(SuspensionSystem system) const {
     RunSetup s = setup;
     s.system = system;
