@@ -5,8 +5,10 @@
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -201,6 +203,10 @@ AdvanceResult CvodeIntegrator::advance(double t_out, double t_stop) {
   const auto failure = [&](int flag, double t) {
     result.outcome = AdvanceOutcome::kFailure;
     result.flag = flag;
+    // Some of CVODE's failures (a root function's at the start of a call, in cvRcheck2)
+    // return before they set tret, and leave the state as last returned: the time reached
+    // is then that state's.
+    if (std::isnan(t)) t = m.t_returned;
     result.t = t;
     if (m.message.empty()) {
       char* name = CVodeGetReturnFlagName(flag);  // allocated by CVODE
@@ -234,7 +240,7 @@ AdvanceResult CvodeIntegrator::advance(double t_out, double t_stop) {
   sunrealtype h_next = 0.0;
   if (m.stepped) CVodeGetCurrentStep(m.memory, &h_next);
   if (!m.stepped || t_now + h_next < t_out) {
-    sunrealtype t_reached = 0.0;
+    sunrealtype t_reached = std::numeric_limits<double>::quiet_NaN();  // unset by some failures
     const int flag = CVode(m.memory, t_out, m.y, &t_reached, CV_NORMAL);
     if (flag < 0) return failure(flag, t_reached);
     m.stepped = true;
@@ -265,7 +271,7 @@ AdvanceResult CvodeIntegrator::advance(double t_out, double t_stop) {
       result.message = text;
       return result;
     }
-    sunrealtype t_reached = 0.0;
+    sunrealtype t_reached = std::numeric_limits<double>::quiet_NaN();  // unset by some failures
     const int flag = CVode(m.memory, t_out, m.y, &t_reached, CV_ONE_STEP);
     if (flag < 0) return failure(flag, t_reached);
     m.stepped = true;

@@ -112,6 +112,49 @@ TEST(IntegratorOutput, RootsAreCheckedOncePerStepNotOncePerOutput) {
   EXPECT_LE(system.root_evaluations, 2 * steps + 5);
 }
 
+/// The ramp with a root at y = 0.3 whose root function fails once `broken` is set (as a
+/// root function does whose state has left its domain).
+class RampWhoseRootsFail final : public sim::OdeSystem {
+ public:
+  int size() const override { return 1; }
+  int root_count() const override { return 1; }
+  int rhs(double, const double*, double* ydot) const override {
+    ydot[0] = 1.0;
+    return 0;
+  }
+  int roots(double, const double* y, double* g) const override {
+    g[0] = y[0] - 0.3;
+    return broken ? -1 : 0;
+  }
+  bool broken = false;
+};
+
+// After a root, CVODE checks the roots again at the start of the next call (cvRcheck2)
+// and, when the root function fails there, returns before it sets the time reached: the
+// failure was then reported at t = 0 although the run had reached the root.
+TEST(IntegratorOutput, AFailedRootCheckReportsTheTimeReachedNotZero) {
+  RampWhoseRootsFail system;
+  sim::CvodeIntegrator integrator(system, tight());
+  const double y0 = 0.0;
+  integrator.start(0.0, {&y0, 1}, {});
+  sim::AdvanceResult r;
+  for (int k = 1; k <= 1000; ++k) {
+    r = integrator.advance(k * 1e-3, 1.0);
+    ASSERT_NE(r.outcome, sim::AdvanceOutcome::kFailure) << r.message;
+    if (r.outcome == sim::AdvanceOutcome::kRoot) break;
+  }
+  ASSERT_EQ(r.outcome, sim::AdvanceOutcome::kRoot);
+  const double t_root = r.t;
+  EXPECT_NEAR(t_root, 0.3, 1e-9);
+  system.broken = true;
+  r = integrator.advance(0.301, 1.0);
+  ASSERT_EQ(r.outcome, sim::AdvanceOutcome::kFailure);
+  EXPECT_NE(r.message.find("cvRcheck2"), std::string::npos) << r.message;
+  // The time of the state it holds: the root's.
+  EXPECT_EQ(r.t, t_root);
+  EXPECT_NEAR(integrator.state()[0], r.t, 1e-9);
+}
+
 /// y' = −λ (y − cos 50 t) − 50 sin 50 t: oscillating and stiff; needs many steps.
 class Oscillating final : public sim::OdeSystem {
  public:
