@@ -1,38 +1,58 @@
 # The two commands a user types: `make reproduce` and `make test`.
-# Both install missing Debian packages, configure and build first.
+# Both install missing Debian packages, configure and build first: `reproduce` only what
+# building and running the program needs, `test` also the test tools.
 MAKEFLAGS += --no-print-directory
 PRESET ?= ci
 BUILD  := build/$(PRESET)
 OUT    ?= results
+PREFIX ?= /usr/local
 
-.PHONY: all deps configure build reproduce test fuzz bench clean
+# The program alone, or everything: the same build tree, so `make test` after
+# `make reproduce` compiles only what the tests add.
+PROGRAM_ONLY := -DAIRSUSP_BUILD_TESTS=OFF -DAIRSUSP_BUILD_BENCH=OFF -DAIRSUSP_BUILD_PYTHON=OFF
+EVERYTHING   := -DAIRSUSP_BUILD_TESTS=ON -DAIRSUSP_BUILD_BENCH=ON -DAIRSUSP_BUILD_PYTHON=ON
+
+.PHONY: all deps test-deps program build reproduce test fuzz bench install clean
 
 all: build
 
 deps:
 	@./scripts/install-deps
 
-configure: deps
-	@cmake --preset $(PRESET) >/dev/null
+test-deps:
+	@./scripts/install-deps --test
 
-build: configure
+# The program and its libraries only.
+program: deps
+	@cmake --preset $(PRESET) $(PROGRAM_ONLY) >/dev/null
+	@cmake --build --preset $(PRESET) --target airsusp
+
+# Everything: the program, the tests, the benchmarks and the Python module.
+build: test-deps
+	@cmake --preset $(PRESET) $(EVERYTHING) >/dev/null
 	@cmake --build --preset $(PRESET)
 
-reproduce: build
+reproduce: program
 	@$(BUILD)/apps/airsusp reproduce --out $(OUT)
 
 test: build fuzz
 	@ctest --preset $(PRESET)
+	@$(BUILD)/apps/airsusp reproduce --out $(OUT) -q --summary-line
 
 # The libFuzzer target of the scenario loader, built with Clang and run for a bounded
 # number of inputs (its own build tree).
-fuzz: deps
+fuzz: test-deps
 	@cmake --preset fuzz >/dev/null
 	@cmake --build --preset fuzz
 	@ctest --preset fuzz
 
 bench: build
 	@./bench/reproduce_time $(BUILD)
+
+# `airsusp` into $(PREFIX)/bin (`make install PREFIX=$HOME/.local`); the Python module
+# with `cmake --install build/ci --component python` after `make test` or `make build`.
+install: program
+	@cmake --install $(BUILD) --component program --prefix $(PREFIX)
 
 clean:
 	rm -rf build
