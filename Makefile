@@ -35,9 +35,12 @@ build: test-deps
 reproduce: program
 	@$(BUILD)/apps/airsusp reproduce --out $(OUT)
 
+# After the tests, the thesis' tests once more into $(OUT): its last line says whether every
+# run ended as expected and where the report is.
 test: build fuzz
 	@ctest --preset $(PRESET)
-	@$(BUILD)/apps/airsusp reproduce --out $(OUT) -q --summary-line
+	@$(BUILD)/apps/airsusp reproduce --out $(OUT) > $(BUILD)/reproduce.log \
+	  && tail -n 1 $(BUILD)/reproduce.log || { cat $(BUILD)/reproduce.log; exit 1; }
 
 # The libFuzzer target of the scenario loader, built with Clang and run for a bounded
 # number of inputs (its own build tree).

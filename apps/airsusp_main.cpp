@@ -28,6 +28,29 @@ constexpr int kExitBadInput = 2;    // bad command line or scenario
 
 using airsusp::experiments::RunReport;
 
+/// The last line of `run` and `reproduce`: whether every run ended as expected, and where
+/// the report is.
+void print_outcome_line(const RunReport& report, const std::string& out_dir) {
+  std::size_t unexpected = 0;
+  std::string first;
+  for (const auto& run : report.runs) {
+    if (run.result.status == run.expected) continue;
+    if (unexpected++ == 0) {
+      first = fmt::format("{}/{}: {} at t = {:.4f} s", run.scenario,
+                          airsusp::sim::to_string(run.result.system),
+                          airsusp::sim::to_string(run.result.status), run.result.t_end_s);
+    }
+  }
+  const std::string page = (std::filesystem::path(out_dir) / "index.html").string();
+  if (unexpected == 0) {
+    fmt::print("airsusp: every run ended as expected ({} of {}); report: {}\n", report.runs.size(),
+               report.runs.size(), page);
+  } else {
+    fmt::print("airsusp: {} of {} runs did not end as expected ({}{}); report: {}\n", unexpected,
+               report.runs.size(), first, unexpected > 1 ? ", ..." : "", page);
+  }
+}
+
 /// The summary, the unexpected ends and the timing, as `run` and `reproduce` print them.
 void print_report(const RunReport& report, const std::string& out_dir, bool figures) {
   std::fputs(report.summary_markdown.c_str(), stdout);
@@ -43,6 +66,7 @@ void print_report(const RunReport& report, const std::string& out_dir, bool figu
   fmt::print("{} runs simulated in {:.3f} s; outputs{} written to {} in {:.3f} s\n",
              report.runs.size(), report.simulation_seconds, figures ? " and figures" : "", out_dir,
              report.output_seconds);
+  print_outcome_line(report, out_dir);
 }
 
 std::vector<airsusp::io::Override> parse_overrides(const std::vector<std::string>& sets) {
@@ -313,7 +337,15 @@ int main(int argc, char** argv) {
 
   auto* defaults = app.add_subcommand(
       "defaults", "Print a complete, commented scenario with every key, default and unit");
-  defaults->footer("Example:\n  airsusp defaults > my.yaml && airsusp run my.yaml");
+  std::string defaults_preset = "thesis";
+  defaults
+      ->add_option("--preset", defaults_preset,
+                   "thesis (the thesis' car and law) or realistic (a real valve, ECU, spring, "
+                   "bump stops and the LQR)")
+      ->capture_default_str();
+  defaults->footer(
+      "Examples:\n  airsusp defaults > my.yaml && airsusp run my.yaml\n"
+      "  airsusp defaults --preset realistic > my.yaml   # the starting point for your own car");
 
   try {
     app.parse(argc, argv);
@@ -324,7 +356,7 @@ int main(int argc, char** argv) {
 
   try {
     if (defaults->parsed()) {
-      std::fputs(airsusp::io::default_scenario_yaml().c_str(), stdout);
+      std::fputs(airsusp::io::default_scenario_yaml(defaults_preset).c_str(), stdout);
       return 0;
     }
     if (robustness->parsed()) {

@@ -113,4 +113,24 @@ if(AIRSUSP_BUILD_TESTS)
       LABELS python
       TIMEOUT 300)
   endforeach()
+  # Every example of README.md and docs/*.md, one CTest test per page (some pages run long
+  # sweeps and comparisons as written).
+  file(GLOB AIRSUSP_DOC_PAGES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/docs/*.md)
+  set(AIRSUSP_DOC_NAMES README)
+  foreach(page IN LISTS AIRSUSP_DOC_PAGES)
+    get_filename_component(name ${page} NAME_WE)
+    list(APPEND AIRSUSP_DOC_NAMES ${name})
+  endforeach()
+  foreach(name IN LISTS AIRSUSP_DOC_NAMES)
+    add_test(NAME python.docs_examples.${name}
+             COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                     --basetemp=${CMAKE_CURRENT_BINARY_DIR}/pytest-docs-${name}
+                     ${PROJECT_SOURCE_DIR}/tests/python/test_docs_examples.py
+                     -k "${name}.md or blocks_not_run"
+             WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+    set_tests_properties(python.docs_examples.${name} PROPERTIES
+      ENVIRONMENT "${AIRSUSP_PYTHON_TEST_ENV}"
+      LABELS python
+      TIMEOUT 900)
+  endforeach()
 endif()

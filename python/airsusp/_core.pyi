@@ -202,7 +202,7 @@ def simulate(scenario: Scenario, system: str = "active") -> Result:
 def thesis_scenarios() -> list[Scenario]:
     """The thesis' tests as ``airsusp reproduce`` runs them."""
 
-def defaults() -> str:
+def defaults(preset: str = "thesis") -> str:
     """A complete, commented scenario with every key (``airsusp defaults``)."""
 
 def key_paths() -> list[str]:

@@ -275,9 +275,10 @@ The thesis' tests as ``airsusp reproduce`` runs them, in its order: test 1 (roll
 (5 cm bump), test 3a with three air springs and test 3b (rough road), each active and
 passive. They are the files of ``scenarios/``, built into the module.
 )doc");
-  m.def("defaults", &io::default_scenario_yaml, R"doc(
+  m.def("defaults", &io::default_scenario_yaml, py::arg("preset") = "thesis", R"doc(
 A complete scenario with every key, its default, unit and accepted range as comments (what
-``airsusp defaults`` prints). As it stands it is test 2 of the thesis.
+``airsusp defaults [--preset realistic]`` prints). As it stands it is test 2 of the thesis,
+on the thesis' car or, with preset="realistic", on the realistic preset's.
 )doc");
   m.def("key_paths", &io::scenario_key_paths, R"doc(
 Every key path the loader accepts (road and force keys per type as "road.<type>.key").

@@ -1568,7 +1568,10 @@ Scenario read_tree(YAML::Node root, const std::string& origin,
   scenario.setup.road = build_road(reader, road, base_dir);
   if (scenario.description.empty()) scenario.description = said_of(road, forces);
   scenario.setup.body_force = build_forces(reader, forces, base_dir);
-  scenario.base_dir = std::filesystem::absolute(base_dir).lexically_normal().string();
+  scenario.base_dir =
+      std::filesystem::absolute(base_dir.empty() ? std::filesystem::path(".") : base_dir)
+          .lexically_normal()
+          .string();
   scenario.resolved_road_yaml = road_and_forces_yaml(road, forces, scenario.base_dir);
   scenario.setup.name = scenario.name;
   return scenario;
@@ -1898,14 +1901,25 @@ sim::Scenario load_scenario_file(const std::filesystem::path& path,
   return load_scenario_text(text.str(), path.string(), path.parent_path(), overrides);
 }
 
-std::string default_scenario_yaml() {
-  const Scenario s = default_scenario();
+std::string default_scenario_yaml(const std::string& preset) {
+  if (preset != "thesis" && preset != "realistic") {
+    throw ScenarioError(fmt::format("--preset: value '{}' is not one of thesis, realistic", preset));
+  }
+  Scenario s = default_scenario();
+  apply_preset(s, preset);
   const Section<Scenario> schema = scenario_schema();
   std::string out;
   out += "# airsusp scenario: every key with its default, unit and accepted range.\n";
   out += "# Units are in the key names; pressures in bar, absolute. As it stands this is\n";
-  out += "# test 2 of the thesis (the 5 cm bump), active and passive:\n";
-  out += "#   airsusp defaults > my.yaml && airsusp run my.yaml\n\n";
+  if (preset == "realistic") {
+    out += "# test 2 of the thesis (the 5 cm bump), active and passive, on the realistic preset:\n";
+    out += "# a real valve (+-5 V, 60 Hz spool), a 1 kHz ECU, a height-dependent spring, bump\n";
+    out += "# stops and the LQR. The preset's values are written out below; keep `preset`.\n";
+    out += "#   airsusp defaults --preset realistic > my.yaml && airsusp run my.yaml\n\n";
+  } else {
+    out += "# test 2 of the thesis (the 5 cm bump), active and passive:\n";
+    out += "#   airsusp defaults > my.yaml && airsusp run my.yaml\n\n";
+  }
   write_fields(out, schema.fields, s, "");
   for (const auto& c : schema.children) {
     out += fmt::format("\n{:<44} # {}\n", c.key + ":", c.doc);

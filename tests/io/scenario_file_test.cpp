@@ -170,6 +170,17 @@ TEST(ScenarioFile, ResolvedScenarioLoadsBackAsTheSameScenario) {
   fs::remove_all(dir);
 }
 
+// `defaults --preset realistic` is the realistic preset's car written out: loaded, it is the
+// scenario `preset: realistic` alone gives.
+TEST(ScenarioFile, RealisticDefaultsAreThePresetWrittenOut) {
+  const auto written = io::load_scenario_text(io::default_scenario_yaml("realistic"), "car.yaml");
+  const auto preset = io::load_scenario_text("preset: realistic\n", "car.yaml");
+  EXPECT_EQ(io::resolved_scenario_yaml(written), io::resolved_scenario_yaml(preset));
+  EXPECT_EQ(written.setup.design_fingerprint, preset.setup.design_fingerprint);
+  EXPECT_TRUE(written.setup.ecu.sampled);
+  EXPECT_THROW(io::default_scenario_yaml("sporty"), io::ScenarioError);
+}
+
 TEST(ScenarioFile, BarAtTheBoundarySiInside) {
   const auto s = io::load_scenario_text("valve: {supply_pressure_bar: 12}\n", "x.yaml");
   EXPECT_DOUBLE_EQ(s.setup.active.valve.supply_pressure_Pa, 12e5);

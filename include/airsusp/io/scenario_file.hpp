@@ -39,8 +39,10 @@ sim::Scenario load_scenario_text(const std::string& yaml, const std::string& ori
                                  const std::vector<Override>& overrides = {});
 
 /// A complete scenario with every key, its default, unit and accepted range as comments.
-/// Run as it is, it is test 2 of the thesis (the 5 cm bump), active and passive.
-std::string default_scenario_yaml();
+/// Run as it is, it is test 2 of the thesis (the 5 cm bump), active and passive; with
+/// preset "realistic", on that preset's car, valve, ECU and controller (every value the
+/// preset sets written out). Throws ScenarioError for another preset.
+std::string default_scenario_yaml(const std::string& preset = "thesis");
 
 /// The scenario as run: every key with its value (and the unit and range as comments),
 /// the road's and the forces' keys of their types, file names absolute, and the design

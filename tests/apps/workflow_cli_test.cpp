@@ -1,0 +1,123 @@
+// The engineer's first hour on the command line: the README's examples on the defaults'
+// file, the speed in km/h, the last line of run and reproduce, the realistic starting point
+// and `make install`'s rule.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "../support/cli_runner.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using airsusp::test::cli;
+using airsusp::test::Outcome;
+using airsusp::test::slurp;
+
+class Workflow : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("airsusp_workflow_" +
+            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  std::string last_line(const std::string& output) const {
+    std::string text = output;
+    while (!text.empty() && text.back() == '\n') text.pop_back();
+    return text.substr(text.rfind('\n') + 1);
+  }
+  nlohmann::json summary(const std::string& folder) const {
+    return nlohmann::json::parse(slurp(dir_ / folder / "summary.json"));
+  }
+  /// A CSV without its comment lines (which name the command that wrote it).
+  static std::string data_rows(const fs::path& file) {
+    std::istringstream in(slurp(file));
+    std::string rows;
+    for (std::string line; std::getline(in, line);) {
+      if (!line.empty() && line[0] != '#') rows += line + "\n";
+    }
+    return rows;
+  }
+  fs::path dir_;
+};
+
+// The README's rough-road example exited 2 (`road.height_m: unknown key`) and its run kept
+// the bump's description.
+TEST_F(Workflow, RoughRoadExampleOnTheDefaultsRunsAnIso8608DRoadThatSaysSo) {
+  ASSERT_EQ(cli("defaults > my.yaml", dir_).status, 0);
+  const Outcome o = cli(
+      "run my.yaml --set road.type=iso8608 --set road.road_class=D --set road.speed_m_s=25 "
+      "--out rough --no-figures",
+      dir_);
+  // The thesis' unbounded law meets its valve's limit on this road (exit 1, a diagnosed end);
+  // what matters here is that the scenario is accepted and says what it is.
+  ASSERT_NE(o.status, 2) << o.output;
+  const auto s = summary("rough");
+  EXPECT_NE(slurp(dir_ / "rough" / "summary.md").find("ISO 8608 class D road at 25 m/s (90 km/h)"),
+            std::string::npos);
+  bool found = false;
+  for (const auto& [key, value] : s.items()) {
+    if (value.is_object() && value.contains("description")) {
+      EXPECT_EQ(value["description"], "ISO 8608 class D road at 25 m/s (90 km/h), seed 1") << key;
+      found = true;
+    }
+  }
+  EXPECT_TRUE(found) << s.dump(1).substr(0, 400);
+  // The same road by its speed in km/h: the same bytes of the active run's trace.
+  ASSERT_EQ(cli("run my.yaml --set road.type=iso8608 --set road.road_class=D "
+                "--set road.speed_km_h=90 --out km_h --no-figures",
+                dir_)
+                .status,
+            o.status);
+  EXPECT_EQ(data_rows(dir_ / "km_h" / "test2_bump_5cm_active.csv"),
+            data_rows(dir_ / "rough" / "test2_bump_5cm_active.csv"));
+}
+
+TEST_F(Workflow, ReproduceEndsWithOneLineOnTheOutcomeAndTheReport) {
+  const Outcome o = cli("reproduce --out res --no-figures", dir_);
+  ASSERT_EQ(o.status, 0) << o.output;
+  EXPECT_EQ(last_line(o.output),
+            "airsusp: every run ended as expected (12 of 12); report: res/index.html");
+  EXPECT_TRUE(fs::exists(dir_ / "res" / "index.html"));
+}
+
+TEST_F(Workflow, ARunThatDidNotEndAsExpectedIsNamedOnTheLastLine) {
+  // Test 3a ends at the actuator's limit, as expected; said to end ok, it is unexpected.
+  const Outcome o = cli(std::string("run '") + AIRSUSP_SOURCE_DIR +
+                            "/scenarios/test3a_bump_10cm.yaml' --set expected_status.active=ok "
+                            "--set systems=active --out out --no-figures",
+                        dir_);
+  EXPECT_EQ(o.status, 1) << o.output;
+  EXPECT_EQ(last_line(o.output),
+            "airsusp: 1 of 1 runs did not end as expected (test3a_bump_10cm/active: "
+            "actuator_limit at t = 0.5810 s); report: out/index.html");
+}
+
+TEST_F(Workflow, RealisticDefaultsAreTheStartingPointForYourOwnCar) {
+  ASSERT_EQ(cli("defaults --preset realistic > car.yaml", dir_).status, 0);
+  const std::string text = slurp(dir_ / "car.yaml");
+  EXPECT_NE(text.find("preset: realistic"), std::string::npos);
+  EXPECT_NE(text.find("type: lqr"), std::string::npos);
+  const Outcome o = cli("run car.yaml --out car --no-figures", dir_);
+  ASSERT_EQ(o.status, 0) << o.output;
+  // Its law stays inside the valve's ±5 V, where the thesis' unbounded law asks −10.6 V.
+  const auto s = summary("car");
+  EXPECT_GE(s["test2_bump_5cm/active"]["u_min_V"].get<double>(), -5.0);
+  EXPECT_LE(s["test2_bump_5cm/active"]["u_max_V"].get<double>(), 5.0);
+  const Outcome bad = cli("defaults --preset sporty", dir_);
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.output.find("--preset: value 'sporty' is not one of thesis, realistic"),
+            std::string::npos)
+      << bad.output;
+}
+
+}  // namespace
