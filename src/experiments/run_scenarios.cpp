@@ -100,7 +100,8 @@ void write_outputs(RunReport& report, const std::vector<sim::Scenario>& scenario
       for (const ScenarioRun& run : report.runs) {
         if (run.scenario != scenario.name) continue;
         csvs.push_back({sim::to_string(run.result.system), run.result.system,
-                        options.out_dir / run_csv_name(run.scenario, run.result.system)});
+                        options.out_dir / run_csv_name(run.scenario, run.result.system),
+                        sim::to_string(run.result.status), run.result.t_end_s});
       }
       const auto list =
           io::scenario_figures(scenario.name, csvs, !scenario.setup.body_force.empty());

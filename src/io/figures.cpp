@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cctype>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -11,6 +13,7 @@
 #include <stdexcept>
 
 #include "airsusp/io/atomic_file.hpp"
+#include "airsusp/io/report_html.hpp"
 
 namespace airsusp::io {
 
@@ -41,13 +44,126 @@ std::string shell_quoted(const std::string& s) {
 constexpr const char* kColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd",
                                     "#ff7f0e", "#8c564b", "#17becf", "#7f7f7f"};
 
+/// Colour of the markers of x_markers (where a run ended early).
+constexpr const char* kMarkerColour = "#4d4d4d";
+
+/// What gnuplot printed of one figure's axes (see gnuplot_script's `axes_file`).
+struct Axes {
+  double x_min = 0.0, x_max = 0.0, y_min = 0.0, y_max = 0.0;
+  double left = 0.0, right = 0.0, top = 0.0, bottom = 0.0;  ///< SVG user units, y down
+};
+
+/// The lines of an axes file, one per figure in the order gnuplot drew them.
+std::vector<Axes> read_axes(const std::filesystem::path& file) {
+  std::vector<Axes> axes;
+  std::ifstream in(file);
+  int index = 0;
+  Axes a;
+  double term_y_min = 0.0, term_y_max = 0.0;
+  while (in >> index >> a.x_min >> a.x_max >> a.y_min >> a.y_max >> a.left >> a.right >>
+         term_y_min >> term_y_max) {
+    a.top = kFigureHeightPx - term_y_max;
+    a.bottom = kFigureHeightPx - term_y_min;
+    axes.push_back(a);
+  }
+  return axes;
+}
+
+/// Horizontal SVG coordinate of `x` on the x axis of `a`.
+double x_px(const Axes& a, double x, bool log_x) {
+  const double from = log_x ? std::log10(a.x_min) : a.x_min;
+  const double to = log_x ? std::log10(a.x_max) : a.x_max;
+  const double at = log_x ? std::log10(x) : x;
+  return a.left + (at - from) / (to - from) * (a.right - a.left);
+}
+
+/// The vertical line and its label of one marker, as SVG.
+std::string marker_svg(const XMarker& m, const Axes& a, bool log_x) {
+  const double px = x_px(a, m.x, log_x);
+  return fmt::format(
+      "<g class=\"x-marker\" data-x=\"{:.10g}\">\n"
+      "\t<path stroke=\"{}\" stroke-width=\"1.5\" stroke-dasharray=\"6,4\" fill=\"none\" "
+      "d=\"M{:.2f},{:.2f} L{:.2f},{:.2f}\"/>\n"
+      "\t<text transform=\"translate({:.2f},{:.2f}) rotate(-90)\" fill=\"{}\" "
+      "font-family=\"sans\" font-size=\"13.00\" text-anchor=\"start\">{}</text>\n"
+      "</g>\n",
+      m.x, kMarkerColour, px, a.top, px, a.bottom, px - 6.0, a.bottom - 8.0, kMarkerColour,
+      html_escaped(m.label));
+}
+
+/// The unit of an axis label "name [unit]", empty without brackets.
+std::string unit_of(const std::string& label) {
+  const auto open = label.rfind('[');
+  const auto close = label.rfind(']');
+  if (open == std::string::npos || close == std::string::npos || close < open) return "";
+  return label.substr(open + 1, close - open - 1);
+}
+
+/// gnuplot's SVG of `fig` with its title, the axes' ranges for a page's script and the
+/// markers (see render_figures).
+std::string annotated_svg(std::string svg, const Figure& fig, const Axes& a) {
+  const std::string gnuplot_title = "<title>Gnuplot</title>";
+  if (const auto at = svg.find(gnuplot_title); at != std::string::npos) {
+    svg.replace(at, gnuplot_title.size(), "<title>" + html_escaped(with_unicode_powers(fig.title)) +
+                                              "</title>");
+  }
+  const bool numeric_linear = !fig.log_x && fig.x_tick_labels.empty();
+  const std::string attributes = fmt::format(
+      " data-x-range=\"{:.10g} {:.10g}\" data-y-range=\"{:.10g} {:.10g}\""
+      " data-plot-area=\"{:.2f} {:.2f} {:.2f} {:.2f}\"{}{}"
+      " data-x-label=\"{}\" data-y-label=\"{}\" data-x-unit=\"{}\" data-y-unit=\"{}\"",
+      a.x_min, a.x_max, a.y_min, a.y_max, a.left, a.top, a.right, a.bottom,
+      fig.log_x ? " data-x-log=\"1\"" : "", numeric_linear ? " data-x-zoom=\"1\"" : "",
+      html_escaped(with_unicode_powers(fig.x_label)), html_escaped(with_unicode_powers(fig.y_label)),
+      html_escaped(with_unicode_powers(unit_of(fig.x_label))),
+      html_escaped(with_unicode_powers(unit_of(fig.y_label))));
+  if (const auto at = svg.find("<svg"); at != std::string::npos) svg.insert(at + 4, attributes);
+  std::string markers;
+  for (const XMarker& m : fig.x_markers) {
+    const double lo = std::min(a.x_min, a.x_max), hi = std::max(a.x_min, a.x_max);
+    if (m.x >= lo && m.x <= hi && (!fig.log_x || m.x > 0.0)) markers += marker_svg(m, a, fig.log_x);
+  }
+  if (const auto at = svg.rfind("</svg>"); at != std::string::npos) svg.insert(at, markers);
+  return svg;
+}
+
+std::string slurp(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
 }  // namespace
 
+std::string with_unicode_powers(const std::string& text) {
+  std::string out;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const bool power = text[i] == '^' && i + 1 < text.size() &&
+                       (i + 2 >= text.size() || !std::isdigit(static_cast<unsigned char>(text[i + 2])));
+    if (power && text[i + 1] == '2') {
+      out += "²";
+    } else if (power && text[i + 1] == '3') {
+      out += "³";
+    } else if (power && text[i + 1] == '4') {
+      out += "⁴";
+    } else {
+      out += text[i];
+      continue;
+    }
+    ++i;
+  }
+  return out;
+}
+
 std::string gnuplot_script(const std::vector<Figure>& figures,
-                           const std::vector<std::filesystem::path>& outputs) {
+                           const std::vector<std::filesystem::path>& outputs,
+                           const std::filesystem::path& axes_file) {
   fmt::memory_buffer out;
   auto add = [&](const std::string& s) { fmt::format_to(std::back_inserter(out), "{}\n", s); };
-  add("set terminal svg size 900,520 dynamic enhanced font 'sans,13' linewidth 1.5");
+  add(fmt::format("set terminal svg size {},{} dynamic enhanced font 'sans,13' linewidth 1.5",
+                  kFigureWidthPx, kFigureHeightPx));
+  if (!axes_file.empty()) add("set print " + quoted(axes_file.string()));
   add("set datafile separator ','");
   add("set datafile columnheaders");
   add("set grid lc rgb '#dddddd'");
@@ -56,9 +172,9 @@ std::string gnuplot_script(const std::vector<Figure>& figures,
   for (std::size_t f = 0; f < figures.size(); ++f) {
     const Figure& fig = figures[f];
     add("set output " + quoted(outputs[f].string()));
-    add("set title " + quoted(fig.title) + " noenhanced");
-    add("set xlabel " + quoted(fig.x_label));
-    add("set ylabel " + quoted(fig.y_label));
+    add("set title " + quoted(with_unicode_powers(fig.title)) + " noenhanced");
+    add("set xlabel " + quoted(with_unicode_powers(fig.x_label)));
+    add("set ylabel " + quoted(with_unicode_powers(fig.y_label)));
     add(fig.log_x ? "set logscale x" : "unset logscale x");
     if (!fig.x_tick_labels.empty()) {
       std::string tics;
@@ -80,6 +196,13 @@ std::string gnuplot_script(const std::vector<Figure>& figures,
                           s.scale, style, kColours[i % std::size(kColours)], quoted(s.label));
     }
     add(plot);
+    if (!axes_file.empty()) {
+      add(fmt::format(
+          "print sprintf('{} %.10g %.10g %.10g %.10g %.10g %.10g %.10g %.10g', GPVAL_X_MIN, "
+          "GPVAL_X_MAX, GPVAL_Y_MIN, GPVAL_Y_MAX, GPVAL_TERM_XMIN, GPVAL_TERM_XMAX, "
+          "GPVAL_TERM_YMIN, GPVAL_TERM_YMAX)",
+          f));
+    }
     if (!fig.x_tick_labels.empty()) {
       add("set xtics autofreq norotate");
       add("set autoscale x");
@@ -98,16 +221,18 @@ void render_figures(const std::vector<Figure>& figures, const std::filesystem::p
   // Two gnuplot processes, each drawing every other figure: the figures do not depend on
   // each other, so the bytes are the same whichever finishes first.
   const std::size_t processes = std::min<std::size_t>(2, figures.size());
-  std::vector<std::filesystem::path> scripts, errors;
+  std::vector<std::filesystem::path> scripts, errors, axes_files;
   for (std::size_t p = 0; p < processes; ++p) {
     scripts.push_back(temporary_sibling(folder / fmt::format("figures{}.gp", p)));
     errors.push_back(temporary_sibling(folder / fmt::format("gnuplot{}.err", p)));
+    axes_files.push_back(temporary_sibling(folder / fmt::format("axes{}.txt", p)));
   }
   auto clean = [&] {
     std::error_code ec;
     for (const auto& t : temporaries) std::filesystem::remove(t, ec);
     for (const auto& t : scripts) std::filesystem::remove(t, ec);
     for (const auto& t : errors) std::filesystem::remove(t, ec);
+    for (const auto& t : axes_files) std::filesystem::remove(t, ec);
   };
   std::vector<FILE*> running;
   for (std::size_t p = 0; p < processes; ++p) {
@@ -119,7 +244,7 @@ void render_figures(const std::vector<Figure>& figures, const std::filesystem::p
     }
     {
       std::ofstream script(scripts[p]);
-      script << gnuplot_script(share, outputs);
+      script << gnuplot_script(share, outputs, axes_files[p]);
     }
     const std::string command =
         "gnuplot " + shell_quoted(scripts[p].string()) + " 2>" + shell_quoted(errors[p].string());
@@ -140,8 +265,18 @@ void render_figures(const std::vector<Figure>& figures, const std::filesystem::p
     clean();
     throw std::runtime_error("gnuplot failed drawing the figures in " + folder.string() + failure);
   }
+  // Figure f was the (f / processes)-th of process f % processes.
+  std::vector<std::vector<Axes>> axes;
+  for (const auto& file : axes_files) axes.push_back(read_axes(file));
   for (std::size_t f = 0; f < figures.size(); ++f) {
-    std::filesystem::rename(temporaries[f], folder / figures[f].file_name);
+    const std::vector<Axes>& printed = axes[f % processes];
+    if (f / processes >= printed.size()) {
+      clean();
+      throw std::runtime_error("gnuplot did not report the axes of " +
+                               (folder / figures[f].file_name).string());
+    }
+    write_file_atomically(folder / figures[f].file_name,
+                          annotated_svg(slurp(temporaries[f]), figures[f], printed[f / processes]));
   }
   clean();
 }

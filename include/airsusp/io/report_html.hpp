@@ -37,6 +37,11 @@ struct ReportOptions {
   std::vector<ReportSection> lead_sections;
   /// The summary.md table of every scenario (off for pages whose lead sections say it all).
   bool run_tables = true;
+  /// The page's folder. When set, each figure's SVG is read from it and embedded in the
+  /// page (ids prefixed "f<n>-" per figure, so that figures do not clash), and each run's
+  /// CSV found there ("<test>_<system>.csv") is linked beside its table. Empty: figures as
+  /// <img>, no CSV links. write_index_html sets it to its folder.
+  std::filesystem::path folder{};
 };
 
 /// The page. Tests appear in the order of their first entry in `entries`; each figure of
@@ -44,15 +49,23 @@ struct ReportOptions {
 /// "figures/test2_bump_5cm_body_accel.svg") is shown under the test whose name is the
 /// longest prefix of its file name followed by '_', the others under "Other figures".
 /// Every string from the data is HTML-escaped and every path percent-encoded. A run whose
-/// status is not "ok" is highlighted, more strongly when it differs from the expected one.
-/// An inline script sets `data-figures-loaded="<loaded>/<total>"` on <body> once the page
-/// has loaded, counting the <img> elements that decoded (for a headless browser).
+/// status is not "ok" is highlighted, more strongly when it differs from the expected one;
+/// "^1.75" and the like in table cells are set as superscripts.
+/// One inline script (no network) sets `data-figures-loaded="<shown>/<total>"` on <body>
+/// once the page has loaded, counting the embedded SVGs with a non-empty bounding box and
+/// the <img> elements that decoded (for a headless browser). On an embedded figure that
+/// carries render_figures' axes (figures.hpp) it shows under the mouse the nearest sample
+/// of every curve (and sets the SVG's `data-readout` to that text); on a numeric linear x
+/// axis the wheel zooms the x axis about the mouse, dragging pans, a double click resets
+/// (the SVG's `data-x-view` then holds the x range shown).
 std::string index_html(const std::string& title, const std::vector<SummaryEntry>& entries,
                        const std::vector<std::string>& figure_files,
                        const ReportOptions& options = {});
 
 /// Writes index_html(...) to `folder`/index.html atomically (see atomic_file.hpp),
-/// creating `folder` if needed. Throws std::runtime_error naming the path on failure.
+/// creating `folder` if needed, with the figures embedded (options.folder = `folder` unless
+/// set). Throws std::runtime_error naming the path on failure, a figure that cannot be read
+/// included.
 void write_index_html(const std::filesystem::path& folder, const std::string& title,
                       const std::vector<SummaryEntry>& entries,
                       const std::vector<std::string>& figure_files,
