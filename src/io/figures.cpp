@@ -193,7 +193,8 @@ std::string gnuplot_script(const std::vector<Figure>& figures,
                    : fmt::format("with lines lw {} dt {}", s.dashed ? 1.5 : 2.0, s.dashed ? 2 : 1);
       plot += fmt::format("{}{} using {}:(${}*{:.10g}) {} lc rgb '{}' title {} noenhanced",
                           i == 0 ? "" : ", ", quoted(s.csv.string()), s.x_column, s.y_column,
-                          s.scale, style, kColours[i % std::size(kColours)], quoted(s.label));
+                          s.scale, style, kColours[i % std::size(kColours)],
+                          quoted(with_unicode_powers(s.label)));
     }
     add(plot);
     if (!axes_file.empty()) {

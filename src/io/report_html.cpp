@@ -80,14 +80,21 @@ std::string html_unescaped(std::string text) {
   return text;
 }
 
-/// gnuplot's SVG as an element of the page: the XML declaration dropped, every id and every
+/// gnuplot's SVG as an element of the page: the XML and namespace declarations dropped, every id and every
 /// reference to one ("#id" in href and url()) prefixed by `prefix`; an id that gnuplot
 /// repeats (the curves' groups again in an opaque key) gets "-2", "-3", ... as well.
 std::string embedded_svg(const std::string& svg, const std::string& prefix) {
   const auto begin = svg.find("<svg");
   const auto close = svg.rfind("</svg>");
   if (begin == std::string::npos || close == std::string::npos || close < begin) return "";
-  const std::string text = svg.substr(begin, close + 6 - begin);
+  std::string text = svg.substr(begin, close + 6 - begin);
+  // In HTML the parser puts <svg> in its namespace: the declarations (URLs) can go.
+  for (const char* declaration : {"xmlns=\"http://www.w3.org/2000/svg\"",
+                                  "xmlns:xlink=\"http://www.w3.org/1999/xlink\""}) {
+    if (const auto at = text.find(declaration); at != std::string::npos) {
+      text.erase(at, std::string(declaration).size());
+    }
+  }
   std::string out;
   out.reserve(text.size() + 4096);
   std::map<std::string, int> seen;

@@ -32,9 +32,9 @@ def test_a_scenario_s_figures_axes_and_lines(test2_runs):
     accel = figures["test2_bump_5cm_body_accel"].axes
     assert len(accel) == 1
     ax = accel[0]
-    assert ax.get_title() == "test2_bump_5cm - body acceleration"
+    assert ax.get_title() == "Body acceleration — test2_bump_5cm"
     assert ax.get_xlabel() == "time [s]"
-    assert ax.get_ylabel() == "body acceleration [m/s^2]"
+    assert ax.get_ylabel() == "body acceleration [m/s²]"
     lines = ax.get_lines()
     assert [line.get_label() for line in lines] == ["passive", "active"]
     assert [t.get_text() for t in ax.get_legend().get_texts()] == ["passive", "active"]
