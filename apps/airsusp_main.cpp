@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "airsusp/experiments/compare.hpp"
+#include "airsusp/experiments/frequency.hpp"
 #include "airsusp/experiments/reproduce.hpp"
 #include "airsusp/experiments/robustness.hpp"
 #include "airsusp/experiments/run_scenarios.hpp"
@@ -311,6 +312,45 @@ int main(int argc, char** argv) {
       "  airsusp robustness my.yaml --controllers lqr --vary vehicle.sprung_mass_kg=200:500:7 "
       "--vary ecu.delay_samples=0,1,2,3");
 
+  auto* frequency = app.add_subcommand(
+      "frequency",
+      "Transmissibility of body acceleration, travel and tyre load over road height, passive "
+      "and per controller, linearised and by stepped sines; a table, figures and a page");
+  std::string frequency_file;
+  std::string frequency_controllers;
+  std::string frequency_method = "both";
+  std::string frequency_out = "frequency";
+  airsusp::experiments::FrequencySpec frequency_spec;
+  frequency->add_option("file", frequency_file, "Scenario file (YAML)")->required();
+  frequency->add_option("--set", sets, "Override a key of every run: key.path=value (repeatable)")
+      ->allow_extra_args(false);
+  frequency->add_option("--controllers", frequency_controllers,
+                        "Comma-separated controller.type values (default: the scenario's own)");
+  frequency->add_option("--f-min", frequency_spec.f_min_Hz, "Lowest frequency [Hz]")
+      ->capture_default_str();
+  frequency->add_option("--f-max", frequency_spec.f_max_Hz, "Highest frequency [Hz]")
+      ->capture_default_str();
+  frequency->add_option("--points", frequency_spec.points, "Log-spaced frequencies, 2 to 2000")
+      ->capture_default_str();
+  frequency->add_option("--method", frequency_method, "linear, simulation or both")
+      ->capture_default_str();
+  frequency->add_option("--amplitude-m", frequency_spec.amplitude_m,
+                        "Road amplitude of the stepped sines [m]")
+      ->capture_default_str();
+  frequency->add_option("--threads", frequency_spec.threads, "Worker threads; 0 = every core")
+      ->capture_default_str();
+  frequency->add_option("--out", frequency_out, "Output folder")->capture_default_str();
+  frequency->add_flag("--no-figures", no_figures, "Skip the gnuplot figures");
+  frequency->add_flag("-q,--quiet", quiet, "Print nothing but errors; no progress bar");
+  frequency->footer(
+      "Writes frequency.csv, frequency.md, figures/frequency_*.svg and index.html "
+      "(docs/frequency.md).\n\n"
+      "Examples:\n"
+      "  airsusp frequency scenarios/test2_bump_5cm.yaml --out frequency\n"
+      "  airsusp frequency scenarios/test2_bump_5cm.yaml --set preset=realistic "
+      "--controllers lqr,limited_backstepping\n"
+      "  airsusp frequency my.yaml --method linear --f-min 0.1 --f-max 50 --points 200");
+
   auto* defaults = app.add_subcommand(
       "defaults", "Print a complete, commented scenario with every key, default and unit");
   defaults->footer("Example:\n  airsusp defaults > my.yaml && airsusp run my.yaml");
@@ -354,6 +394,45 @@ int main(int argc, char** argv) {
         fmt::print("{} runs in {:.2f} s on {} thread{}; written to {}\n", report.stats.runs,
                    report.stats.seconds, report.stats.threads, report.stats.threads == 1 ? "" : "s",
                    robustness_out);
+      }
+      return 0;
+    }
+    if (frequency->parsed()) {
+      airsusp::experiments::FrequencyOptions options;
+      options.scenario_file = frequency_file;
+      options.overrides = sets;
+      std::stringstream list(frequency_controllers);
+      for (std::string item; std::getline(list, item, ',');) options.controllers.push_back(item);
+      options.spec = frequency_spec;
+      options.out_dir = frequency_out;
+      options.figures = !no_figures;
+      std::vector<airsusp::experiments::FrequencySystem> systems;
+      try {
+        options.spec.method = airsusp::experiments::frequency_method_from(frequency_method);
+        if (frequency->count("--controllers") > 0 && options.controllers.empty()) {
+          throw airsusp::experiments::FrequencyError(
+              "--controllers: an empty list; give at least one of backstepping, "
+              "limited_backstepping, skyhook, lqr");
+        }
+        // Every scenario is valid and every option in range before anything runs.
+        systems = airsusp::experiments::frequency_plan(options);
+      } catch (const airsusp::experiments::FrequencyError& e) {
+        fmt::print(stderr, "airsusp: error: {}\n", e.what());
+        return kExitBadInput;
+      }
+      airsusp::app::ProgressBar bar(!quiet);
+      const auto study = airsusp::experiments::run_frequency_study(
+          systems.front().setup.name, systems, options.spec,
+          [&](int done, int total) {
+            bar.update_count(static_cast<std::uint64_t>(done), static_cast<std::uint64_t>(total));
+          });
+      bar.finish();
+      const auto outputs =
+          airsusp::experiments::write_frequency_outputs(study, options.out_dir, options.figures);
+      if (!quiet) {
+        std::fputs(outputs.markdown.c_str(), stdout);
+        fmt::print("{} runs in {:.2f} s on {} thread{}; written to {}\n", study.runs,
+                   study.seconds, study.threads, study.threads == 1 ? "" : "s", frequency_out);
       }
       return 0;
     }

@@ -39,6 +39,8 @@ add_library(airsusp_core
   sim/simulation.cpp
   analysis/linear_loop.cpp
   analysis/margins.cpp
+  analysis/frequency_response.cpp
+  metrics/spectrum.cpp
   metrics/run_metrics.cpp
   metrics/iso2631.cpp
   metrics/high_pass.cpp
@@ -58,6 +60,7 @@ add_library(airsusp_core
   experiments/compare.cpp
   experiments/sweep.cpp
   experiments/robustness.cpp
+  experiments/frequency.cpp
   ${AIRSUSP_EMBEDDED}
 )
 add_library(airsusp::core ALIAS airsusp_core)

@@ -154,6 +154,10 @@ LinearLoop linearise_loop(const sim::RunSetup& setup, ValveSide side) {
   loop.plant_ad = held.topLeftCorner(n, n);
   loop.plant_bd = held.topRightCorner(n, 1);
   require_finite(loop.plant_ad, "the sampled plant");
+  // The road through the tyre: Mus x4' ∋ Kt r.
+  loop.plant_road = Eigen::VectorXd::Zero(n);
+  loop.plant_road(physics::kWheelVelocity) =
+      setup.active.car.tyre_stiffness_N_m / setup.active.car.unsprung_mass_kg;
 
   // The controller about its rest at the static measurement.
   std::unique_ptr<control::Controller> controller = control::make_controller(
@@ -294,6 +298,48 @@ std::complex<double> loop_response(const LinearLoop& loop, double frequency_Hz) 
   const std::complex<double> delay =
       std::polar(1.0, -2.0 * M_PI * frequency_Hz * loop.sample_period_s * loop.delay_samples);
   return -(loop.open_c.cast<std::complex<double>>() * x)(0) * delay;
+}
+
+LoopRoadResponse road_response(const LinearLoop& loop, double frequency_Hz) {
+  using Complex = std::complex<double>;
+  const double T = loop.sample_period_s;
+  const double omega = 2.0 * M_PI * frequency_Hz;
+  const Complex s(0.0, omega);
+  const Complex z = std::polar(1.0, omega * T);
+  const Eigen::Index n = loop.plant_a.rows();
+  const Eigen::Index m = loop.controller_states;
+  // (sI − M)⁻¹ v solved balanced: with M = D M̂ D⁻¹, it is D (sI − M̂)⁻¹ D⁻¹ v (balance.hpp).
+  const auto resolvent = [n](const Eigen::MatrixXd& matrix, Complex at) {
+    const BalancedMatrix b = balance(matrix);
+    const Eigen::MatrixXcd shifted =
+        at * Eigen::MatrixXcd::Identity(n, n) - b.matrix.cast<Complex>();
+    return [lu = shifted.partialPivLu(), scale = b.scale](const Eigen::VectorXd& v) {
+      const Eigen::VectorXcd scaled = scale.cwiseInverse().cwiseProduct(v).cast<Complex>();
+      return Eigen::VectorXcd(scale.cast<Complex>().cwiseProduct(lu.solve(scaled)));
+    };
+  };
+  const auto continuous = resolvent(loop.plant_a, s);
+  const Eigen::VectorXcd road_part = continuous(loop.plant_road);
+  const Eigen::VectorXcd held = resolvent(loop.plant_ad, z)(loop.plant_bd);
+  // K(z): measured (y) to command [V], the law's inversion included.
+  Eigen::RowVectorXcd law = loop.controller_d.cast<Complex>();
+  if (m > 0) {
+    const Eigen::MatrixXcd filter =
+        (z * Eigen::MatrixXcd::Identity(m, m) - loop.controller_a.cast<Complex>())
+            .partialPivLu()
+            .solve(loop.controller_b.cast<Complex>());
+    law += loop.controller_c.cast<Complex>() * filter;
+  }
+  law *= loop.controller_inversion_V_kg_s;
+  const Complex delay = std::pow(z, -loop.delay_samples);
+  const Complex from_road = (law * road_part.head(kMeasured))(0) * delay;
+  const Complex around = (law * held.head(kMeasured))(0) * delay;
+  LoopRoadResponse r;
+  r.command_V_m = from_road / (1.0 - around);
+  const Complex hold = (1.0 - 1.0 / z) / (s * T);
+  r.plant_state =
+      road_part + continuous(loop.plant_b) * (r.command_V_m * hold);
+  return r;
 }
 
 }  // namespace airsusp::analysis

@@ -27,6 +27,19 @@
 /// ξ) is z_{k+1} = F z_k + g v_k, u_c = h z_k, and L(z) = −h (zI − F)⁻¹ g is the loop
 /// transfer function in the negative-feedback convention: closed, u = u_c, i.e.
 /// z_{k+1} = (F + g h) z_k.
+///
+/// Road input. The tyre's dynamic load Kt (r − x3) makes the road height r [m] a second,
+/// continuous input of the plant, x' = A x + B u + E r with E = (0, 0, 0, Kt/Mus[, 0, 0])
+/// (no tyre damping in the model; the tyre in contact at the static point). For
+/// r(t) = e^{jωt} the loop's steady state at the fundamental (road_response) is, with
+/// z = e^{jωT} and s = jω: the road's own part X_r = (sI − A)⁻¹ E, seen by the law as
+/// W = X_r measured at the samples; the law's K(z) = (Cc (zI − Ac)⁻¹ Bc + Dc) / G̃ and the
+/// held plant P(z) = (zI − Ad)⁻¹ Bd (measured rows) close into the command samples
+///   u_k = U z^k,   U = K z^{−d} W / (1 − K z^{−d} P),
+/// and the plant's state carries at ω the held command's fundamental, U (1 − z⁻¹)/(sT):
+///   X = X_r + (sI − A)⁻¹ B U (1 − z⁻¹)/(sT).
+/// The held command's other components (ω + 2πk/T) are the images of the sampling; they
+/// are not in X.
 
 #include <Eigen/Dense>
 #include <string>
@@ -50,6 +63,7 @@ struct LinearLoop {
   Eigen::VectorXd plant_b;                   ///< B [per V]
   Eigen::MatrixXd plant_ad;                  ///< Ad = e^{A T}
   Eigen::VectorXd plant_bd;                  ///< Bd = ∫₀ᵀ e^{A s} ds B
+  Eigen::VectorXd plant_road;                ///< E = ∂x'/∂r [per s² or per s] (continuous)
   double plant_flow_gain_kg_sV = 0.0;        ///< G: ∂ṁ/∂u of the plant's valve on this side
   int controller_states = 0;                 ///< m
   Eigen::MatrixXd controller_a;              ///< Ac (m × m)
@@ -76,5 +90,13 @@ LinearLoop linearise_loop(const sim::RunSetup& setup, ValveSide side);
 
 /// L(e^{jωT}) at ω = 2π f.
 std::complex<double> loop_response(const LinearLoop& loop, double frequency_Hz);
+
+/// The closed loop's steady response to a road r(t) = e^{jωt} [m] at ω = 2π f (see
+/// "Road input" above), per metre of road.
+struct LoopRoadResponse {
+  Eigen::VectorXcd plant_state;  ///< X: the fundamental of each plant state [state unit/m]
+  std::complex<double> command_V_m = 0.0;  ///< U: the command samples [V/m]
+};
+LoopRoadResponse road_response(const LinearLoop& loop, double frequency_Hz);
 
 }  // namespace airsusp::analysis

@@ -1,0 +1,597 @@
+#include "airsusp/experiments/frequency.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <mutex>
+#include <numbers>
+#include <thread>
+
+#include "airsusp/analysis/linear_loop.hpp"
+#include "airsusp/control/controller_choice.hpp"
+#include "airsusp/io/atomic_file.hpp"
+#include "airsusp/io/figures.hpp"
+#include "airsusp/io/report_html.hpp"
+#include "airsusp/io/scenario_file.hpp"
+#include "airsusp/metrics/spectrum.hpp"
+#include "airsusp/physics/road_profiles.hpp"
+
+namespace airsusp::experiments {
+
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr int kMinPoints = 2;
+constexpr int kMaxPoints = 2000;
+constexpr int kMinSamplesPerPeriod = 64;
+constexpr double kLeastOutputRate_Hz = 1000.0;
+
+analysis::Transmissibility nan_transmissibility() {
+  return {{kNaN, kNaN}, {kNaN, kNaN}, {kNaN, kNaN}};
+}
+
+/// One stepped-sine run: the plan of its time grid.
+struct SinePlan {
+  int samples_per_period = kMinSamplesPerPeriod;
+  long settle_periods = 0;
+  long measured_periods = 0;
+};
+
+SinePlan sine_plan(double frequency_Hz) {
+  SinePlan p;
+  p.samples_per_period = std::max(kMinSamplesPerPeriod,
+                                  static_cast<int>(std::ceil(kLeastOutputRate_Hz / frequency_Hz)));
+  p.settle_periods = static_cast<long>(std::ceil(kSettle_s * frequency_Hz - 1e-9));
+  p.measured_periods = std::max<long>(kMinMeasuredPeriods,
+                                      static_cast<long>(std::ceil(kMeasure_s * frequency_Hz - 1e-9)));
+  return p;
+}
+
+struct SineOutcome {
+  analysis::Transmissibility value = nan_transmissibility();
+  std::string status = "ok";
+};
+
+SineOutcome stepped_sine(const sim::RunSetup& base, double frequency_Hz, double amplitude_m) {
+  const SinePlan plan = sine_plan(frequency_Hz);
+  sim::RunSetup setup = base;
+  setup.road = std::make_shared<physics::SineRoad>(amplitude_m, frequency_Hz, 0.0,
+                                                   std::numeric_limits<double>::infinity());
+  setup.sample_rate_Hz = plan.samples_per_period * frequency_Hz;
+  setup.duration_s =
+      static_cast<double>(plan.settle_periods + plan.measured_periods) / frequency_Hz;
+  const sim::RunResult r = sim::simulate(setup);
+  SineOutcome out;
+  if (r.status != sim::RunStatus::kOk) {
+    out.status = fmt::format("{}: {}", sim::to_string(r.status), r.reason);
+    return out;
+  }
+  const std::size_t first =
+      static_cast<std::size_t>(plan.settle_periods) * static_cast<std::size_t>(plan.samples_per_period);
+  const std::size_t count = static_cast<std::size_t>(plan.measured_periods) *
+                            static_cast<std::size_t>(plan.samples_per_period);
+  if (r.trace.rows() < first + count) {
+    out.status = "the run's trace is shorter than its measured window";
+    return out;
+  }
+  const auto window = [&](const char* column) {
+    return std::span<const double>(r.trace.column(column)).subspan(first, count);
+  };
+  const auto t = window("t_s");
+  const std::complex<double> road = metrics::sine_component(window("road_m"), t, frequency_Hz);
+  out.value.body_accel_m_s2_per_m =
+      metrics::sine_component(window("body_accel_m_s2"), t, frequency_Hz) / road;
+  out.value.travel_m_per_m = metrics::sine_component(window("travel_m"), t, frequency_Hz) / road;
+  out.value.tyre_load_N_per_m =
+      metrics::sine_component(window("tyre_force_N"), t, frequency_Hz) / road;
+  return out;
+}
+
+/// The linear curve of one system, or why there is none.
+struct LinearOutcome {
+  std::vector<analysis::Transmissibility> values;
+  std::string note;  ///< non-empty: no curve
+};
+
+LinearOutcome linear_curve(const FrequencySystem& system, const std::vector<double>& f) {
+  LinearOutcome out;
+  const sim::RunSetup& setup = system.setup;
+  if (setup.system == sim::SuspensionSystem::kPassive) {
+    for (double hz : f) out.values.push_back(analysis::passive_transmissibility(setup.passive, hz));
+    return out;
+  }
+  if (!setup.ecu.sampled) {
+    out.note = fmt::format(
+        "{}: no linear curve: the loop is continuous (ecu.sampled: false, the thesis' law as the "
+        "thesis ran it) and not linearisable here; set ecu.sampled: true or preset: realistic",
+        system.label);
+    return out;
+  }
+  analysis::LinearLoop loop;
+  try {
+    loop = analysis::linearise_loop(setup, analysis::ValveSide::kCharging);
+  } catch (const analysis::LinearisationError& e) {
+    out.note = fmt::format("{}: no linear curve: {}", system.label, e.what());
+    return out;
+  }
+  const double radius = analysis::closed_loop_spectral_radius(loop);
+  if (!(radius < 1.0)) {
+    out.note = fmt::format(
+        "{}: no linear curve: the linearised closed loop is unstable (largest |z| = {:.6f})",
+        system.label, radius);
+    return out;
+  }
+  const double nyquist = 0.5 * setup.ecu.sample_rate_Hz;
+  for (double hz : f) {
+    out.values.push_back(hz < nyquist
+                             ? analysis::loop_transmissibility(loop, setup.active.car, hz)
+                             : nan_transmissibility());
+  }
+  return out;
+}
+
+int thread_count(int requested, int work) {
+  int n = requested > 0 ? requested : static_cast<int>(std::thread::hardware_concurrency());
+  return std::clamp(n, 1, std::max(work, 1));
+}
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+}  // namespace
+
+const char* to_string(FrequencyMethod method) {
+  switch (method) {
+    case FrequencyMethod::kLinear:
+      return "linear";
+    case FrequencyMethod::kSimulation:
+      return "simulation";
+    case FrequencyMethod::kBoth:
+      return "both";
+  }
+  return "both";
+}
+
+FrequencyMethod frequency_method_from(const std::string& name) {
+  for (FrequencyMethod m :
+       {FrequencyMethod::kLinear, FrequencyMethod::kSimulation, FrequencyMethod::kBoth}) {
+    if (name == to_string(m)) return m;
+  }
+  throw FrequencyError(
+      fmt::format("--method: value '{}' is not one of linear, simulation, both", name));
+}
+
+void validate_frequency_spec(const FrequencySpec& spec) {
+  if (!(std::isfinite(spec.f_min_Hz) && spec.f_min_Hz > 0.0)) {
+    throw FrequencyError(
+        fmt::format("--f-min: value {} Hz is not positive; accepted (0, inf) Hz", spec.f_min_Hz));
+  }
+  if (!(std::isfinite(spec.f_max_Hz) && spec.f_max_Hz > spec.f_min_Hz)) {
+    throw FrequencyError(fmt::format(
+        "--f-max: value {} Hz is not above --f-min = {} Hz; accepted ({}, inf) Hz", spec.f_max_Hz,
+        spec.f_min_Hz, spec.f_min_Hz));
+  }
+  if (spec.points < kMinPoints || spec.points > kMaxPoints) {
+    throw FrequencyError(fmt::format("--points: value {} is out of range; accepted [{}, {}]",
+                                     spec.points, kMinPoints, kMaxPoints));
+  }
+  if (!(std::isfinite(spec.amplitude_m) && spec.amplitude_m > 0.0)) {
+    throw FrequencyError(fmt::format(
+        "--amplitude-m: value {} m is not positive; accepted (0, inf) m", spec.amplitude_m));
+  }
+  if (spec.threads < 0) {
+    throw FrequencyError(
+        fmt::format("--threads: value {} is negative; accepted [0, inf), 0 = every core",
+                    spec.threads));
+  }
+}
+
+std::vector<double> study_frequencies(const FrequencySpec& spec) {
+  std::vector<double> f =
+      analysis::log_spaced_frequencies(spec.f_min_Hz, spec.f_max_Hz, spec.points);
+  for (double hz : kTableFrequencies_Hz) {
+    if (hz < spec.f_min_Hz || hz > spec.f_max_Hz) continue;
+    const bool present = std::any_of(f.begin(), f.end(), [&](double g) {
+      return std::fabs(g - hz) <= 1e-12 * hz;
+    });
+    if (!present) f.push_back(hz);
+  }
+  std::sort(f.begin(), f.end());
+  return f;
+}
+
+std::vector<FrequencySystem> frequency_systems(const sim::Scenario& scenario,
+                                               const std::vector<sim::Scenario>& controllers) {
+  std::vector<FrequencySystem> systems;
+  systems.push_back({"passive", scenario.setup_for(sim::SuspensionSystem::kPassive)});
+  for (const sim::Scenario& s : controllers) {
+    systems.push_back({control::to_string(s.setup.controller.type),
+                       s.setup_for(sim::SuspensionSystem::kActive)});
+  }
+  return systems;
+}
+
+FrequencyStudy run_frequency_study(const std::string& title,
+                                   const std::vector<FrequencySystem>& systems,
+                                   const FrequencySpec& spec,
+                                   const FrequencyProgressFn& progress) {
+  validate_frequency_spec(spec);
+  FrequencyStudy study;
+  study.title = title;
+  study.amplitude_m = spec.amplitude_m;
+  study.frequency_Hz = study_frequencies(spec);
+  const std::vector<double>& f = study.frequency_Hz;
+  // Between the body's and the wheel's undamped frequencies of the passive car (geometric
+  // mean): √(K Kt/(K + Kt)/Mb) and √((K + Kt)/Mus), over 2π.
+  if (!systems.empty()) {
+    const physics::PassivePlantParams& p = systems.front().setup.passive;
+    const double k = p.spring_stiffness_N_m;
+    const double kt = p.car.tyre_stiffness_N_m;
+    const double body = std::sqrt(k * kt / (k + kt) / p.car.sprung_mass_kg) / (2.0 * kPi);
+    const double wheel = std::sqrt((k + kt) / p.car.unsprung_mass_kg) / (2.0 * kPi);
+    study.split_Hz = std::sqrt(body * wheel);
+  }
+  const bool linear = spec.method != FrequencyMethod::kSimulation;
+  const bool simulation = spec.method != FrequencyMethod::kLinear;
+
+  // The simulated runs, each result at its own index.
+  const int total = simulation ? static_cast<int>(systems.size() * f.size()) : 0;
+  std::vector<SineOutcome> outcomes(static_cast<std::size_t>(total));
+  const auto start = std::chrono::steady_clock::now();
+  if (total > 0) {
+    std::atomic<int> next{0};
+    std::atomic<int> done{0};
+    std::mutex progress_mutex;
+    auto work = [&] {
+      for (int i = next++; i < total; i = next++) {
+        const FrequencySystem& system = systems[static_cast<std::size_t>(i) / f.size()];
+        const double hz = f[static_cast<std::size_t>(i) % f.size()];
+        outcomes[static_cast<std::size_t>(i)] = stepped_sine(system.setup, hz, spec.amplitude_m);
+        const int finished = ++done;
+        if (progress) {
+          const std::lock_guard lock(progress_mutex);
+          progress(finished, total);
+        }
+      }
+    };
+    study.threads = thread_count(spec.threads, total);
+    std::vector<std::thread> pool;
+    for (int i = 1; i < study.threads; ++i) pool.emplace_back(work);
+    work();
+    for (auto& t : pool) t.join();
+  }
+  study.runs = total;
+  study.seconds = seconds_since(start);
+
+  for (std::size_t s = 0; s < systems.size(); ++s) {
+    if (linear) {
+      LinearOutcome l = linear_curve(systems[s], f);
+      if (l.note.empty()) {
+        study.curves.push_back({systems[s].label, "linear", std::move(l.values),
+                                std::vector<std::string>(f.size(), "ok")});
+      } else {
+        study.notes.push_back(std::move(l.note));
+      }
+    }
+    if (simulation) {
+      FrequencyCurve c{systems[s].label, "simulation", {}, {}};
+      for (std::size_t i = 0; i < f.size(); ++i) {
+        const SineOutcome& o = outcomes[s * f.size() + i];
+        c.values.push_back(o.value);
+        c.status.push_back(o.status);
+      }
+      study.curves.push_back(std::move(c));
+    }
+  }
+  return study;
+}
+
+std::vector<FrequencySystem> frequency_plan(const FrequencyOptions& options) {
+  validate_frequency_spec(options.spec);
+  std::vector<io::Override> sets;
+  for (const auto& o : options.overrides) sets.push_back(io::parse_override(o));
+  const sim::Scenario scenario = io::load_scenario_file(options.scenario_file, sets);
+  const std::vector<std::string>& known = control::controller_type_names();
+  std::vector<std::string> names;
+  for (const std::string& c : options.controllers) {
+    if (c == "passive") continue;  // always drawn
+    if (std::find(known.begin(), known.end(), c) == known.end()) {
+      std::string list = "passive";
+      for (const auto& k : known) list += ", " + k;
+      throw FrequencyError(
+          fmt::format("--controllers: value '{}' is not one of {}", c.empty() ? "" : c, list));
+    }
+    if (std::find(names.begin(), names.end(), c) != names.end()) {
+      throw FrequencyError(
+          fmt::format("--controllers: {} is given twice; give each controller once", c));
+    }
+    names.push_back(c);
+  }
+  std::vector<sim::Scenario> controllers;
+  if (options.controllers.empty()) {
+    controllers.push_back(scenario);
+  }
+  for (const std::string& c : names) {
+    std::vector<io::Override> with = sets;
+    with.push_back({"controller.type", c});
+    try {
+      controllers.push_back(io::load_scenario_file(options.scenario_file, with));
+    } catch (const io::ScenarioError& e) {
+      throw FrequencyError(fmt::format("--controllers {}: {}", c, e.what()));
+    }
+  }
+  return frequency_systems(scenario, controllers);
+}
+
+// ---------------------------------------------------------------------------------------
+// Outputs.
+
+namespace {
+
+/// One quantity of the study: how its value is read and shown.
+struct Quantity {
+  const char* key;    ///< in file and column names
+  const char* title;  ///< in titles
+  const char* unit;   ///< of the transmissibility
+  std::complex<double> analysis::Transmissibility::*value;
+};
+
+constexpr Quantity kQuantities[] = {
+    {"body_accel", "body acceleration", "(m/s^2)/m",
+     &analysis::Transmissibility::body_accel_m_s2_per_m},
+    {"travel", "suspension travel", "m/m", &analysis::Transmissibility::travel_m_per_m},
+    {"tyre_load", "dynamic tyre load", "N/m", &analysis::Transmissibility::tyre_load_N_per_m},
+};
+
+/// The units in column names: (m/s²)/m as m_s2_per_m.
+const char* column_unit(const Quantity& q) {
+  const std::string key = q.key;
+  if (key == "body_accel") return "m_s2_per_m";
+  if (key == "travel") return "m_per_m";
+  return "N_per_m";
+}
+
+double phase_deg(std::complex<double> h) { return std::arg(h) * 180.0 / kPi; }
+
+std::string number(double v) { return std::isfinite(v) ? fmt::format("{:.9g}", v) : "NaN"; }
+
+std::string csv_field(const std::string& text) {
+  if (text.find_first_of(",\"\n") == std::string::npos) return text;
+  std::string out = "\"";
+  for (char c : text) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
+
+std::string fixed(double v, int digits) {
+  return std::isfinite(v) ? fmt::format("{:.{}f}", v, digits) : std::string("–");
+}
+
+/// Significant digits for a table.
+std::string sig(double v) { return std::isfinite(v) ? fmt::format("{:.4g}", v) : "–"; }
+
+/// The index of the largest finite `score` with f inside [lo, hi), or npos.
+std::size_t peak_index(const std::vector<double>& f, const std::vector<double>& score, double lo,
+                       double hi) {
+  std::size_t best = std::string::npos;
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    if (f[i] < lo || f[i] >= hi || !std::isfinite(score[i])) continue;
+    if (best == std::string::npos || score[i] > score[best]) best = i;
+  }
+  return best;
+}
+
+std::size_t index_of(const std::vector<double>& f, double hz) {
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    if (std::fabs(f[i] - hz) <= 1e-12 * hz) return i;
+  }
+  return std::string::npos;
+}
+
+struct Peaks {
+  std::size_t body = std::string::npos;   ///< of |X1| = |H_a| / ω², below the split
+  std::size_t wheel = std::string::npos;  ///< of |H_F|, above it
+};
+
+Peaks peaks_of(const FrequencyStudy& study, const FrequencyCurve& c) {
+  const std::vector<double>& f = study.frequency_Hz;
+  std::vector<double> body(f.size()), tyre(f.size());
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    const double omega = 2.0 * kPi * f[i];
+    body[i] = std::abs(c.values[i].body_accel_m_s2_per_m) / (omega * omega);
+    tyre[i] = std::abs(c.values[i].tyre_load_N_per_m);
+  }
+  return {peak_index(f, body, 0.0, study.split_Hz),
+          peak_index(f, tyre, study.split_Hz, std::numeric_limits<double>::infinity())};
+}
+
+std::string frequency_csv(const FrequencyStudy& study) {
+  std::string out = "system,method,frequency_Hz";
+  for (const Quantity& q : kQuantities) {
+    out += fmt::format(",{}_gain_{},{}_phase_deg", q.key, column_unit(q), q.key);
+  }
+  out += ",status\n";
+  for (const FrequencyCurve& c : study.curves) {
+    for (std::size_t i = 0; i < study.frequency_Hz.size(); ++i) {
+      out += fmt::format("{},{},{}", csv_field(c.system), c.method, number(study.frequency_Hz[i]));
+      for (const Quantity& q : kQuantities) {
+        const std::complex<double> h = c.values[i].*q.value;
+        out += fmt::format(",{},{}", number(std::abs(h)), number(phase_deg(h)));
+      }
+      out += "," + csv_field(c.status[i]) + "\n";
+    }
+  }
+  return out;
+}
+
+/// The tables of frequency.md and of the page: resonances, then each quantity at the
+/// table's frequencies.
+std::vector<io::ReportTable> frequency_tables(const FrequencyStudy& study) {
+  std::vector<io::ReportTable> tables;
+  io::ReportTable peaks;
+  peaks.caption = fmt::format(
+      "Resonances on the grid: the body's, the largest body displacement |H_a|/ω² below "
+      "{:.2f} Hz; the wheel hop, the largest dynamic tyre load above it",
+      study.split_Hz);
+  peaks.header = {"system", "method",       "body [Hz]",       "|H_a| there [(m/s²)/m]",
+                  "wheel hop [Hz]", "|H_F| there [N/m]"};
+  for (const FrequencyCurve& c : study.curves) {
+    const Peaks p = peaks_of(study, c);
+    const auto at = [&](std::size_t i) {
+      return i == std::string::npos ? kNaN : study.frequency_Hz[i];
+    };
+    const auto value = [&](std::size_t i, const Quantity& q) {
+      return i == std::string::npos ? kNaN : std::abs(c.values[i].*q.value);
+    };
+    peaks.rows.push_back({c.system, c.method, fixed(at(p.body), 2), sig(value(p.body, kQuantities[0])),
+                          fixed(at(p.wheel), 2), sig(value(p.wheel, kQuantities[2]))});
+  }
+  tables.push_back(std::move(peaks));
+  std::vector<double> at;
+  for (double hz : kTableFrequencies_Hz) {
+    if (index_of(study.frequency_Hz, hz) != std::string::npos) at.push_back(hz);
+  }
+  if (at.empty()) return tables;
+  for (const Quantity& q : kQuantities) {
+    io::ReportTable t;
+    t.caption = fmt::format("{}: gain [{}] and phase [deg]", q.title, q.unit);
+    t.header = {"system", "method"};
+    for (double hz : at) t.header.push_back(fmt::format("{:g} Hz", hz));
+    for (const FrequencyCurve& c : study.curves) {
+      std::vector<std::string> row = {c.system, c.method};
+      for (double hz : at) {
+        const std::complex<double> h = c.values[index_of(study.frequency_Hz, hz)].*q.value;
+        row.push_back(std::isfinite(std::abs(h))
+                          ? fmt::format("{} ∠{:.1f}°", sig(std::abs(h)), phase_deg(h))
+                          : std::string("–"));
+      }
+      t.rows.push_back(std::move(row));
+    }
+    tables.push_back(std::move(t));
+  }
+  return tables;
+}
+
+std::string markdown_table(const io::ReportTable& t) {
+  std::string md = "**" + t.caption + "**\n\n|";
+  for (const auto& h : t.header) md += " " + h + " |";
+  md += "\n|";
+  for (std::size_t i = 0; i < t.header.size(); ++i) md += "---|";
+  md += "\n";
+  for (const auto& row : t.rows) {
+    md += "|";
+    for (const auto& cell : row) md += " " + cell + " |";
+    md += "\n";
+  }
+  return md + "\n";
+}
+
+std::string lead_paragraph(const FrequencyStudy& study) {
+  return fmt::format(
+      "Transmissibility from the road height to the body acceleration [(m/s²)/m], the "
+      "suspension travel [m/m] and the dynamic tyre load [N/m], {} frequencies from {:g} to "
+      "{:g} Hz. linear: the loop linearised about static equilibrium; simulation: stepped "
+      "sines of {:g} mm on the nonlinear model, settled for at least {:g} s and measured over "
+      "whole periods lasting at least {:g} s ({} runs).",
+      study.frequency_Hz.size(), study.frequency_Hz.front(), study.frequency_Hz.back(),
+      study.amplitude_m * 1e3, kSettle_s, kMeasure_s, study.runs);
+}
+
+std::string unwrap_data(const FrequencyStudy& study, const FrequencyCurve& c) {
+  std::string out = "frequency_Hz";
+  for (const Quantity& q : kQuantities) out += fmt::format(",{}_gain_dB,{}_phase_deg", q.key, q.key);
+  out += "\n";
+  double previous[std::size(kQuantities)];
+  bool started[std::size(kQuantities)] = {};
+  for (std::size_t i = 0; i < study.frequency_Hz.size(); ++i) {
+    out += number(study.frequency_Hz[i]);
+    for (std::size_t k = 0; k < std::size(kQuantities); ++k) {
+      const std::complex<double> h = c.values[i].*kQuantities[k].value;
+      double phase = phase_deg(h);
+      if (std::isfinite(phase) && started[k]) {
+        // The branch nearest the previous point: a continuous curve.
+        phase -= 360.0 * std::round((phase - previous[k]) / 360.0);
+      }
+      if (std::isfinite(phase)) {
+        previous[k] = phase;
+        started[k] = true;
+      }
+      out += fmt::format(",{},{}", number(20.0 * std::log10(std::abs(h))), number(phase));
+    }
+    out += "\n";
+  }
+  return out;
+}
+
+}  // namespace
+
+FrequencyOutputs write_frequency_outputs(const FrequencyStudy& study,
+                                         const std::filesystem::path& out_dir, bool figures) {
+  std::filesystem::create_directories(out_dir);
+  io::write_file_atomically(out_dir / "frequency.csv", frequency_csv(study));
+  const std::vector<io::ReportTable> tables = frequency_tables(study);
+  FrequencyOutputs out;
+  std::string md = fmt::format("# Frequency response: {}\n\n{}\n\n", study.title,
+                               lead_paragraph(study));
+  for (const std::string& note : study.notes) md += "Note: " + note + ".\n\n";
+  for (const io::ReportTable& t : tables) md += markdown_table(t);
+  out.markdown = md;
+  io::write_file_atomically(out_dir / "frequency.md", md);
+
+  if (figures && !study.curves.empty()) {
+    const std::filesystem::path folder = out_dir / "figures";
+    std::filesystem::create_directories(folder);
+    std::vector<io::Figure> list;
+    for (const Quantity& q : kQuantities) {
+      for (const bool gain : {true, false}) {
+        io::Figure fig;
+        fig.file_name = fmt::format("frequency_{}_{}.svg", q.key, gain ? "gain" : "phase");
+        fig.title = fmt::format("{} - {} over road height, {}", study.title, q.title,
+                                gain ? "gain" : "phase");
+        fig.x_label = "frequency [Hz]";
+        fig.y_label = gain ? fmt::format("gain [dB re 1 {}]", q.unit) : "phase [deg]";
+        fig.log_x = true;
+        list.push_back(std::move(fig));
+      }
+    }
+    for (std::size_t c = 0; c < study.curves.size(); ++c) {
+      const FrequencyCurve& curve = study.curves[c];
+      const std::filesystem::path data =
+          folder / fmt::format("frequency_{}_{}.csv", curve.system, curve.method);
+      io::write_file_atomically(data, unwrap_data(study, curve));
+      for (std::size_t k = 0; k < std::size(kQuantities); ++k) {
+        for (int g = 0; g < 2; ++g) {
+          io::Series s;
+          s.label = curve.system + " " + curve.method;
+          s.csv = data;
+          s.x_column = 1;
+          s.y_column = 2 + 2 * static_cast<int>(k) + g;
+          s.points = curve.method == "simulation";
+          list[2 * k + static_cast<std::size_t>(g)].series.push_back(s);
+        }
+      }
+    }
+    io::render_figures(list, folder);
+    for (const auto& f : list) out.figure_files.push_back("figures/" + f.file_name);
+  }
+
+  io::ReportSection section;
+  section.id = "frequency";
+  section.heading = "Frequency response";
+  section.paragraphs.push_back(lead_paragraph(study));
+  for (const std::string& note : study.notes) section.paragraphs.push_back("Note: " + note + ".");
+  section.tables = tables;
+  for (const std::string& file : out.figure_files) section.figures.push_back({file, file});
+  io::ReportOptions report;
+  report.lead_sections.push_back(std::move(section));
+  report.run_tables = false;
+  io::write_index_html(out_dir, "airsusp frequency response: " + study.title, {}, {}, report);
+  return out;
+}
+
+}  // namespace airsusp::experiments
