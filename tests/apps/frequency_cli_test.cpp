@@ -1,0 +1,89 @@
+// `airsusp frequency` as a user meets it: bad options get one clear message and exit 2
+// with nothing written; a good run writes its table and page, the same bytes twice.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <string>
+
+#include "../support/cli_runner.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+using airsusp::test::cli;
+using airsusp::test::Outcome;
+using airsusp::test::slurp;
+
+const std::string kTest2 = std::string(AIRSUSP_SOURCE_DIR) + "/scenarios/test2_bump_5cm.yaml";
+
+class FrequencyCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("airsusp_frequency_cli_" +
+            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  void expect_refused(const std::string& arguments, const std::string& expected) {
+    const Outcome o = cli("frequency '" + kTest2 + "' --out out -q " + arguments, dir_);
+    EXPECT_EQ(o.status, 2) << o.output;
+    EXPECT_EQ(o.output.rfind("airsusp: error: ", 0), 0u) << o.output;
+    EXPECT_NE(o.output.find(expected), std::string::npos) << "missing '" << expected << "' in "
+                                                          << o.output;
+    EXPECT_EQ(std::count(o.output.begin(), o.output.end(), '\n'), 1) << o.output;
+    EXPECT_FALSE(fs::exists(dir_ / "out")) << "something was written for " << arguments;
+  }
+  fs::path dir_;
+};
+
+TEST_F(FrequencyCli, BadOptionsAreRefusedWithNothingWritten) {
+  expect_refused("--f-min 0", "--f-min: value 0 Hz is not positive; accepted (0, inf) Hz");
+  expect_refused("--f-min -1", "--f-min: value -1 Hz is not positive");
+  expect_refused("--f-min 5 --f-max 5", "--f-max: value 5 Hz is not above --f-min = 5 Hz");
+  expect_refused("--points 1", "--points: value 1 is out of range; accepted [2, 2000]");
+  expect_refused("--points 2001", "--points: value 2001 is out of range; accepted [2, 2000]");
+  expect_refused("--amplitude-m 0", "--amplitude-m: value 0 m is not positive; accepted (0, inf) m");
+  expect_refused("--method bode", "--method: value 'bode' is not one of linear, simulation, both");
+  expect_refused("--controllers lqr,foo",
+                 "--controllers: value 'foo' is not one of passive, backstepping, "
+                 "limited_backstepping, skyhook, lqr");
+  expect_refused("--controllers lqr,lqr", "--controllers: lqr is given twice");
+  // A controller the scenario cannot run: the loader's own message, named by the option.
+  expect_refused("--controllers lqr",
+                 "--controllers lqr: --set controller.type=lqr: controller.type: value 'lqr' "
+                 "needs ecu.sampled: true");
+  expect_refused("--set vehicle.sprung_mass_kg=-1", "vehicle.sprung_mass_kg");
+}
+
+TEST_F(FrequencyCli, LinearRunWritesTableAndPageWithTheSameBytesTwice) {
+  const std::string args = "frequency '" + kTest2 +
+                           "' --method linear --points 5 --no-figures -q --out ";
+  const Outcome a = cli(args + "a", dir_);
+  ASSERT_EQ(a.status, 0) << a.output;
+  const Outcome b = cli(args + "b", dir_);
+  ASSERT_EQ(b.status, 0) << b.output;
+  for (const char* file : {"frequency.csv", "frequency.md", "index.html"}) {
+    ASSERT_TRUE(fs::exists(dir_ / "a" / file)) << file;
+    EXPECT_EQ(slurp(dir_ / "a" / file), slurp(dir_ / "b" / file)) << file;
+  }
+  const std::string csv = slurp(dir_ / "a" / "frequency.csv");
+  EXPECT_EQ(csv.rfind("system,method,frequency_Hz,body_accel_gain_m_s2_per_m,body_accel_phase_deg,"
+                      "travel_gain_m_per_m,travel_phase_deg,tyre_load_gain_N_per_m,"
+                      "tyre_load_phase_deg,status\n",
+                      0),
+            0u);
+  // 5 grid points and 1, 2, 5, 10 Hz, the passive car only (the thesis' law is continuous).
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 9);
+  // The passive car at 1 Hz, as docs/frequency.md quotes it.
+  EXPECT_NE(csv.find("passive,linear,1,97.9597563,146.81603,1.58283506,"), std::string::npos)
+      << csv;
+  const std::string md = slurp(dir_ / "a" / "frequency.md");
+  EXPECT_NE(md.find("backstepping: no linear curve: the loop is continuous"), std::string::npos);
+}
+
+}  // namespace
