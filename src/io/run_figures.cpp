@@ -2,6 +2,8 @@
 
 #include <stdexcept>
 
+#include "airsusp/io/spectrum_figures.hpp"
+
 namespace airsusp::io {
 
 namespace {
@@ -93,6 +95,7 @@ std::vector<Figure> scenario_figures(const std::string& scenario_name,
     for (const RunCsv& run : runs) series.push_back(series_of(run, roll.column, roll.scale));
     figure(roll, std::move(series));
   }
+  append_spectrum_figures(scenario_name, runs, figures);  // PSDs, from the runs' CSV files
   return figures;
 }
 

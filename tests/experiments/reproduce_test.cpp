@@ -51,11 +51,12 @@ TEST(Reproduce, TwoRunsWriteIdenticalBytes) {
   std::size_t in_b = 0;
   for (const auto& entry : fs::recursive_directory_iterator(b)) in_b += entry.is_regular_file();
   EXPECT_EQ(in_b, compared);
-  // 12 CSV files, summary.json, summary.md, index.html and the figures: 11 of the thesis,
-  // and per test its own (7 with a body force, 6 without; 4 for a passive-only run).
-  EXPECT_EQ(csv, 12u);
+  // 12 CSV files and their 12 PSDs, summary.json, summary.md, index.html and the figures:
+  // 11 of the thesis, and per test its own (7 with a body force, 6 without; 4 for a
+  // passive-only run) and its 3 PSDs.
+  EXPECT_EQ(csv, 24u);
   EXPECT_TRUE(fs::exists(a / "index.html"));
-  EXPECT_EQ(svg, figures ? 11u + 7u + 5u * 6u : 0u);
+  EXPECT_EQ(svg, figures ? 11u + 7u + 5u * 6u + 6u * 3u : 0u);
   EXPECT_EQ(compared, csv + svg + 3u);
 }
 

@@ -227,7 +227,9 @@ TEST_F(ReportOfTest2, SvgFiguresExistWellFormedWithUnitsOnTheAxes) {
       file_names(figures_),
       (std::vector<std::string>{"test2_bump_5cm_body_accel.svg", "test2_bump_5cm_travel.svg",
                                 "test2_bump_5cm_tyre_load.svg", "test2_bump_5cm_road.svg",
-                                "test2_bump_5cm_pressure.svg", "test2_bump_5cm_command.svg"}));
+                                "test2_bump_5cm_pressure.svg", "test2_bump_5cm_command.svg",
+                                "test2_bump_5cm_psd_body_accel.svg", "test2_bump_5cm_psd_travel.svg",
+                                "test2_bump_5cm_psd_tyre_load.svg"}));
   for (const io::Figure& fig : figures_) {
     const fs::path svg = dir_ / "figures" / fig.file_name;
     ASSERT_TRUE(fs::exists(svg)) << svg;
@@ -236,7 +238,7 @@ TEST_F(ReportOfTest2, SvgFiguresExistWellFormedWithUnitsOnTheAxes) {
     EXPECT_NE(text.find("<svg"), std::string::npos) << svg;
     EXPECT_NE(text.find("</svg>"), std::string::npos) << svg;
     EXPECT_NE(text.find("<path"), std::string::npos) << svg << " has no curve";
-    EXPECT_NE(text.find("time [s]"), std::string::npos) << svg;
+    EXPECT_NE(text.find(fig.x_label), std::string::npos) << svg;  // time, or frequency (PSDs)
     // gnuplot's enhanced text sets "^2" as a superscript <tspan>: compare up to it.
     const std::string y_label = fig.y_label.substr(0, fig.y_label.find('^'));
     EXPECT_NE(text.find(y_label), std::string::npos) << svg << " lacks '" << y_label << "'";
