@@ -28,6 +28,7 @@ pybind11_add_module(airsusp_python MODULE NO_EXTRAS
   src/scenario_bindings.cpp
   src/result_bindings.cpp
   src/controller_bindings.cpp
+  src/frequency_bindings.cpp
   src/figure_bindings.cpp
   src/sweep_bindings.cpp
 )

@@ -44,10 +44,12 @@ __all__ = [
     "Scenario",
     "__version__",
     "defaults",
+    "frequency",
     "key_paths",
     "load_scenario",
     "margins",
     "plot",
+    "psd",
     "reproduce",
     "robustness",
     "run",
@@ -142,6 +144,93 @@ def margins(scenario: ScenarioSource) -> dict[str, Any]:
             static point.
     """
     return _core._margins(load_scenario(scenario))
+
+
+def frequency(
+    scenario: ScenarioSource,
+    controllers: Optional[Sequence[str]] = None,
+    *,
+    f_min: float = 0.5,
+    f_max: float = 20.0,
+    points: int = 40,
+    method: str = "both",
+    amplitude_m: float = 1e-3,
+    threads: int = 0,
+) -> dict[str, Any]:
+    """Transmissibility over road height, as ``airsusp frequency`` computes it.
+
+    The passive car and each controller (by default the scenario's own; each listed one
+    designed from the scenario's design model), by the linearised loop and/or by stepped
+    sines of the nonlinear model (docs/frequency.md).
+
+    Args:
+        scenario: a Scenario, or anything ``load_scenario`` takes.
+        controllers: controller.type values; None: the scenario's own controller.
+        f_min, f_max: the band [Hz], 0 < f_min < f_max.
+        points: log-spaced frequencies, 2 to 2000 (1, 2, 5 and 10 Hz are added inside).
+        method: "linear", "simulation" or "both".
+        amplitude_m: road amplitude of the stepped sines [m].
+        threads: worker threads for the runs; 0: every core.
+
+    Returns:
+        A dict: ``frequency_Hz`` (numpy array); ``curves`` by "<system>/<method>" (e.g.
+        "passive/linear", "lqr/simulation"), each a dict of numpy arrays
+        ``body_accel_gain`` [(m/s²)/m], ``travel_gain`` [m/m], ``tyre_load_gain`` [N/m] and
+        their ``*_phase_deg``, and ``status`` per frequency; ``notes``: curves left out
+        and why.
+
+    Raises:
+        ValueError: a bad scenario, option or controller name.
+    """
+    return _core._frequency(
+        load_scenario(scenario),
+        list(controllers or []),
+        float(f_min),
+        float(f_max),
+        int(points),
+        method,
+        float(amplitude_m),
+        int(threads),
+    )
+
+
+def psd(
+    signal: Union[Result, Sequence[float], Any],
+    column: Optional[str] = None,
+    *,
+    sample_rate_Hz: Optional[float] = None,
+    segment_samples: int = 0,
+) -> dict[str, Any]:
+    """Welch's one-sided power spectral density (Hann window, 50 % overlap), as the PSD
+    figures of ``airsusp run`` draw it.
+
+    Args:
+        signal: a Result (then ``column`` names the signal, e.g. "body_accel_m_s2", and the
+            rate is the run's), or samples.
+        column: the Result's column.
+        sample_rate_Hz: the samples' rate [Hz] (a Result's own by default).
+        segment_samples: a power of two; 0: the default (the largest power of two not above
+            half the record nor 2 s of samples: 1024 at 1 kHz).
+
+    Returns:
+        A dict: ``frequency_Hz`` and ``density`` (numpy arrays; the signal's unit squared per
+        Hz, e.g. (m/s²)²/Hz), ``segment_samples`` and ``segments``.
+
+    Raises:
+        ValueError: a record shorter than 8 samples, a bad rate or segment length.
+    """
+    if isinstance(signal, Result):
+        if column is None:
+            raise ValueError("psd: give the column of the Result, e.g. 'body_accel_m_s2'")
+        t = signal["t_s"]
+        if sample_rate_Hz is None:
+            sample_rate_Hz = (len(t) - 1) / (t[-1] - t[0]) if len(t) > 1 else 0.0
+        samples = [float(v) for v in signal[column]]
+    else:
+        if sample_rate_Hz is None:
+            raise ValueError("psd: give sample_rate_Hz for plain samples")
+        samples = [float(v) for v in signal]
+    return _core._psd(samples, float(sample_rate_Hz), int(segment_samples))
 
 
 class Report(dict):

@@ -438,8 +438,8 @@ std::vector<io::ReportTable> frequency_tables(const FrequencyStudy& study) {
       "Resonances on the grid: the body's, the largest body displacement |H_a|/ω² below "
       "{:.2f} Hz; the wheel hop, the largest dynamic tyre load above it",
       study.split_Hz);
-  peaks.header = {"system", "method",       "body [Hz]",       "|H_a| there [(m/s²)/m]",
-                  "wheel hop [Hz]", "|H_F| there [N/m]"};
+  peaks.header = {"system", "method", "body [Hz]", "body accel. gain there [(m/s²)/m]",
+                  "wheel hop [Hz]", "tyre load gain there [N/m]"};
   for (const FrequencyCurve& c : study.curves) {
     const Peaks p = peaks_of(study, c);
     const auto at = [&](std::size_t i) {
