@@ -39,6 +39,8 @@ add_library(airsusp_core
   sim/simulation.cpp
   analysis/linear_loop.cpp
   analysis/margins.cpp
+  analysis/frequency_response.cpp
+  metrics/spectrum.cpp
   metrics/run_metrics.cpp
   metrics/iso2631.cpp
   metrics/high_pass.cpp
@@ -50,6 +52,7 @@ add_library(airsusp_core
   io/figures.cpp
   io/profile_csv.cpp
   io/run_figures.cpp
+  io/spectrum_figures.cpp
   io/report_html.cpp
   io/scenario_file.cpp
   io/margins_report.cpp
@@ -58,6 +61,7 @@ add_library(airsusp_core
   experiments/compare.cpp
   experiments/sweep.cpp
   experiments/robustness.cpp
+  experiments/frequency.cpp
   ${AIRSUSP_EMBEDDED}
 )
 add_library(airsusp::core ALIAS airsusp_core)

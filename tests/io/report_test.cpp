@@ -416,7 +416,9 @@ TEST_F(ReportOfTest2, SvgFiguresExistWellFormedWithUnitsOnTheAxes) {
       file_names(figures_),
       (std::vector<std::string>{"test2_bump_5cm_body_accel.svg", "test2_bump_5cm_travel.svg",
                                 "test2_bump_5cm_tyre_load.svg", "test2_bump_5cm_road.svg",
-                                "test2_bump_5cm_pressure.svg", "test2_bump_5cm_command.svg"}));
+                                "test2_bump_5cm_pressure.svg", "test2_bump_5cm_command.svg",
+                                "test2_bump_5cm_psd_body_accel.svg", "test2_bump_5cm_psd_travel.svg",
+                                "test2_bump_5cm_psd_tyre_load.svg"}));
   for (const io::Figure& fig : figures_) {
     const fs::path svg = dir_ / "figures" / fig.file_name;
     ASSERT_TRUE(fs::exists(svg)) << svg;
@@ -425,13 +427,16 @@ TEST_F(ReportOfTest2, SvgFiguresExistWellFormedWithUnitsOnTheAxes) {
     EXPECT_NE(text.find("<svg"), std::string::npos) << svg;
     EXPECT_NE(text.find("</svg>"), std::string::npos) << svg;
     EXPECT_NE(text.find("<path"), std::string::npos) << svg << " has no curve";
-    EXPECT_NE(text.find("time [s]"), std::string::npos) << svg;
-    EXPECT_NE(text.find(fig.y_label), std::string::npos) << svg << " lacks '" << fig.y_label << "'";
+    EXPECT_NE(text.find(io::with_unicode_powers(fig.x_label)), std::string::npos) << svg;
+    const std::string y_label = io::with_unicode_powers(fig.y_label);
+    EXPECT_NE(text.find(y_label), std::string::npos) << svg << " lacks '" << y_label << "'";
     EXPECT_NE(fig.y_label.find('['), std::string::npos) << "no unit in " << fig.y_label;
-    // What a page's script needs: the axes as drawn, and the title in words.
-    EXPECT_NE(text.find("<svg data-x-range=\"0 "), std::string::npos) << svg;
+    // What a page's script needs: the axes as drawn, and the title in words; time axes zoom.
     EXPECT_NE(text.find(" data-plot-area=\""), std::string::npos) << svg;
-    EXPECT_NE(text.find(" data-x-zoom=\"1\""), std::string::npos) << svg;
+    if (fig.x_label.rfind("time", 0) == 0) {
+      EXPECT_NE(text.find("<svg data-x-range=\"0 "), std::string::npos) << svg;
+      EXPECT_NE(text.find(" data-x-zoom=\"1\""), std::string::npos) << svg;
+    }
     EXPECT_NE(text.find("<title>" + io::html_escaped(fig.title) + "</title>"), std::string::npos);
     EXPECT_EQ(text.find("x-marker"), std::string::npos) << svg << ": both runs ended ok";
   }
