@@ -69,6 +69,11 @@ std::string gnuplot_script(const std::vector<Figure>& figures,
       add("set key outside right top box opaque");  // categories fill the whole width
       add(fmt::format("set xrange [0.5:{}.5]", fig.x_tick_labels.size()));
     }
+    // Texts from the data (road names) are written as they are: no enhanced text.
+    const bool point_texts = std::any_of(fig.series.begin(), fig.series.end(), [](const Series& s) {
+      return s.points && s.text_column > 0;
+    });
+    if (point_texts) add("set termoption noenhanced");
     std::string plot = "plot ";
     for (std::size_t i = 0; i < fig.series.size(); ++i) {
       const Series& s = fig.series[i];
@@ -78,8 +83,16 @@ std::string gnuplot_script(const std::vector<Figure>& figures,
       plot += fmt::format("{}{} using {}:(${}*{:.10g}) {} lc rgb '{}' title {} noenhanced",
                           i == 0 ? "" : ", ", quoted(s.csv.string()), s.x_column, s.y_column,
                           s.scale, style, kColours[i % std::size(kColours)], quoted(s.label));
+      if (s.points && s.text_column > 0) {
+        plot += fmt::format(
+            ", {} using {}:(${}*{:.10g}):{} with labels left offset char 0.7,0.4 font ',10' "
+            "tc rgb '{}' notitle",
+            quoted(s.csv.string()), s.x_column, s.y_column, s.scale, s.text_column,
+            kColours[i % std::size(kColours)]);
+      }
     }
     add(plot);
+    if (point_texts) add("set termoption enhanced");
     if (!fig.x_tick_labels.empty()) {
       add("set xtics autofreq norotate");
       add("set autoscale x");

@@ -16,6 +16,10 @@ struct Series {
   double scale = 1.0;
   bool dashed = false;
   bool points = false;  ///< markers instead of a line
+  /// With `points`: a CSV column (1-based) of text written beside each point, e.g. the
+  /// road a point belongs to; 0: none. Such a figure is drawn without gnuplot's enhanced
+  /// text (so "_" stays "_"): write its labels' units as "m/s²", not "m/s^2".
+  int text_column = 0;
 };
 
 struct Figure {
