@@ -137,22 +137,36 @@ int main(int argc, char** argv) {
   check->footer("Example:\n  airsusp check my.yaml --set solver.rel_tol=1e-6");
 
   auto* compare = app.add_subcommand(
-      "compare", "Run controllers over the thesis tests and ISO 8608 roads; one table, one plot");
-  std::string controllers_text = "passive,backstepping,limited_backstepping,skyhook,lqr";
+      "compare",
+      "Run the passive car once and each controller on your scenarios (or the built-in roads); "
+      "one table with improvements over passive, overlaid traces, comfort against travel");
+  std::vector<std::string> compare_files;
+  std::string controllers_text;
   std::string preset = "realistic";
   double iso_duration = 5.0;
-  compare->add_option("--out", out_dir, "Output folder")->default_str("compare");
-  compare->add_option("--controllers", controllers_text, "Comma-separated list")
+  std::string compare_out = "compare";
+  compare->add_option("files", compare_files,
+                      "Scenario files (YAML), each a road named by its scenario name; none: the "
+                      "built-in roads (thesis tests 2 and 3a, ISO 8608 B-D at 50 and 90 km/h)");
+  compare->add_option("--out", compare_out, "Output folder")->capture_default_str();
+  compare->add_option("--controllers", controllers_text,
+                      "Comma-separated controller.type values, each designed from the "
+                      "scenario's design model (default: every controller); the passive car "
+                      "always runs once per road");
+  compare->add_option("--preset", preset, "Built-in roads only: thesis or realistic")
       ->capture_default_str();
-  compare->add_option("--preset", preset, "thesis or realistic")->capture_default_str();
-  compare->add_option("--iso-duration", iso_duration, "Length of each ISO 8608 run [s]")
+  compare->add_option("--iso-duration", iso_duration,
+                      "Built-in roads only: length of each ISO 8608 run [s]")
       ->capture_default_str();
-  compare->add_option("--set", sets, "Override a key of every run: key.path=value (repeatable)");
-  compare->add_flag("--no-figures", no_figures, "Skip the comfort-against-travel plot");
-  compare->add_flag("-q,--quiet", quiet, "Print nothing but errors");
+  compare->add_option("--set", sets, "Override a key of every run: key.path=value (repeatable)")
+      ->allow_extra_args(false);
+  compare->add_flag("--no-figures", no_figures, "Skip the gnuplot figures");
+  compare->add_flag("-q,--quiet", quiet, "Print nothing but errors; no progress bar");
   compare->footer(
-      "Examples:\n  airsusp compare --out compare\n"
-      "  airsusp compare --controllers passive,lqr --set valve.max_area_m2=6e-5");
+      "Exit status 1 when a run ended early (its row then has no figures), 2 for bad input.\n\n"
+      "Examples:\n  airsusp compare my.yaml --controllers lqr,skyhook --out compare\n"
+      "  airsusp compare a.yaml b.yaml --set vehicle.sprung_mass_kg=450\n"
+      "  airsusp compare --preset realistic --iso-duration 3   # the built-in roads");
 
   auto* sizing = app.add_subcommand(
       "valve-sizing",
@@ -496,23 +510,43 @@ int main(int argc, char** argv) {
     };
     if (compare->parsed()) {
       airsusp::experiments::CompareOptions options;
-      options.out_dir = out_dir == "results" ? "compare" : out_dir;
+      options.files.assign(compare_files.begin(), compare_files.end());
+      options.out_dir = compare_out;
       options.controllers = split(controllers_text);
+      if (compare->count("--controllers") > 0 && options.controllers.empty()) {
+        throw airsusp::io::ScenarioError(
+            "--controllers: an empty list; give at least one of backstepping, "
+            "limited_backstepping, skyhook, lqr");
+      }
+      for (const char* option : {"--preset", "--iso-duration"}) {
+        if (!options.files.empty() && compare->count(option) > 0) {
+          throw airsusp::io::ScenarioError(fmt::format(
+              "{}: only for the built-in roads; with scenario files set the key instead "
+              "(--set preset=..., --set duration_s=...)",
+              option));
+        }
+      }
       options.preset = preset;
       options.iso_duration_s = iso_duration;
       options.figures = !no_figures;
       options.overrides = sets;
-      // Validate every run before any runs.
-      airsusp::experiments::comparison_scenarios(options);
+      // Every run is valid before anything runs or is written.
+      const auto plan = airsusp::experiments::compare_plan(
+          airsusp::experiments::comparison_roads(options), options.controllers,
+          options.files.empty());
       airsusp::app::ProgressBar bar(!quiet);
-      const auto report = airsusp::experiments::compare(options, [&](double f) { bar.update(f); });
+      auto report = airsusp::experiments::run_compare(plan, [&](double f) { bar.update(f); });
       bar.finish();
+      airsusp::experiments::write_compare(report, plan, options.out_dir, options.figures);
       if (!quiet) {
         std::fputs(report.table_markdown.c_str(), stdout);
         fmt::print("\n{} runs in {:.1f} s; written to {}\n", report.runs.runs.size(),
                    report.runs.simulation_seconds, options.out_dir.string());
       }
-      return 0;
+      for (const std::string& line : report.ended_early) {
+        fmt::print(stderr, "airsusp: compare: {}; its row has no figures\n", line);
+      }
+      return report.ended_early.empty() ? 0 : kExitUnexpected;
     }
     if (sizing->parsed()) {
       airsusp::experiments::SizingOptions options;

@@ -50,6 +50,7 @@ add_library(airsusp_core
   io/figures.cpp
   io/profile_csv.cpp
   io/run_figures.cpp
+  io/compare_figures.cpp
   io/report_html.cpp
   io/scenario_file.cpp
   io/margins_report.cpp
