@@ -135,19 +135,41 @@ TEST(Realistic, TheThesisPresetIsUnchanged) {
   EXPECT_EQ(r.setup.controller.type, control::ControllerType::kLqr);
 }
 
-TEST(Compare, WritesOneTableAndOnePlot) {
+TEST(Compare, TheBuiltInRoadsGiveOneTableWithImprovementsAndOneNamedScatter) {
   experiments::CompareOptions options;
   options.out_dir = std::filesystem::temp_directory_path() / "airsusp_compare_test";
   std::filesystem::remove_all(options.out_dir);
-  options.controllers = {"passive", "lqr"};
+  options.controllers = {"lqr"};
   options.iso_duration_s = 1.0;
   options.figures = std::system("gnuplot --version >/dev/null 2>&1") == 0;
   const auto report = experiments::compare(options);
-  EXPECT_EQ(report.runs.runs.size(), 16u);  // 8 roads, 2 controllers
+  EXPECT_EQ(report.runs.runs.size(), 16u);  // 8 roads: the passive car and the LQR
+  EXPECT_TRUE(report.ended_early.empty());
   EXPECT_NE(report.table_markdown.find("| iso8608_D_90kmh | lqr | ok |"), std::string::npos)
       << report.table_markdown;
   EXPECT_TRUE(std::filesystem::exists(options.out_dir / "compare.csv"));
-  EXPECT_EQ(std::filesystem::exists(options.out_dir / "comfort_vs_travel.svg"), options.figures);
+  // Each improvement is the passive row's figure against the controller's on the same road.
+  ASSERT_EQ(report.rows.size(), 16u);
+  const auto& passive = report.rows[0];
+  const auto& lqr = report.rows[1];
+  ASSERT_EQ(passive.road, "test2_bump_5cm");
+  ASSERT_EQ(lqr.controller, "lqr");
+  EXPECT_NEAR(*lqr.weighted_rms_body_accel_improvement_pct,
+              100.0 * (1.0 - *lqr.weighted_rms_body_accel_m_s2 /
+                                 *passive.weighted_rms_body_accel_m_s2),
+              1e-12);
+  const auto scatter = options.out_dir / "figures" / "comfort_vs_travel.svg";
+  EXPECT_EQ(std::filesystem::exists(scatter), options.figures);
+  if (options.figures) {
+    std::ifstream in(scatter);
+    std::stringstream svg;
+    svg << in.rdbuf();
+    for (const auto& road : {"test2_bump_5cm", "test3a_bump_10cm", "iso8608_B_50kmh",
+                             "iso8608_D_90kmh"}) {
+      EXPECT_NE(svg.str().find(std::string("<text>") + road + "</text>"), std::string::npos)
+          << road;
+    }
+  }
   // The second table: what a_w does not show, with the warnings; the LQR's ordinary activity
   // on these roads is no limit cycle.
   EXPECT_NE(report.table_markdown.find("What a_w does not show"), std::string::npos);
@@ -157,9 +179,9 @@ TEST(Compare, WritesOneTableAndOnePlot) {
   // default LQR with at least the 6 dB, 40° and 2 ms the robustness issue asks.
   const auto margins = report.table_markdown.find("Stability margins of each sampled loop");
   ASSERT_NE(margins, std::string::npos);
-  EXPECT_NE(
-      report.table_markdown.find("| lqr | stable | 11.1 | unbounded | 65.0 | 6.48 |", margins),
-      std::string::npos)
+  EXPECT_NE(report.table_markdown.find(
+                "| test2_bump_5cm | lqr | stable | 11.1 | unbounded | 65.0 | 6.48 |", margins),
+            std::string::npos)
       << report.table_markdown.substr(margins);
   EXPECT_TRUE(std::filesystem::exists(options.out_dir / "compare_margins.csv"));
 }
