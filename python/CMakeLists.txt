@@ -30,6 +30,7 @@ pybind11_add_module(airsusp_python MODULE NO_EXTRAS
   src/controller_bindings.cpp
   src/figure_bindings.cpp
   src/sweep_bindings.cpp
+  src/compare_bindings.cpp
 )
 set(AIRSUSP_PYTHON_PACKAGE_DIR ${CMAKE_CURRENT_BINARY_DIR}/airsusp)
 set_target_properties(airsusp_python PROPERTIES
@@ -86,6 +87,7 @@ if(AIRSUSP_BUILD_TESTS)
     test_plot
     test_examples
     test_sweep
+    test_compare
   )
   set(AIRSUSP_PYTHON_TEST_ENV
     "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR}"

@@ -495,3 +495,77 @@ def robustness(
     else:
         vary_list = [_axis_text("controller.type", chosen)] + _spec_list(vary, "vary")
     return sweep(scenario, vary_list, cases=cases, overrides=sets, threads=threads)
+
+
+# ---------------------------------------------------------------------------------------
+# Comparisons.
+
+__all__ += ["CompareTable", "compare"]
+
+
+class CompareTable(list):
+    """The rows of ``airsusp compare``: one dict per road and controller (the passive car
+    first on each road), with the columns of compare.csv (None for an empty cell).
+
+    Attributes:
+        markdown: compare.md: the table, what a_w does not show, the margins.
+        ended_early: one line per run that did not end ok at its duration (those rows have
+            no figures); empty when every run did.
+    """
+
+    markdown: str
+    ended_early: list[str]
+
+    def __init__(self, rows: Iterable[dict[str, Any]], markdown: str, ended_early: Sequence[str]):
+        super().__init__(rows)
+        self.markdown = markdown
+        self.ended_early = list(ended_early)
+
+    def __repr__(self) -> str:
+        return f"<airsusp.CompareTable of {len(self)} rows, {len(self.ended_early)} ended early>"
+
+
+def compare(
+    files_or_scenarios: Union[ScenarioSource, Iterable[ScenarioSource], None],
+    controllers: Optional[Sequence[str]] = None,
+    *,
+    out_dir: Union[str, "os.PathLike[str]", None] = None,
+    figures: bool = True,
+) -> CompareTable:
+    """Controllers against the passive car on your own scenarios, as ``airsusp compare``.
+
+    Each scenario is a road of the comparison, named by its scenario name: on it the passive
+    car runs once and each controller, designed from the scenario's design model, once.
+
+    Args:
+        files_or_scenarios: one scenario or several (each anything ``load_scenario`` takes);
+            None: the command line's built-in roads under the realistic preset.
+        controllers: controller.type values; None: every controller (backstepping,
+            limited_backstepping, skyhook, lqr). "passive" may be listed; it runs anyway.
+        out_dir: when given, writes there what the command line writes (compare.md,
+            compare.csv, every run's CSV, summary.json, index.html and, with ``figures``,
+            the overlaid traces and the comfort-against-travel scatter); nothing when None.
+        figures: draw the figures into out_dir/figures (needs gnuplot).
+
+    Returns:
+        A CompareTable: e.g. ``rows[1]["weighted_rms_body_accel_improvement_pct"]``, the
+        a_w improvement over passive in % (positive = better). A run that ended early has
+        its status and ``t_end_s`` and None for every figure.
+
+    Raises:
+        ValueError: a bad scenario, an unknown controller or one given twice, two scenarios
+            with the same name.
+    """
+    if files_or_scenarios is None:
+        loaded = None
+    else:
+        if isinstance(files_or_scenarios, (Scenario, Mapping, str, os.PathLike)):
+            files_or_scenarios = [files_or_scenarios]
+        loaded = [load_scenario(s) for s in files_or_scenarios]
+    if isinstance(controllers, str):
+        controllers = [controllers]
+    chosen = [] if controllers is None else [str(c) for c in controllers]
+    if controllers is not None and not chosen:
+        raise ValueError("controllers: give at least one controller, or None for every one")
+    folder = None if out_dir is None else os.fspath(out_dir)
+    return CompareTable(*_core._compare(loaded, chosen, folder, bool(figures)))

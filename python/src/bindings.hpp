@@ -15,5 +15,7 @@ void bind_controller(pybind11::module_& module);
 void bind_figures(pybind11::module_& module);
 /// SweepTable, _sweep_plan, _sweep_range, merge_sweep_tables.
 void bind_sweep(pybind11::module_& module);
+/// _compare: controllers against the passive car on scenarios, as `airsusp compare`.
+void bind_compare(pybind11::module_& module);
 
 }  // namespace airsusp::python

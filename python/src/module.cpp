@@ -29,4 +29,5 @@ PYBIND11_MODULE(_core, m) {
   airsusp::python::bind_controller(m);
   airsusp::python::bind_figures(m);
   airsusp::python::bind_sweep(m);
+  airsusp::python::bind_compare(m);
 }
