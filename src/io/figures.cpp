@@ -73,7 +73,11 @@ std::string gnuplot_script(const std::vector<Figure>& figures,
     const bool point_texts = std::any_of(fig.series.begin(), fig.series.end(), [](const Series& s) {
       return s.points && s.text_column > 0;
     });
-    if (point_texts) add("set termoption noenhanced");
+    if (point_texts) {
+      add("set termoption noenhanced");
+      add("set key outside right top box opaque");  // the key hides no point nor its text
+      add("set offsets graph 0.04, graph 0.16, graph 0.06, graph 0.06");  // room for texts
+    }
     std::string plot = "plot ";
     for (std::size_t i = 0; i < fig.series.size(); ++i) {
       const Series& s = fig.series[i];
@@ -92,7 +96,11 @@ std::string gnuplot_script(const std::vector<Figure>& figures,
       }
     }
     add(plot);
-    if (point_texts) add("set termoption enhanced");
+    if (point_texts) {
+      add("set termoption enhanced");
+      add("set key top right box opaque");
+      add("set offsets 0, 0, 0, 0");
+    }
     if (!fig.x_tick_labels.empty()) {
       add("set xtics autofreq norotate");
       add("set autoscale x");
