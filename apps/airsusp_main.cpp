@@ -155,8 +155,9 @@ int main(int argc, char** argv) {
                       "always runs once per road");
   compare->add_option("--preset", preset, "Built-in roads only: thesis or realistic")
       ->capture_default_str();
-  compare->add_option("--iso-duration", iso_duration,
-                      "Built-in roads only: length of each ISO 8608 run [s]")
+  compare
+      ->add_option("--iso-duration", iso_duration,
+                   "Built-in roads only: length of each ISO 8608 run [s]")
       ->capture_default_str();
   compare->add_option("--set", sets, "Override a key of every run: key.path=value (repeatable)")
       ->allow_extra_args(false);
@@ -531,9 +532,9 @@ int main(int argc, char** argv) {
       options.figures = !no_figures;
       options.overrides = sets;
       // Every run is valid before anything runs or is written.
-      const auto plan = airsusp::experiments::compare_plan(
-          airsusp::experiments::comparison_roads(options), options.controllers,
-          options.files.empty());
+      const auto plan =
+          airsusp::experiments::compare_plan(airsusp::experiments::comparison_roads(options),
+                                             options.controllers, options.files.empty());
       airsusp::app::ProgressBar bar(!quiet);
       auto report = airsusp::experiments::run_compare(plan, [&](double f) { bar.update(f); });
       bar.finish();

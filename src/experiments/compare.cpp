@@ -116,7 +116,9 @@ const std::vector<Column>& columns() {
       {"u_min_V", true, [](const CompareRow& r) { return optional_value(r.metrics.u_min_V); }},
       {"u_max_V", true, [](const CompareRow& r) { return optional_value(r.metrics.u_max_V); }},
       {"rms_body_accel_above_20Hz_m_s2", true,
-       [](const CompareRow& r) { return optional_value(r.metrics.rms_body_accel_above_20Hz_m_s2); }},
+       [](const CompareRow& r) {
+         return optional_value(r.metrics.rms_body_accel_above_20Hz_m_s2);
+       }},
       {"final_window_rms_body_accel_m_s2", true,
        [](const CompareRow& r) {
          return CompareValue(r.metrics.final_window.rms_body_accel_m_s2);
@@ -139,7 +141,8 @@ const std::vector<Column>& columns() {
          return CompareValue(static_cast<double>(r.metrics.contact_losses));
        }},
       {"reason", false, [](const CompareRow& r) { return CompareValue(r.reason); }},
-      {"warnings", false, [](const CompareRow& r) { return CompareValue(joined(r.warnings, "; ")); }},
+      {"warnings", false,
+       [](const CompareRow& r) { return CompareValue(joined(r.warnings, "; ")); }},
   };
   return kColumns;
 }
@@ -230,8 +233,8 @@ std::string roads_text(const ComparePlan& plan) {
   std::vector<std::string> items;
   for (const CompareCell& c : plan.cells) {
     if (c.controller != kPassive) continue;
-    items.push_back(fmt::format("{} ({}, `{}` preset)", c.road, c.scenario.source,
-                                c.scenario.preset));
+    items.push_back(
+        fmt::format("{} ({}, `{}` preset)", c.road, c.scenario.source, c.scenario.preset));
   }
   return "each scenario's own car and road: " + joined(items, ", ");
 }
@@ -245,24 +248,32 @@ io::ReportTable comparison_table(const ComparePlan& plan, const std::vector<Comp
       "controller) / passive, positive = better (travel: of max |travel|). A run that ended "
       "early has no figures ({}).",
       roads_text(plan), kNoFigure);
-  t.header = {"road",          "controller",         "end",
-              "peak |a| [m/s²]", "RMS a [m/s²]",     "a_w [m/s²]",
-              "max extension [m]", "max compression [m]", "RMS tyre load [N]",
-              "peak |a| better", "RMS a better",     "a_w better",
-              "travel better", "tyre load better"};
+  t.header = {"road",
+              "controller",
+              "end",
+              "peak |a| [m/s²]",
+              "RMS a [m/s²]",
+              "a_w [m/s²]",
+              "max extension [m]",
+              "max compression [m]",
+              "RMS tyre load [N]",
+              "peak |a| better",
+              "RMS a better",
+              "a_w better",
+              "travel better",
+              "tyre load better"};
   for (const CompareRow& r : rows) {
-    t.rows.push_back({r.road, r.controller, end_text(r),
-                      figure_text(r, r.max_abs_body_accel_m_s2, "{:.3f}"),
-                      figure_text(r, r.rms_body_accel_m_s2, "{:.3f}"),
-                      figure_text(r, r.weighted_rms_body_accel_m_s2, "{:.3f}"),
-                      figure_text(r, r.max_travel_m, "{:.4f}"),
-                      figure_text(r, r.min_travel_m, "{:.4f}"),
-                      figure_text(r, r.rms_tyre_force_N, "{:.0f}"),
-                      improvement_text(r, r.max_abs_body_accel_improvement_pct),
-                      improvement_text(r, r.rms_body_accel_improvement_pct),
-                      improvement_text(r, r.weighted_rms_body_accel_improvement_pct),
-                      improvement_text(r, r.max_abs_travel_improvement_pct),
-                      improvement_text(r, r.rms_tyre_force_improvement_pct)});
+    t.rows.push_back(
+        {r.road, r.controller, end_text(r), figure_text(r, r.max_abs_body_accel_m_s2, "{:.3f}"),
+         figure_text(r, r.rms_body_accel_m_s2, "{:.3f}"),
+         figure_text(r, r.weighted_rms_body_accel_m_s2, "{:.3f}"),
+         figure_text(r, r.max_travel_m, "{:.4f}"), figure_text(r, r.min_travel_m, "{:.4f}"),
+         figure_text(r, r.rms_tyre_force_N, "{:.0f}"),
+         improvement_text(r, r.max_abs_body_accel_improvement_pct),
+         improvement_text(r, r.rms_body_accel_improvement_pct),
+         improvement_text(r, r.weighted_rms_body_accel_improvement_pct),
+         improvement_text(r, r.max_abs_travel_improvement_pct),
+         improvement_text(r, r.rms_tyre_force_improvement_pct)});
   }
   return t;
 }
@@ -275,28 +286,32 @@ io::ReportTable activity_table(const std::vector<CompareRow>& rows) {
       "|u| over the final {:.1f} s (settled: RMS below {} m/s² and |u| below {:.0f} % of umax), "
       "command reversals (hysteresis 1 % of umax), time with the command at its limit, time "
       "with the tyre off the road, and the warnings.",
-      metrics::kFinalWindow_s, metrics::kSettledRms_m_s2,
-      100.0 * metrics::kSettledCommandFraction);
-  t.header = {"road",          "controller",      "RMS accel > 20 Hz [m/s²]",
-              "final RMS accel [m/s²]", "final max |u| [V]", "reversals [1/s]",
-              "at limit [s]",  "tyre off road [s]", "warnings"};
+      metrics::kFinalWindow_s, metrics::kSettledRms_m_s2, 100.0 * metrics::kSettledCommandFraction);
+  t.header = {"road",
+              "controller",
+              "RMS accel > 20 Hz [m/s²]",
+              "final RMS accel [m/s²]",
+              "final max |u| [V]",
+              "reversals [1/s]",
+              "at limit [s]",
+              "tyre off road [s]",
+              "warnings"};
   for (const CompareRow& r : rows) {
     const metrics::RunMetrics& m = r.metrics;
     const auto optional_text = [&](const std::optional<double>& v, const char* spec) {
       if (!r.complete) return std::string(kNoFigure);
       return v ? fmt::format(fmt::runtime(spec), *v) : std::string(kNotApplicable);
     };
-    const std::string final_rms =
-        r.complete ? fmt::format("{:.3f}{}", m.final_window.rms_body_accel_m_s2,
-                                 m.final_window.settled ? " (settled)" : "")
-                   : std::string(kNoFigure);
-    t.rows.push_back({r.road, r.controller,
-                      optional_text(m.rms_body_accel_above_20Hz_m_s2, "{:.3f}"), final_rms,
-                      optional_text(m.final_window.max_abs_u_V, "{:.2f}"),
-                      optional_text(m.command_reversals_per_s, "{:.1f}"),
-                      optional_text(m.time_saturated_s, "{:.3f}"),
-                      fmt::format("{:.4f}", m.time_lost_contact_s),
-                      r.warnings.empty() ? std::string(kNotApplicable) : joined(r.warnings, "; ")});
+    const std::string final_rms = r.complete
+                                      ? fmt::format("{:.3f}{}", m.final_window.rms_body_accel_m_s2,
+                                                    m.final_window.settled ? " (settled)" : "")
+                                      : std::string(kNoFigure);
+    t.rows.push_back(
+        {r.road, r.controller, optional_text(m.rms_body_accel_above_20Hz_m_s2, "{:.3f}"), final_rms,
+         optional_text(m.final_window.max_abs_u_V, "{:.2f}"),
+         optional_text(m.command_reversals_per_s, "{:.1f}"),
+         optional_text(m.time_saturated_s, "{:.3f}"), fmt::format("{:.4f}", m.time_lost_contact_s),
+         r.warnings.empty() ? std::string(kNotApplicable) : joined(r.warnings, "; ")});
   }
   return t;
 }
@@ -312,9 +327,15 @@ io::ReportTable margins_table(const ComparePlan& plan, std::string& csv) {
             "broken at the valve command, the worse of the valve's two sides."
           : "Stability margins of each sampled loop on each scenario's car (`airsusp "
             "margins`): broken at the valve command, the worse of the valve's two sides.";
-  t.header = {"road",           "controller",           "closed loop",
-              "gain margin up [dB]", "gain margin down [dB]", "phase margin [°]",
-              "delay margin [ms]",   "disk margin α",        "lowest damping of a pole"};
+  t.header = {"road",
+              "controller",
+              "closed loop",
+              "gain margin up [dB]",
+              "gain margin down [dB]",
+              "phase margin [°]",
+              "delay margin [ms]",
+              "disk margin α",
+              "lowest damping of a pole"};
   fmt::memory_buffer out;
   fmt::format_to(std::back_inserter(out),
                  "road,controller,stable,gain_margin_up_dB,gain_margin_down_dB,phase_margin_deg,"
@@ -329,8 +350,8 @@ io::ReportTable margins_table(const ComparePlan& plan, std::string& csv) {
     try {
       r = analysis::margins_report(cell.scenario.setup_for(sim::SuspensionSystem::kActive));
     } catch (const analysis::LinearisationError& e) {
-      t.rows.push_back({cell.road, cell.controller, std::string("not linearised: ") + e.what(),
-                        "", "", "", "", "", ""});
+      t.rows.push_back({cell.road, cell.controller, std::string("not linearised: ") + e.what(), "",
+                        "", "", "", "", ""});
       continue;
     }
     const analysis::LoopMargins& w = r.worst;
@@ -342,17 +363,17 @@ io::ReportTable margins_table(const ComparePlan& plan, std::string& csv) {
       return v ? fmt::format("{:.1f}", *v) : std::string("unbounded");
     };
     // An unstable loop has no margin to speak of: only its least damped pole is shown.
-    t.rows.push_back(
-        {cell.road, cell.controller, w.stable ? "stable" : "**unstable**",
-         w.stable ? db(w.gain_margin_up_dB) : kNotApplicable,
-         w.stable ? db(w.gain_margin_down_dB) : kNotApplicable,
-         w.stable && w.phase_margin_deg ? fmt::format("{:.1f}", *w.phase_margin_deg)
-                                        : kNotApplicable,
-         w.stable && w.delay_margin_s ? fmt::format("{:.2f}", *w.delay_margin_s * 1e3)
-                                      : kNotApplicable,
-         w.stable ? fmt::format("{:.3f}", w.disk_margin) : kNotApplicable,
-         least ? fmt::format("{:.3f} at {:.1f} Hz", least->damping, least->frequency_Hz)
-               : std::string(kNotApplicable)});
+    t.rows.push_back({cell.road, cell.controller, w.stable ? "stable" : "**unstable**",
+                      w.stable ? db(w.gain_margin_up_dB) : kNotApplicable,
+                      w.stable ? db(w.gain_margin_down_dB) : kNotApplicable,
+                      w.stable && w.phase_margin_deg ? fmt::format("{:.1f}", *w.phase_margin_deg)
+                                                     : kNotApplicable,
+                      w.stable && w.delay_margin_s ? fmt::format("{:.2f}", *w.delay_margin_s * 1e3)
+                                                   : kNotApplicable,
+                      w.stable ? fmt::format("{:.3f}", w.disk_margin) : kNotApplicable,
+                      least
+                          ? fmt::format("{:.3f} at {:.1f} Hz", least->damping, least->frequency_Hz)
+                          : std::string(kNotApplicable)});
     fmt::format_to(std::back_inserter(out), "{},{},{},{},{},{},{},{:.10g},{},{}\n", cell.road,
                    cell.controller, w.stable ? 1 : 0, csv_number(w.gain_margin_up_dB),
                    csv_number(w.gain_margin_down_dB), csv_number(w.phase_margin_deg),
@@ -422,13 +443,14 @@ ComparePlan compare_plan(const std::vector<CompareRoad>& roads,
   std::set<std::string> chosen;
   for (const std::string& c : requested) {
     if (c != kPassive && std::find(known.begin(), known.end(), c) == known.end()) {
-      throw io::ScenarioError(fmt::format("--controllers: value '{}' is not a controller; "
-                                          "accepted: passive, {}",
-                                          c, joined(known, ", ")));
+      throw io::ScenarioError(
+          fmt::format("--controllers: value '{}' is not a controller; "
+                      "accepted: passive, {}",
+                      c, joined(known, ", ")));
     }
     if (!chosen.insert(c).second) {
-      throw io::ScenarioError(fmt::format(
-          "--controllers: value '{}' is given twice; give each controller once", c));
+      throw io::ScenarioError(
+          fmt::format("--controllers: value '{}' is given twice; give each controller once", c));
     }
   }
   ComparePlan plan;
@@ -461,8 +483,8 @@ ComparePlan compare_plan(const std::vector<CompareRoad>& roads,
       try {
         cell.scenario = road.load(extra);
       } catch (const io::ScenarioError& e) {
-        throw io::ScenarioError(fmt::format("{} with --controllers {}: {}", road.source,
-                                            controller, e.what()));
+        throw io::ScenarioError(
+            fmt::format("{} with --controllers {}: {}", road.source, controller, e.what()));
       }
       cell.scenario.figures = false;
       cell.scenario.description = road.name + ", " + controller;
@@ -473,10 +495,12 @@ ComparePlan compare_plan(const std::vector<CompareRoad>& roads,
       plan.cells.push_back(std::move(cell));
     }
   }
-  plan.title = builtin ? fmt::format("airsusp compare: controllers over the built-in roads ({} "
-                                     "preset)",
-                                     plan.cells.front().scenario.preset)
-                       : fmt::format("airsusp compare: controllers on {}", joined(plan.roads, ", "));
+  plan.title = builtin
+                   ? fmt::format(
+                         "airsusp compare: controllers over the built-in roads ({} "
+                         "preset)",
+                         plan.cells.front().scenario.preset)
+                   : fmt::format("airsusp compare: controllers on {}", joined(plan.roads, ", "));
   return plan;
 }
 
@@ -512,10 +536,9 @@ CompareReport run_compare(const ComparePlan& plan, const ProgressFn& progress) {
   for (CompareRow& row : report.rows) {
     add_improvements(row, report.rows[passive_row.at(row.road)]);
     if (!row.complete) {
-      report.ended_early.push_back(fmt::format("{}/{} ended {} at {:.3f} s of {:g} s{}", row.road,
-                                               row.controller, row.status, row.t_end_s,
-                                               row.duration_s,
-                                               row.reason.empty() ? "" : ": " + row.reason));
+      report.ended_early.push_back(fmt::format(
+          "{}/{} ended {} at {:.3f} s of {:g} s{}", row.road, row.controller, row.status,
+          row.t_end_s, row.duration_s, row.reason.empty() ? "" : ": " + row.reason));
     }
   }
   report.tables = {comparison_table(plan, report.rows), activity_table(report.rows),

@@ -45,8 +45,8 @@ std::vector<Figure> compare_trace_figures(const std::string& road,
       const int t = column_of(run.columns, "t_s");
       const int y = column_of(run.columns, q.column);
       if (t == 0 || (y == 0 && q.every_run)) {
-        throw std::logic_error("compare_trace_figures: no column t_s or " +
-                               std::string(q.column) + " in the trace of " + run.label);
+        throw std::logic_error("compare_trace_figures: no column t_s or " + std::string(q.column) +
+                               " in the trace of " + run.label);
       }
       if (y == 0) continue;
       Series s;
@@ -63,8 +63,11 @@ std::vector<Figure> compare_trace_figures(const std::string& road,
 
 Figure comfort_travel_figure(const std::string& title, const std::vector<ComfortPoints>& points) {
   // Point texts turn gnuplot's enhanced text off for this figure: units as written.
-  Figure f{"comfort_vs_travel.svg", title, "max |suspension travel| [m]",
-           "Wk-weighted RMS body acceleration a_w [m/s²]", {}};
+  Figure f{"comfort_vs_travel.svg",
+           title,
+           "max |suspension travel| [m]",
+           "Wk-weighted RMS body acceleration a_w [m/s²]",
+           {}};
   for (const ComfortPoints& p : points) {
     Series s;
     s.label = p.controller;

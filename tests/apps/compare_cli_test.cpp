@@ -86,8 +86,8 @@ TEST(CompareCli, ImprovementsAreRecomputedFromSummaryJsonAndPassiveRunsOncePerFi
   const fs::path dir = fresh_folder("heavy");
   write(dir / "my.yaml", kHeavyCar);
   const bool figures = have_gnuplot();
-  const auto o = cli(std::string("compare my.yaml -q --out out") + (figures ? "" : " --no-figures"),
-                     dir);
+  const auto o =
+      cli(std::string("compare my.yaml -q --out out") + (figures ? "" : " --no-figures"), dir);
   ASSERT_EQ(o.status, 0) << o.output;
   const fs::path out = dir / "out";
 
@@ -140,7 +140,8 @@ TEST(CompareCli, ImprovementsAreRecomputedFromSummaryJsonAndPassiveRunsOncePerFi
   if (figures) {
     // One figure per quantity with every run of the road overlaid, a legend entry each.
     for (const char* quantity : {"body_accel", "travel", "tyre_load"}) {
-      const std::string svg = slurp(out / "figures" / (std::string("heavy_c80_") + quantity + ".svg"));
+      const std::string svg =
+          slurp(out / "figures" / (std::string("heavy_c80_") + quantity + ".svg"));
       for (const char* c : {"passive", "backstepping", "limited_backstepping", "skyhook", "lqr"}) {
         EXPECT_NE(svg.find(std::string(">") + c + "<"), std::string::npos) << quantity << " " << c;
       }

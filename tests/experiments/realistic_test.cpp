@@ -154,18 +154,18 @@ TEST(Compare, TheBuiltInRoadsGiveOneTableWithImprovementsAndOneNamedScatter) {
   const auto& lqr = report.rows[1];
   ASSERT_EQ(passive.road, "test2_bump_5cm");
   ASSERT_EQ(lqr.controller, "lqr");
-  EXPECT_NEAR(*lqr.weighted_rms_body_accel_improvement_pct,
-              100.0 * (1.0 - *lqr.weighted_rms_body_accel_m_s2 /
-                                 *passive.weighted_rms_body_accel_m_s2),
-              1e-12);
+  EXPECT_NEAR(
+      *lqr.weighted_rms_body_accel_improvement_pct,
+      100.0 * (1.0 - *lqr.weighted_rms_body_accel_m_s2 / *passive.weighted_rms_body_accel_m_s2),
+      1e-12);
   const auto scatter = options.out_dir / "figures" / "comfort_vs_travel.svg";
   EXPECT_EQ(std::filesystem::exists(scatter), options.figures);
   if (options.figures) {
     std::ifstream in(scatter);
     std::stringstream svg;
     svg << in.rdbuf();
-    for (const auto& road : {"test2_bump_5cm", "test3a_bump_10cm", "iso8608_B_50kmh",
-                             "iso8608_D_90kmh"}) {
+    for (const auto& road :
+         {"test2_bump_5cm", "test3a_bump_10cm", "iso8608_B_50kmh", "iso8608_D_90kmh"}) {
       EXPECT_NE(svg.str().find(std::string("<text>") + road + "</text>"), std::string::npos)
           << road;
     }

@@ -50,7 +50,8 @@ std::vector<CompareRoad> builtin_roads(const std::string& preset, double iso_dur
                                        const std::vector<io::Override>& overrides);
 
 /// A user's scenario file as a road, loaded once (and validated) for its name.
-CompareRoad file_road(const std::filesystem::path& file, const std::vector<io::Override>& overrides);
+CompareRoad file_road(const std::filesystem::path& file,
+                      const std::vector<io::Override>& overrides);
 
 /// The roads of `options`: its files, or the built-in roads when it has none.
 std::vector<CompareRoad> comparison_roads(const CompareOptions& options);
