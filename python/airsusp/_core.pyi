@@ -258,3 +258,9 @@ def _frequency(
 def _psd(
     x: list[float], sample_rate_Hz: float, segment_samples: int = 0
 ) -> dict[str, Any]: ...
+def _compare(
+    scenarios: Optional[Sequence[Scenario]],
+    controllers: Sequence[str],
+    out_dir: Optional[_Path] = ...,
+    figures: bool = ...,
+) -> tuple[list[dict[str, Any]], str, list[str]]: ...

@@ -17,5 +17,7 @@ void bind_figures(pybind11::module_& module);
 void bind_sweep(pybind11::module_& module);
 /// _frequency, _psd: transmissibility over road height and Welch power spectra.
 void bind_frequency(pybind11::module_& module);
+/// _compare: controllers against the passive car on scenarios, as `airsusp compare`.
+void bind_compare(pybind11::module_& module);
 
 }  // namespace airsusp::python

@@ -185,6 +185,15 @@ std::string gnuplot_script(const std::vector<Figure>& figures,
       add("set key outside right top box opaque");  // categories fill the whole width
       add(fmt::format("set xrange [0.5:{}.5]", fig.x_tick_labels.size()));
     }
+    // Texts from the data (road names) are written as they are: no enhanced text.
+    const bool point_texts = std::any_of(fig.series.begin(), fig.series.end(), [](const Series& s) {
+      return s.points && s.text_column > 0;
+    });
+    if (point_texts) {
+      add("set termoption noenhanced");
+      add("set key outside right top box opaque");  // the key hides no point nor its text
+      add("set offsets graph 0.04, graph 0.16, graph 0.06, graph 0.06");  // room for texts
+    }
     std::string plot = "plot ";
     for (std::size_t i = 0; i < fig.series.size(); ++i) {
       const Series& s = fig.series[i];
@@ -195,6 +204,13 @@ std::string gnuplot_script(const std::vector<Figure>& figures,
                           i == 0 ? "" : ", ", quoted(s.csv.string()), s.x_column, s.y_column,
                           s.scale, style, kColours[i % std::size(kColours)],
                           quoted(with_unicode_powers(s.label)));
+      if (s.points && s.text_column > 0) {
+        plot += fmt::format(
+            ", {} using {}:(${}*{:.10g}):{} with labels left offset char 0.7,0.4 font ',10' "
+            "tc rgb '{}' notitle",
+            quoted(s.csv.string()), s.x_column, s.y_column, s.scale, s.text_column,
+            kColours[i % std::size(kColours)]);
+      }
     }
     add(plot);
     if (!axes_file.empty()) {
@@ -203,6 +219,11 @@ std::string gnuplot_script(const std::vector<Figure>& figures,
           "GPVAL_X_MAX, GPVAL_Y_MIN, GPVAL_Y_MAX, GPVAL_TERM_XMIN, GPVAL_TERM_XMAX, "
           "GPVAL_TERM_YMIN, GPVAL_TERM_YMAX)",
           f));
+    }
+    if (point_texts) {
+      add("set termoption enhanced");
+      add("set key top right box opaque");
+      add("set offsets 0, 0, 0, 0");
     }
     if (!fig.x_tick_labels.empty()) {
       add("set xtics autofreq norotate");

@@ -13,3 +13,7 @@ add_dependencies(apps_workflow_test airsusp)
 add_test(NAME apps.install_puts_airsusp_under_the_prefix
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${CMAKE_BINARY_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/install-prefix ${PROJECT_VERSION})
+airsusp_add_test(apps_compare_cli_test compare_cli_test.cpp)
+target_compile_definitions(apps_compare_cli_test PRIVATE AIRSUSP_CLI="$<TARGET_FILE:airsusp>")
+target_link_libraries(apps_compare_cli_test PRIVATE nlohmann_json::nlohmann_json)
+add_dependencies(apps_compare_cli_test airsusp)
