@@ -17,6 +17,7 @@
 #include "airsusp/experiments/robustness.hpp"
 #include "airsusp/experiments/run_scenarios.hpp"
 #include "airsusp/experiments/sweep.hpp"
+#include "airsusp/io/car_report.hpp"
 #include "airsusp/io/margins_report.hpp"
 #include "airsusp/io/scenario_file.hpp"
 #include "progress_bar.hpp"
@@ -131,10 +132,20 @@ int main(int argc, char** argv) {
       "  airsusp run scenarios/test2_bump_5cm.yaml --set vehicle.sprung_mass_kg=320 --out heavy\n"
       "  airsusp run a.yaml b.yaml --out both --no-figures");
 
-  auto* check = app.add_subcommand("check", "Validate scenario files without running them");
+  auto* check = app.add_subcommand(
+      "check",
+      "Validate scenario files without running them and describe each car at rest: static "
+      "pressure and its margins, passive and linearised active modes, stroke, warnings");
+  bool check_json = false;
   check->add_option("files", files, "Scenario files (YAML)")->required();
   check->add_option("--set", sets, "Override a key: key.path=value (repeatable)");
-  check->footer("Example:\n  airsusp check my.yaml --set solver.rel_tol=1e-6");
+  check->add_flag("--json", check_json,
+                  "Print one JSON object a file (one line each) instead of the text");
+  check->footer(
+      "Examples:\n"
+      "  airsusp check my.yaml --set solver.rel_tol=1e-6\n"
+      "  airsusp check scenarios/test2_bump_5cm.yaml --set vehicle.sprung_mass_kg=450\n"
+      "  airsusp check scenarios/test2_bump_5cm.yaml --set preset=realistic --json");
 
   auto* compare = app.add_subcommand(
       "compare", "Run controllers over the thesis tests and ISO 8608 roads; one table, one plot");
@@ -380,8 +391,14 @@ int main(int argc, char** argv) {
       for (const auto& file : files) {
         try {
           const auto s = airsusp::io::load_scenario_file(file, overrides);
+          const auto car = airsusp::analysis::describe_car(s);
+          if (check_json) {
+            std::fputs((airsusp::io::car_json(car).dump() + "\n").c_str(), stdout);
+            continue;
+          }
           fmt::print("{}: ok ({}, {} system{}, {} s)\n", file, s.name, s.systems.size(),
                      s.systems.size() == 1 ? "" : "s", s.setup.duration_s);
+          std::fputs(airsusp::io::car_text(car).c_str(), stdout);
         } catch (const airsusp::io::ScenarioError& e) {
           fmt::print(stderr, "airsusp: error: {}\n", e.what());
           status = kExitBadInput;

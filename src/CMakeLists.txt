@@ -39,6 +39,7 @@ add_library(airsusp_core
   sim/simulation.cpp
   analysis/linear_loop.cpp
   analysis/margins.cpp
+  analysis/car_description.cpp
   metrics/run_metrics.cpp
   metrics/iso2631.cpp
   metrics/high_pass.cpp
@@ -53,6 +54,7 @@ add_library(airsusp_core
   io/report_html.cpp
   io/scenario_file.cpp
   io/margins_report.cpp
+  io/car_report.cpp
   experiments/run_scenarios.cpp
   experiments/reproduce.cpp
   experiments/compare.cpp
