@@ -82,6 +82,7 @@ if(AIRSUSP_BUILD_TESTS)
     test_parallel
     test_controller
     test_margins
+    test_describe
     test_reproduce
     test_plot
     test_examples

@@ -44,6 +44,7 @@ __all__ = [
     "Scenario",
     "__version__",
     "defaults",
+    "describe",
     "key_paths",
     "load_scenario",
     "margins",
@@ -142,6 +143,28 @@ def margins(scenario: ScenarioSource) -> dict[str, Any]:
             static point.
     """
     return _core._margins(load_scenario(scenario))
+
+
+def describe(scenario: ScenarioSource) -> dict[str, Any]:
+    """The scenario's car described at rest, as ``airsusp check --json`` prints it; nothing
+    is simulated.
+
+    Args:
+        scenario: a Scenario, or anything ``load_scenario`` takes.
+
+    Returns:
+        A dict: ``static`` (static pressure in bar absolute and gauge, its margins to the
+        spring's working range and to the supply, area, volume and air), ``passive_closed_valve``
+        and ``passive_reference`` (stiffness and the ``body`` and ``wheel`` modes: undamped,
+        natural and damped frequencies in Hz, damping ratio), ``active`` (the linearised
+        sampled loop's body-like and wheel-like poles, or ``linearised: False`` and a
+        ``reason``), ``travel`` (stroke at rest, road heights and speed) and ``warnings``
+        (sentences with their numbers).
+
+    Raises:
+        ValueError: a bad scenario.
+    """
+    return _core._describe(load_scenario(scenario))
 
 
 class Report(dict):

@@ -8,9 +8,11 @@
 #include <memory>
 #include <optional>
 
+#include "airsusp/analysis/car_description.hpp"
 #include "airsusp/analysis/margins.hpp"
 #include "airsusp/control/controller.hpp"
 #include "airsusp/control/controller_choice.hpp"
+#include "airsusp/io/car_report.hpp"
 #include "airsusp/io/margins_report.hpp"
 #include "bindings.hpp"
 #include "python_values.hpp"
@@ -194,6 +196,16 @@ Args:
       py::arg("scenario"), R"doc(
 The stability margins of the scenario's sampled loop, as ``airsusp margins --json`` prints
 them (airsusp.margins is the documented entry point).
+)doc");
+
+  m.def(
+      "_describe",
+      [](const LoadedScenario& loaded) {
+        return python_from_json(io::car_json(analysis::describe_car(loaded.scenario)));
+      },
+      py::arg("scenario"), R"doc(
+The scenario's car described at rest, as ``airsusp check --json`` prints it
+(airsusp.describe is the documented entry point).
 )doc");
 }
 
