@@ -159,10 +159,10 @@ std::string car_text(const analysis::CarDescription& d) {
                   : std::string();
   out += line("supply", fmt::format("{:.2f} bar below the {} ({:g} bar{})",
                                     to_bar(p.supply_pressure_Pa - p.pressure_Pa),
-                                    p.reservoir ? "reservoir's initial pressure" : "supply",
+                                    p.reservoir ? "reservoir's initial pressure" : "valve's supply",
                                     to_bar(p.supply_pressure_Pa), cut_in));
   std::string spring = fmt::format(
-      "{:.3g} L and {:.3g} g of air at rest; {:.3g} L at the compression limit",
+      "{:#.3g} L and {:#.3g} g of air at rest; {:#.3g} L at the compression limit",
       p.volume_m3 * kLitres_per_m3, p.air_mass_kg * kGrams_per_kg,
       p.volume_at_compression_limit_m3 * kLitres_per_m3);
   if (p.zero_volume_travel_m) {
