@@ -115,7 +115,8 @@ LoopPoles loop_poles(const LinearLoop& loop) {
     const std::complex<double> z = values(i);
     out.spectral_radius = std::max(out.spectral_radius, std::abs(z));
     if (std::abs(z) < 1e-6 || z.imag() < 0.0) continue;
-    const Eigen::VectorXcd v = balanced.scale.cast<std::complex<double>>().cwiseProduct(vectors.col(i));
+    const Eigen::VectorXcd v =
+        balanced.scale.cast<std::complex<double>>().cwiseProduct(vectors.col(i));
     out.modes.push_back(mode_of(std::log(z) / loop.sample_period_s, body_share_of(v)));
   }
   return out;
@@ -191,22 +192,23 @@ bool runs(const sim::Scenario& s, sim::SuspensionSystem system) {
   return std::find(s.systems.begin(), s.systems.end(), system) != s.systems.end();
 }
 
-void warn_low_damping(std::vector<std::string>& warnings, const std::string& car,
-                      const char* mode, const VibrationMode& m) {
+void warn_low_damping(std::vector<std::string>& warnings, const std::string& car, const char* mode,
+                      const VibrationMode& m) {
   if (m.damping_ratio >= kLowDampingRatio) return;
-  warnings.push_back(fmt::format("The {} mode of {} at {:.3g} Hz has a damping ratio of {:.3f}, "
-                                 "below {:.1f}: it rings.",
-                                 mode, car, m.undamped_frequency_Hz, m.damping_ratio,
-                                 kLowDampingRatio));
+  warnings.push_back(
+      fmt::format("The {} mode of {} at {:.3g} Hz has a damping ratio of {:.3f}, "
+                  "below {:.1f}: it rings.",
+                  mode, car, m.undamped_frequency_Hz, m.damping_ratio, kLowDampingRatio));
 }
 
 std::vector<std::string> warnings_of(const CarDescription& d, const sim::Scenario& s) {
   std::vector<std::string> w;
   const StaticPoint& p = d.static_point;
   if (p.pressure_Pa > p.max_pressure_Pa) {
-    w.push_back(fmt::format("The static pressure {} abs is above the air spring's upper limit "
-                            "of {}: at rest it is already outside its working range.",
-                            bar(p.pressure_Pa), bar(p.max_pressure_Pa)));
+    w.push_back(
+        fmt::format("The static pressure {} abs is above the air spring's upper limit "
+                    "of {}: at rest it is already outside its working range.",
+                    bar(p.pressure_Pa), bar(p.max_pressure_Pa)));
   } else if (p.pressure_Pa >= kUpperPressureWarningFraction * p.max_pressure_Pa) {
     w.push_back(fmt::format(
         "The static pressure {} abs is within {:.0f} % of the air spring's upper limit of {} "
@@ -215,16 +217,18 @@ std::vector<std::string> warnings_of(const CarDescription& d, const sim::Scenari
         bar(p.max_pressure_Pa - p.pressure_Pa), 100.0 * p.pressure_Pa / p.max_pressure_Pa));
   }
   if (p.pressure_Pa < p.min_pressure_Pa) {
-    w.push_back(fmt::format("The static pressure {} abs is below the air spring's lower limit "
-                            "of {}: at rest it is already outside its working range.",
-                            bar(p.pressure_Pa), bar(p.min_pressure_Pa)));
+    w.push_back(
+        fmt::format("The static pressure {} abs is below the air spring's lower limit "
+                    "of {}: at rest it is already outside its working range.",
+                    bar(p.pressure_Pa), bar(p.min_pressure_Pa)));
   }
   if (runs(s, sim::SuspensionSystem::kActive)) {
     const char* supply = p.reservoir ? "the reservoir's initial pressure" : "the supply pressure";
     if (p.pressure_Pa >= p.supply_pressure_Pa) {
-      w.push_back(fmt::format("The static pressure {} abs is at or above {} of {}: the valve "
-                              "cannot fill the spring.",
-                              bar(p.pressure_Pa), supply, bar(p.supply_pressure_Pa)));
+      w.push_back(
+          fmt::format("The static pressure {} abs is at or above {} of {}: the valve "
+                      "cannot fill the spring.",
+                      bar(p.pressure_Pa), supply, bar(p.supply_pressure_Pa)));
     } else if (p.pressure_Pa > kSupplyWarningFraction * p.supply_pressure_Pa) {
       w.push_back(fmt::format(
           "The static pressure {} abs is {:.0f} % of {} of {} (warned above {:.0f} %): the "
@@ -236,11 +240,12 @@ std::vector<std::string> warnings_of(const CarDescription& d, const sim::Scenari
   }
   if (runs(s, sim::SuspensionSystem::kActive) && p.reservoir &&
       p.reservoir_cut_in_Pa <= p.pressure_Pa && p.pressure_Pa < p.supply_pressure_Pa) {
-    w.push_back(fmt::format("The reservoir's compressor starts only at {}, {} below the static "
-                            "pressure {} abs: drawn down that far, the reservoir cannot fill "
-                            "the spring.",
-                            bar(p.reservoir_cut_in_Pa), bar(p.pressure_Pa - p.reservoir_cut_in_Pa),
-                            bar(p.pressure_Pa)));
+    w.push_back(
+        fmt::format("The reservoir's compressor starts only at {}, {} below the static "
+                    "pressure {} abs: drawn down that far, the reservoir cannot fill "
+                    "the spring.",
+                    bar(p.reservoir_cut_in_Pa), bar(p.pressure_Pa - p.reservoir_cut_in_Pa),
+                    bar(p.pressure_Pa)));
   }
   warn_low_damping(w, "the passive car (valve closed)", "body", d.closed_valve.modes.body);
   warn_low_damping(w, "the passive car (valve closed)", "wheel", d.closed_valve.modes.wheel);
@@ -261,17 +266,18 @@ std::vector<std::string> warnings_of(const CarDescription& d, const sim::Scenari
   const double rise = std::max(0.0, t.road_max_height_m);
   const double dip = std::max(0.0, -t.road_min_height_m);
   if (rise > kRoadStrokeWarningFraction * t.compression_m) {
-    w.push_back(fmt::format("The road rises {:.3f} m, {:.0f} % of {} at rest (warned above "
-                            "{:.0f} %).",
-                            rise, 100.0 * rise / t.compression_m,
-                            stroke(t.compression_m, "compression"),
-                            100.0 * kRoadStrokeWarningFraction));
+    w.push_back(
+        fmt::format("The road rises {:.3f} m, {:.0f} % of {} at rest (warned above "
+                    "{:.0f} %).",
+                    rise, 100.0 * rise / t.compression_m, stroke(t.compression_m, "compression"),
+                    100.0 * kRoadStrokeWarningFraction));
   }
   if (dip > kRoadStrokeWarningFraction * t.extension_m) {
-    w.push_back(fmt::format("The road dips {:.3f} m, {:.0f} % of {} at rest (warned above "
-                            "{:.0f} %).",
-                            dip, 100.0 * dip / t.extension_m, stroke(t.extension_m, "extension"),
-                            100.0 * kRoadStrokeWarningFraction));
+    w.push_back(
+        fmt::format("The road dips {:.3f} m, {:.0f} % of {} at rest (warned above "
+                    "{:.0f} %).",
+                    dip, 100.0 * dip / t.extension_m, stroke(t.extension_m, "extension"),
+                    100.0 * kRoadStrokeWarningFraction));
   }
   if (p.volume_at_compression_limit_m3 <= s.setup.min_volume_fraction * p.volume_m3) {
     if (p.zero_volume_travel_m) {
@@ -308,7 +314,7 @@ QuarterCarModes quarter_car_modes(double sprung_mass_kg, double unsprung_mass_kg
   const double high_rad_s = std::sqrt((b + root) / (2.0 * mb * mus));
 
   Eigen::Matrix4d a;
-  a << 0.0, 1.0, 0.0, 0.0,             //
+  a << 0.0, 1.0, 0.0, 0.0,               //
       -k / mb, -c / mb, k / mb, c / mb,  //
       0.0, 0.0, 0.0, 1.0,                //
       k / mus, c / mus, -(k + kt) / mus, -c / mus;
@@ -322,7 +328,8 @@ QuarterCarModes quarter_car_modes(double sprung_mass_kg, double unsprung_mass_kg
     if (lambda.imag() == 0.0) reals.emplace_back(lambda.real(), share);
   }
   // Overdamped modes: the real eigenvalues paired by the body share of their vectors.
-  std::sort(reals.begin(), reals.end(), [](const auto& x, const auto& y) { return x.second > y.second; });
+  std::sort(reals.begin(), reals.end(),
+            [](const auto& x, const auto& y) { return x.second > y.second; });
   for (std::size_t i = 0; i + 1 < reals.size(); i += 2) {
     modes.push_back(real_pair_mode(reals[i].first, reals[i + 1].first,
                                    0.5 * (reals[i].second + reals[i + 1].second)));
@@ -355,10 +362,10 @@ CarDescription describe_car(const sim::Scenario& scenario) {
   // Travel at rest: to the bump stops where fitted, else the metrics' stroke.
   TravelAtRest& t = d.travel;
   t.to_bump_stops = params.bump_stops.has_value();
-  t.extension_m = t.to_bump_stops ? params.bump_stops->extension_clearance_m
-                                  : scenario.stroke_extension_m;
-  t.compression_m = t.to_bump_stops ? params.bump_stops->compression_clearance_m
-                                    : scenario.stroke_compression_m;
+  t.extension_m =
+      t.to_bump_stops ? params.bump_stops->extension_clearance_m : scenario.stroke_extension_m;
+  t.compression_m =
+      t.to_bump_stops ? params.bump_stops->compression_clearance_m : scenario.stroke_compression_m;
   std::tie(t.road_max_height_m, t.road_min_height_m) = road_extremes_m(setup);
   t.road_speed_m_s = road_speed_m_s(*setup.road);
 
@@ -381,10 +388,9 @@ CarDescription describe_car(const sim::Scenario& scenario) {
   }
 
   // The closed spring's slope at rest: K_air = k P0 A V' / V − (P0 − Patm) A'.
-  const double air_stiffness =
-      gas.polytropic_exponent * p.pressure_Pa * rest.area_m2 * rest.volume_slope_m3_m /
-          rest.volume_m3 -
-      (p.pressure_Pa - gas.atmospheric_pressure_Pa) * rest.area_slope_m2_m;
+  const double air_stiffness = gas.polytropic_exponent * p.pressure_Pa * rest.area_m2 *
+                                   rest.volume_slope_m3_m / rest.volume_m3 -
+                               (p.pressure_Pa - gas.atmospheric_pressure_Pa) * rest.area_slope_m2_m;
   d.closed_valve =
       passive_car(params.car, params.spring.stiffness_N_m, air_stiffness, params.bump_stops);
   if (runs(scenario, sim::SuspensionSystem::kPassive)) {

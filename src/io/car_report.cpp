@@ -53,7 +53,8 @@ ordered_json active_json(const analysis::ActiveLoopModes& a) {
   j["linearised"] = a.linearised;
   j["reason"] = a.reason;
   j["controller"] = a.controller;
-  j["valve_side"] = a.linearised ? ordered_json(analysis::to_string(a.side)) : ordered_json(nullptr);
+  j["valve_side"] =
+      a.linearised ? ordered_json(analysis::to_string(a.side)) : ordered_json(nullptr);
   j["sample_rate_Hz"] = a.linearised ? ordered_json(a.sample_rate_Hz) : ordered_json(nullptr);
   j["pole_count"] = a.pole_count;
   j["body"] = a.body ? mode_json(*a.body) : ordered_json(nullptr);
@@ -87,7 +88,8 @@ std::string active_mode_text(const std::optional<analysis::VibrationMode>& m) {
   if (!m) return "none among the poles";
   return fmt::format("{} Hz, damping ratio {:.3f} (s = {:.4g} {} {:.4g}i 1/s)",
                      hz(m->natural_frequency_Hz), m->damping_ratio, m->eigenvalue_1_s.real(),
-                     m->eigenvalue_1_s.imag() < 0.0 ? '-' : '+', std::fabs(m->eigenvalue_1_s.imag()));
+                     m->eigenvalue_1_s.imag() < 0.0 ? '-' : '+',
+                     std::fabs(m->eigenvalue_1_s.imag()));
 }
 
 }  // namespace
@@ -154,17 +156,17 @@ std::string car_text(const analysis::CarDescription& d) {
                           "above its lower ({:g} bar)",
                           to_bar(p.max_pressure_Pa - p.pressure_Pa), to_bar(p.max_pressure_Pa),
                           to_bar(p.pressure_Pa - p.min_pressure_Pa), to_bar(p.min_pressure_Pa)));
-  const std::string cut_in =
-      p.reservoir ? fmt::format(", its compressor starts at {:g} bar", to_bar(p.reservoir_cut_in_Pa))
-                  : std::string();
+  const std::string cut_in = p.reservoir ? fmt::format(", its compressor starts at {:g} bar",
+                                                       to_bar(p.reservoir_cut_in_Pa))
+                                         : std::string();
   out += line("supply", fmt::format("{:.2f} bar below the {} ({:g} bar{})",
                                     to_bar(p.supply_pressure_Pa - p.pressure_Pa),
                                     p.reservoir ? "reservoir's initial pressure" : "valve's supply",
                                     to_bar(p.supply_pressure_Pa), cut_in));
-  std::string spring = fmt::format(
-      "{:#.3g} L and {:#.3g} g of air at rest; {:#.3g} L at the compression limit",
-      p.volume_m3 * kLitres_per_m3, p.air_mass_kg * kGrams_per_kg,
-      p.volume_at_compression_limit_m3 * kLitres_per_m3);
+  std::string spring =
+      fmt::format("{:#.3g} L and {:#.3g} g of air at rest; {:#.3g} L at the compression limit",
+                  p.volume_m3 * kLitres_per_m3, p.air_mass_kg * kGrams_per_kg,
+                  p.volume_at_compression_limit_m3 * kLitres_per_m3);
   if (p.zero_volume_travel_m) {
     spring += fmt::format("; V0 + A zeta = 0 at zeta = {:.4f} m", *p.zero_volume_travel_m);
   }
@@ -172,9 +174,9 @@ std::string car_text(const analysis::CarDescription& d) {
 
   const auto passive = [&](const std::string& label, const analysis::PassiveCar& car,
                            const std::string& parts) {
-    out += line(label, fmt::format("K {} kN/m ({}), C {:g} N s/m, Kt {} kN/m",
-                                   kN_m(car.stiffness_N_m), parts, car.damping_N_s_m,
-                                   kN_m(d.tyre_stiffness_N_m)));
+    out +=
+        line(label, fmt::format("K {} kN/m ({}), C {:g} N s/m, Kt {} kN/m", kN_m(car.stiffness_N_m),
+                                parts, car.damping_N_s_m, kN_m(d.tyre_stiffness_N_m)));
     out += line("  body mode", passive_mode_text(car.modes.body));
     out += line("  wheel mode", passive_mode_text(car.modes.wheel));
   };
@@ -195,21 +197,22 @@ std::string car_text(const analysis::CarDescription& d) {
     if (!a.linearised) {
       out += line("active", a.reason);
     } else {
-      out += line("active, linearised",
-                  fmt::format("{} at {:g} Hz, {} side of the valve; of its {} poles the body-like "
-                              "(|x1| >= |x3|) and wheel-like nearest the passive modes",
-                              a.controller, a.sample_rate_Hz, analysis::to_string(a.side),
-                              a.pole_count));
+      out += line(
+          "active, linearised",
+          fmt::format("{} at {:g} Hz, {} side of the valve; of its {} poles the body-like "
+                      "(|x1| >= |x3|) and wheel-like nearest the passive modes",
+                      a.controller, a.sample_rate_Hz, analysis::to_string(a.side), a.pole_count));
       out += line("  body-like mode", active_mode_text(a.body));
       out += line("  wheel-like mode", active_mode_text(a.wheel));
     }
   }
-  out += line("stroke at rest",
-              fmt::format("{:.3f} m in extension, {:.3f} m in compression ({})", t.extension_m,
-                          t.compression_m,
-                          t.to_bump_stops ? "to the bump stops" : "vehicle.stroke_*_m"));
-  std::string road = fmt::format("rises {:.3f} m, dips {:.3f} m", std::max(0.0, t.road_max_height_m),
-                                 std::max(0.0, -t.road_min_height_m));
+  out += line(
+      "stroke at rest",
+      fmt::format("{:.3f} m in extension, {:.3f} m in compression ({})", t.extension_m,
+                  t.compression_m, t.to_bump_stops ? "to the bump stops" : "vehicle.stroke_*_m"));
+  std::string road =
+      fmt::format("rises {:.3f} m, dips {:.3f} m", std::max(0.0, t.road_max_height_m),
+                  std::max(0.0, -t.road_min_height_m));
   road += t.road_speed_m_s ? fmt::format("; speed {:.3g} m/s ({:.3g} km/h)", *t.road_speed_m_s,
                                          *t.road_speed_m_s * kKm_h_per_m_s)
                            : std::string("; no speed (a road in time)");

@@ -240,10 +240,10 @@ TEST(CarDescription, SupplyNearTheStaticPressureIsWarned) {
   // A 7.2 bar reservoir under a 450 kg corner (6.886 bar): 96 %, above 90 %; its compressor
   // starts at 6.8 bar, below the static pressure.
   const CarDescription d = describe_car(thesis_car({{"vehicle.sprung_mass_kg", "450"},
-                                                     {"supply.reservoir", "true"},
-                                                     {"supply.initial_pressure_bar", "7.2"},
-                                                     {"supply.cut_in_bar", "6.8"},
-                                                     {"supply.cut_out_bar", "7.5"}}));
+                                                    {"supply.reservoir", "true"},
+                                                    {"supply.initial_pressure_bar", "7.2"},
+                                                    {"supply.cut_in_bar", "6.8"},
+                                                    {"supply.cut_out_bar", "7.5"}}));
   EXPECT_TRUE(d.static_point.reservoir);
   EXPECT_DOUBLE_EQ(d.static_point.supply_pressure_Pa, 7.2e5);
   EXPECT_TRUE(has_warning(d,

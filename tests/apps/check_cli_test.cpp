@@ -53,8 +53,8 @@ std::vector<std::string> mode_lines(double mb, double mus, double k, double c, d
   const double undamped[2] = {std::sqrt((b - disc) / (2.0 * mb * mus)) / (2.0 * kPi),
                               std::sqrt((b + disc) / (2.0 * mb * mus)) / (2.0 * kPi)};
   Eigen::Matrix4d a;
-  a << 0, 1, 0, 0, -k / mb, -c / mb, k / mb, c / mb, 0, 0, 0, 1, k / mus, c / mus,
-      -(k + kt) / mus, -c / mus;
+  a << 0, 1, 0, 0, -k / mb, -c / mb, k / mb, c / mb, 0, 0, 0, 1, k / mus, c / mus, -(k + kt) / mus,
+      -c / mus;
   std::vector<std::complex<double>> upper;
   for (const auto& l : Eigen::EigenSolver<Eigen::Matrix4d>(a, false).eigenvalues()) {
     if (l.imag() > 0.0) upper.push_back(l);
@@ -82,8 +82,9 @@ std::string run_ok(const std::string& arguments) {
 TEST(CheckCli, ThesisCarPrintsStaticPressureAndPassiveModesOfTheClosedForm) {
   const std::string out = run_ok("check '" + kTest2 + "'");
   EXPECT_EQ(out.rfind(kTest2 + ": ok (test2_bump_5cm, 2 systems, 3 s)\n", 0), 0u) << out;
-  EXPECT_TRUE(has_line(out, "  static pressure        4.79 bar abs (3.79 bar gauge) for 290 kg "
-                            "on 0.0075 m^2"))
+  EXPECT_TRUE(has_line(out,
+                       "  static pressure        4.79 bar abs (3.79 bar gauge) for 290 kg "
+                       "on 0.0075 m^2"))
       << out;
   // Valve closed: K = Ka + k P0 A² / V0 with P0 = Patm + Mb g / A.
   const double p0 = 1.0e5 + 290.0 * 9.81 / 0.0075;
@@ -107,11 +108,12 @@ TEST(CheckCli, HeavyCornerShowsItsHigherPressureAndAWarning) {
       "spring's upper limit of 8.00 bar (1.11 bar below it, 86 % of it): a compression soon "
       "leaves the working range.";
   for (const char* preset : {"thesis", "realistic"}) {
-    const std::string out = run_ok(fmt::format(
-        "check '{}' --set vehicle.sprung_mass_kg=450 --set preset={}", kTest2, preset));
+    const std::string out = run_ok(
+        fmt::format("check '{}' --set vehicle.sprung_mass_kg=450 --set preset={}", kTest2, preset));
     // P0 = 1 bar + 450 kg · 9.81 m/s² / 0.0075 m² = 6.886 bar.
-    EXPECT_TRUE(has_line(out, "  static pressure        6.89 bar abs (5.89 bar gauge) for 450 "
-                              "kg on 0.0075 m^2"))
+    EXPECT_TRUE(has_line(out,
+                         "  static pressure        6.89 bar abs (5.89 bar gauge) for 450 "
+                         "kg on 0.0075 m^2"))
         << out;
     EXPECT_TRUE(has_line(out, warning)) << preset << "\n" << out;
   }
@@ -119,7 +121,8 @@ TEST(CheckCli, HeavyCornerShowsItsHigherPressureAndAWarning) {
 }
 
 TEST(CheckCli, RealisticLqrModesAgreeWithMarginsPoles) {
-  const auto car = nlohmann::json::parse(run_ok("check '" + kTest2 + "' --set preset=realistic --json"));
+  const auto car =
+      nlohmann::json::parse(run_ok("check '" + kTest2 + "' --set preset=realistic --json"));
   const auto margins =
       nlohmann::json::parse(run_ok("margins '" + kTest2 + "' --set preset=realistic --json"));
   const auto& active = car.at("active");
@@ -186,8 +189,8 @@ TEST(CheckCli, BadFileStillGivesOneErrorAndStatusTwo) {
     EXPECT_EQ(o.status, 2) << o.output;
     const auto lines = lines_of(o.output);
     ASSERT_EQ(lines.size(), 1u) << o.output;
-    EXPECT_EQ(lines[0].rfind("airsusp: error: bad.yaml:2:19: vehicle.sprung_mass_kg: value -450", 0),
-              0u)
+    EXPECT_EQ(
+        lines[0].rfind("airsusp: error: bad.yaml:2:19: vehicle.sprung_mass_kg: value -450", 0), 0u)
         << o.output;
   }
   EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator{}), 1);

@@ -39,11 +39,11 @@ namespace airsusp::analysis {
 /// One mode of vibration of a linear system.
 struct VibrationMode {
   double undamped_frequency_Hz = 0.0;  ///< ω/2π of det(K − ω² M) = 0 (passive); |s|/2π (active)
-  double natural_frequency_Hz = 0.0;   ///< |λ| / 2π of the state matrix's eigenvalue
-  double damped_frequency_Hz = 0.0;    ///< Im λ / 2π; 0 for an overdamped (real) mode
-  double damping_ratio = 0.0;          ///< −Re λ / |λ|; ≥ 1 for an overdamped mode
+  double natural_frequency_Hz = 0.0;    ///< |λ| / 2π of the state matrix's eigenvalue
+  double damped_frequency_Hz = 0.0;     ///< Im λ / 2π; 0 for an overdamped (real) mode
+  double damping_ratio = 0.0;           ///< −Re λ / |λ|; ≥ 1 for an overdamped mode
   std::complex<double> eigenvalue_1_s;  ///< λ with Im λ ≥ 0 [1/s]
-  double body_share = 0.0;             ///< |v_x1| / (|v_x1| + |v_x3|) of its eigenvector
+  double body_share = 0.0;              ///< |v_x1| / (|v_x1| + |v_x3|) of its eigenvector
 };
 
 /// Body and wheel modes of the 2-DOF quarter car.
@@ -98,9 +98,9 @@ struct StaticPoint {
 
 /// The stroke left at rest and the road it meets.
 struct TravelAtRest {
-  double extension_m = 0.0;    ///< stroke in extension at rest [m]
-  double compression_m = 0.0;  ///< stroke in compression at rest [m]
-  bool to_bump_stops = false;  ///< true: to the bump stops' contact; false: the metrics' stroke
+  double extension_m = 0.0;        ///< stroke in extension at rest [m]
+  double compression_m = 0.0;      ///< stroke in compression at rest [m]
+  bool to_bump_stops = false;      ///< true: to the bump stops' contact; false: the metrics' stroke
   double road_max_height_m = 0.0;  ///< highest road point over the run, on the output grid
   double road_min_height_m = 0.0;  ///< lowest
   std::optional<double> road_speed_m_s;  ///< where the road is given at a speed (ISO 8608)
@@ -115,7 +115,7 @@ struct CarDescription {
   double unsprung_mass_kg = 0.0;
   double tyre_stiffness_N_m = 0.0;
   StaticPoint static_point;
-  PassiveCar closed_valve;                     ///< the air-spring car, valve closed
+  PassiveCar closed_valve;                      ///< the air-spring car, valve closed
   std::optional<PassiveCar> passive_reference;  ///< where the scenario runs the passive system
   std::optional<ActiveLoopModes> active;        ///< where the scenario runs the active system
   TravelAtRest travel;
