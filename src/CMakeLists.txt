@@ -41,6 +41,7 @@ add_library(airsusp_core
   analysis/margins.cpp
   analysis/frequency_response.cpp
   metrics/spectrum.cpp
+  analysis/car_description.cpp
   metrics/run_metrics.cpp
   metrics/iso2631.cpp
   metrics/high_pass.cpp
@@ -57,6 +58,7 @@ add_library(airsusp_core
   io/report_html.cpp
   io/scenario_file.cpp
   io/margins_report.cpp
+  io/car_report.cpp
   experiments/run_scenarios.cpp
   experiments/reproduce.cpp
   experiments/compare.cpp
