@@ -98,7 +98,7 @@ int main(int argc, char** argv) {
       "Examples:\n"
       "  airsusp reproduce                          # the thesis' tests into results/\n"
       "  airsusp defaults > my.yaml                 # every key, default and unit\n"
-      "  airsusp run my.yaml --out out              # run a scenario\n"
+      "  airsusp run my.yaml                        # run a scenario into runs/my/\n"
       "  airsusp run my.yaml --set road.type=iso8608 --set road.speed_m_s=25\n"
       "  airsusp check scenarios/*.yaml             # validate only\n"
       "  airsusp sweep my.yaml --vary air_spring.stiffness_N_m=10000:30000:11  # one key, 11 runs");
@@ -106,6 +106,9 @@ int main(int argc, char** argv) {
   bool quiet = false;
   bool no_figures = false;
   std::string out_dir = "results";
+  std::string run_out;  // empty: experiments::default_run_folder of the files
+  airsusp::io::Provenance provenance;
+  provenance.command_line = airsusp::io::command_line_of(argc, argv);
   std::vector<std::string> files;
   std::vector<std::string> sets;
 
@@ -121,13 +124,17 @@ int main(int argc, char** argv) {
 
   auto* run = app.add_subcommand("run", "Run scenario files and write their results");
   run->add_option("files", files, "Scenario files (YAML)")->required();
-  run->add_option("--out", out_dir, "Output folder (created when missing)")->capture_default_str();
+  run->add_option("--out", run_out,
+                  "Output folder (created when missing); default runs/<file stem>, the stems "
+                  "of several files joined by '+'");
   run->add_option("--set", sets, "Override a key: key.path=value (repeatable)");
   run->add_flag("--no-figures", no_figures, "Skip the gnuplot figures");
   run->add_flag("-q,--quiet", quiet, "Print nothing but errors; no progress bar");
   run->footer(
+      "A re-run into a folder removes the files the previous run wrote there (listed in its\n"
+      ".airsusp-outputs) that it does not write again; no other file.\n\n"
       "Examples:\n"
-      "  airsusp run my.yaml\n"
+      "  airsusp run my.yaml                          # into runs/my/\n"
       "  airsusp run scenarios/test2_bump_5cm.yaml --set vehicle.sprung_mass_kg=320 --out heavy\n"
       "  airsusp run a.yaml b.yaml --out both --no-figures");
 
@@ -479,10 +486,13 @@ int main(int argc, char** argv) {
           scenarios, [&](double fraction) { bar.update(fraction); });
       bar.finish();
       airsusp::experiments::OutputOptions output;
-      output.out_dir = out_dir;
+      output.out_dir =
+          run_out.empty() ? airsusp::experiments::default_run_folder(files) : std::filesystem::path(run_out);
       output.figures = !no_figures;
+      output.provenance = provenance;
+      output.overrides = sets;
       airsusp::experiments::write_outputs(report, scenarios, output);
-      if (!quiet) print_report(report, out_dir, !no_figures);
+      if (!quiet) print_report(report, output.out_dir.string(), !no_figures);
       return report.all_as_expected ? 0 : kExitUnexpected;
     }
     auto split = [](const std::string& text) {
@@ -535,7 +545,7 @@ int main(int argc, char** argv) {
     if (reproduce->parsed()) {
       airsusp::app::ProgressBar bar(!quiet);
       const auto report = airsusp::experiments::reproduce(
-          {out_dir, !no_figures}, [&](double fraction) { bar.update(fraction); });
+          {out_dir, !no_figures, provenance}, [&](double fraction) { bar.update(fraction); });
       bar.finish();
       if (!quiet) print_report(report, out_dir, !no_figures);
       return report.all_as_expected ? 0 : kExitUnexpected;

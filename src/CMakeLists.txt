@@ -45,6 +45,8 @@ add_library(airsusp_core
   metrics/command_activity.cpp
   experiments/thesis_tests.cpp
   io/atomic_file.cpp
+  io/provenance.cpp
+  io/output_folder.cpp
   io/csv_writer.cpp
   io/summary.cpp
   io/figures.cpp
@@ -70,3 +72,7 @@ target_link_libraries(airsusp_core
          fmt::fmt nlohmann_json::nlohmann_json yaml-cpp Eigen3::Eigen
   PRIVATE airsusp_warnings)
 set_target_properties(airsusp_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# The version the outputs record (io::library_version); on its one source, so that a new
+# version rebuilds one file.
+set_source_files_properties(io/provenance.cpp PROPERTIES
+  COMPILE_DEFINITIONS AIRSUSP_VERSION="${PROJECT_VERSION}")

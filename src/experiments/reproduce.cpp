@@ -28,6 +28,7 @@ RunReport reproduce(const ReproduceOptions& options, const ProgressFn& progress)
   output.figures = options.figures;
   output.extra_figures = thesis_figures(options.out_dir);
   output.title = "airsusp: the thesis' tests reproduced";
+  output.provenance = options.provenance;
   write_outputs(report, tests, output);
   return report;
 }

@@ -7,6 +7,7 @@
 
 #include "airsusp/io/atomic_file.hpp"
 #include "airsusp/io/csv_writer.hpp"
+#include "airsusp/io/output_folder.hpp"
 #include "airsusp/io/report_html.hpp"
 #include "airsusp/io/run_figures.hpp"
 #include "airsusp/metrics/run_metrics.hpp"
@@ -33,6 +34,37 @@ metrics::MetricsContext metrics_context(const sim::Scenario& s) {
 
 std::string run_csv_name(const std::string& scenario, sim::SuspensionSystem system) {
   return scenario + "_" + sim::to_string(system) + ".csv";
+}
+
+std::filesystem::path default_run_folder(const std::vector<std::string>& scenario_files) {
+  std::vector<std::string> stems;
+  for (const std::string& file : scenario_files) {
+    stems.push_back(std::filesystem::path(file).stem().string());
+  }
+  const std::string name = stems.empty() ? "run" : fmt::format("{}", fmt::join(stems, "+"));
+  return std::filesystem::path("runs") / name;
+}
+
+std::string run_controller_name(const sim::Scenario& scenario, sim::SuspensionSystem system) {
+  if (system == sim::SuspensionSystem::kPassive) return "passive";
+  return control::to_string(scenario.setup.controller.type);
+}
+
+std::vector<std::string> run_csv_comments(const ScenarioRun& run, const io::SummaryEntry& entry,
+                                          const io::Provenance& provenance) {
+  std::vector<std::string> lines = {fmt::format("airsusp {}", provenance.airsusp_version)};
+  if (!provenance.command_line.empty()) {
+    lines.push_back(fmt::format("command: {}", provenance.command_line));
+  }
+  const std::string overrides =
+      entry.overrides.empty() ? "none" : fmt::format("{}", fmt::join(entry.overrides, " "));
+  lines.push_back(fmt::format("scenario: {}; preset: {}; controller: {}; overrides: {}",
+                              run.scenario, entry.preset, entry.controller, overrides));
+  lines.push_back(fmt::format(
+      "airsusp {} run of {}: status {}, t_end {:.6f} s; SI units, pressure absolute",
+      sim::to_string(run.result.system), run.scenario, sim::to_string(run.result.status),
+      run.result.t_end_s));
+  return lines;
 }
 
 RunReport run_scenarios(const std::vector<sim::Scenario>& scenarios, const ProgressFn& progress) {
@@ -65,6 +97,8 @@ RunReport run_scenarios(const std::vector<sim::Scenario>& scenarios, const Progr
       entry.description = scenario.description;
       entry.system = sim::to_string(system);
       entry.expected_status = sim::to_string(run.expected);
+      entry.preset = scenario.preset;
+      entry.controller = run_controller_name(scenario, system);
       entry.metrics = metrics::compute_metrics(run.result, metrics_context(scenario));
       report.summary.push_back(std::move(entry));
       report.runs.push_back(std::move(run));
@@ -78,18 +112,21 @@ RunReport run_scenarios(const std::vector<sim::Scenario>& scenarios, const Progr
 void write_outputs(RunReport& report, const std::vector<sim::Scenario>& scenarios,
                    const OutputOptions& options) {
   const auto start = std::chrono::steady_clock::now();
-  std::filesystem::create_directories(options.out_dir);
-  for (const ScenarioRun& run : report.runs) {
-    const std::string comment =
-        fmt::format("airsusp {} run of {}: status {}, t_end {:.6f} s; SI units, pressure absolute",
-                    sim::to_string(run.result.system), run.scenario,
-                    sim::to_string(run.result.status), run.result.t_end_s);
-    io::write_trace_csv(options.out_dir / run_csv_name(run.scenario, run.result.system),
+  for (io::SummaryEntry& entry : report.summary) entry.overrides = options.overrides;
+  report.summary_markdown = io::summary_markdown(report.summary);
+  io::OutputFolder folder(options.out_dir);
+  for (std::size_t i = 0; i < report.runs.size(); ++i) {
+    const ScenarioRun& run = report.runs[i];
+    const std::string comment = fmt::format(
+        "{}", fmt::join(run_csv_comments(run, report.summary.at(i), options.provenance), "\n"));
+    io::write_trace_csv(folder.file(run_csv_name(run.scenario, run.result.system)),
                         run.result.trace, comment);
   }
-  io::write_file_atomically(options.out_dir / "summary.json",
-                            io::summary_json(report.summary).dump(2) + "\n");
-  io::write_file_atomically(options.out_dir / "summary.md", report.summary_markdown);
+  io::write_file_atomically(
+      folder.file("summary.json"),
+      io::summary_document(report.summary, options.provenance).dump(2) + "\n");
+  io::write_file_atomically(folder.file("summary.md"),
+                            io::summary_markdown(report.summary, &options.provenance));
 
   std::vector<io::Figure> figures;
   if (options.figures) {
@@ -110,9 +147,16 @@ void write_outputs(RunReport& report, const std::vector<sim::Scenario>& scenario
   std::vector<std::string> figure_files;
   if (!figures.empty()) {
     io::render_figures(figures, options.out_dir / "figures");
-    for (const auto& f : figures) figure_files.push_back("figures/" + f.file_name);
+    for (const auto& f : figures) {
+      figure_files.push_back("figures/" + f.file_name);
+      folder.file(figure_files.back());
+    }
   }
-  io::write_index_html(options.out_dir, options.title, report.summary, figure_files);
+  io::ReportOptions page;
+  page.provenance = options.provenance;
+  io::write_index_html(options.out_dir, options.title, report.summary, figure_files, page);
+  folder.file("index.html");
+  folder.commit();
   report.output_seconds = seconds_since(start);
 }
 

@@ -1,5 +1,6 @@
 #include "airsusp/io/csv_writer.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <system_error>
 
@@ -26,10 +27,12 @@ std::string trace_to_csv(const sim::Trace& trace, const std::string& comment) {
   const auto& names = trace.names();
   // About 12 characters per value; one allocation for the whole file in the common case.
   out.reserve(64 + comment.size() + 16 * names.size() * (trace.rows() + 1));
-  if (!comment.empty()) {
+  for (std::size_t from = 0; from < comment.size();) {
+    const std::size_t end = std::min(comment.find('\n', from), comment.size());
     out += "# ";
-    out += comment;
+    out.append(comment, from, end - from);
     out += '\n';
+    from = end + 1;
   }
   for (std::size_t c = 0; c < names.size(); ++c) {
     if (c != 0) out += ',';

@@ -209,6 +209,15 @@ void add_lead_section(Page& page, const ReportSection& section) {
   page.add("</section>");
 }
 
+/// What wrote the page: provenance_sentence (summary.hpp), the command in <code>.
+void add_provenance(Page& page, const Provenance& provenance) {
+  std::string text = "Written by airsusp " + html_escaped(provenance.airsusp_version);
+  if (!provenance.command_line.empty()) {
+    text += ": <code>" + html_escaped(provenance.command_line) + "</code>";
+  }
+  page.add("<p class=\"note provenance\">" + text + ".</p>");
+}
+
 }  // namespace
 
 std::string html_escaped(const std::string& text) {
@@ -274,6 +283,7 @@ std::string index_html(const std::string& title, const std::vector<SummaryEntry>
   page.add("</head>");
   page.add("<body>");
   page.add("<h1>" + html_escaped(title) + "</h1>");
+  if (options.provenance) add_provenance(page, *options.provenance);
   page.add("<p class=\"note\">" + html_escaped(kSummaryIntroduction) + "</p>");
   if (order.size() + options.lead_sections.size() > 1) {
     page.add("<nav><ul>");

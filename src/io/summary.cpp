@@ -84,7 +84,29 @@ nlohmann::ordered_json run_json(const SummaryEntry& e) {
   nlohmann::ordered_json switches = nlohmann::ordered_json::array();
   for (const auto& s : m.mode_switches) switches.push_back({{"t_s", s.t_s}, {"mode", s.mode}});
   j["mode_switches"] = switches;
+  // New keys go last, so that every earlier key keeps its place.
+  j["complete"] = m.complete;
+  j["preset"] = e.preset;
+  j["controller"] = e.controller;
+  j["overrides"] = e.overrides;
   return j;
+}
+
+/// "— (ended at 0.572 s: actuator_limit)": in place of a figure a run that ended early has
+/// no meaningful value of.
+std::string ended_early_text(const metrics::RunMetrics& m) {
+  return fmt::format("— (ended at {:.3f} s: {})", m.t_end_s, m.status);
+}
+
+/// `text` as a Markdown code span, with a fence longer than any run of '`' in it.
+std::string code_span(const std::string& text) {
+  std::size_t longest = 0, run = 0;
+  for (const char c : text) {
+    run = c == '`' ? run + 1 : 0;
+    longest = std::max(longest, run);
+  }
+  const std::string fence(longest + 1, '`');
+  return longest == 0 ? fence + text + fence : fence + " " + text + " " + fence;
 }
 
 std::string number(double v, const char* unit, int digits) {
@@ -98,6 +120,35 @@ nlohmann::ordered_json summary_json(const std::vector<SummaryEntry>& entries) {
   nlohmann::ordered_json j = nlohmann::ordered_json::object();
   for (const auto& e : entries) j[summary_key(e)] = run_json(e);
   return j;
+}
+
+nlohmann::ordered_json summary_document(const std::vector<SummaryEntry>& entries,
+                                        const Provenance& provenance) {
+  nlohmann::ordered_json j = summary_json(entries);
+  j["provenance"] = {{"airsusp_version", provenance.airsusp_version},
+                     {"command_line", provenance.command_line.empty()
+                                          ? nlohmann::ordered_json(nullptr)
+                                          : nlohmann::ordered_json(provenance.command_line)}};
+  return j;
+}
+
+std::string provenance_sentence(const Provenance& provenance) {
+  if (provenance.command_line.empty()) {
+    return fmt::format("Written by airsusp {}.", provenance.airsusp_version);
+  }
+  return fmt::format("Written by airsusp {}: {}.", provenance.airsusp_version,
+                     code_span(provenance.command_line));
+}
+
+std::string setup_sentence(const SummaryEntry* passive, const SummaryEntry* active) {
+  const SummaryEntry* any = active ? active : passive;
+  if (any == nullptr || (any->preset.empty() && any->controller.empty())) return "";
+  const std::string overrides =
+      any->overrides.empty() ? "none" : fmt::format("{}", fmt::join(any->overrides, ", "));
+  const std::string controller =
+      active ? fmt::format("{} (active run)", active->controller) : "none (passive)";
+  return fmt::format("Preset {}; controller {}; overrides: {}.", any->preset, controller,
+                     overrides);
 }
 
 std::string run_end_text(const SummaryEntry& e) {
@@ -131,6 +182,7 @@ std::vector<SummaryTable> summary_tables(const std::vector<SummaryEntry>& entrie
     int digits;
     double scale;      ///< display unit per SI unit
     bool improvement;  ///< whether 1 − |active| / |passive| means something
+    bool iso2631 = false;  ///< a comfort figure: none for a run that ended early
   };
   const Row rows[] = {
       {"max |body acceleration|", &RunMetrics::max_abs_body_accel_m_s2, "m/s²", 3, 1.0, true},
@@ -142,9 +194,9 @@ std::vector<SummaryTable> summary_tables(const std::vector<SummaryEntry>& entrie
       {"max |roll angle|", &RunMetrics::max_abs_roll_deg, "°", 2, 1.0, true},
       {"max |dynamic tyre load|", &RunMetrics::max_abs_tyre_force_N, "N", 0, 1.0, true},
       {"weighted RMS body acceleration a_w (ISO 2631-1 Wk)",
-       &RunMetrics::weighted_rms_body_accel_m_s2, "m/s²", 3, 1.0, true},
-      {"vibration dose value VDV", &RunMetrics::vdv_m_s1_75, "m/s^1.75", 3, 1.0, true},
-      {"crest factor of a_w", &RunMetrics::crest_factor, "", 2, 1.0, false},
+       &RunMetrics::weighted_rms_body_accel_m_s2, "m/s²", 3, 1.0, true, true},
+      {"vibration dose value VDV", &RunMetrics::vdv_m_s1_75, "m/s^1.75", 3, 1.0, true, true},
+      {"crest factor of a_w", &RunMetrics::crest_factor, "", 2, 1.0, false, true},
       {"RMS dynamic tyre load", &RunMetrics::rms_tyre_force_N, "N", 0, 1.0, true},
       {"time of lost tyre contact", &RunMetrics::time_lost_contact_s, "s", 4, 1.0, false},
       {"stroke used (extension)", &RunMetrics::stroke_used_extension, "%", 1, 100.0, false},
@@ -163,10 +215,11 @@ std::vector<SummaryTable> summary_tables(const std::vector<SummaryEntry>& entrie
       };
       const std::optional<double> pv = get(p);
       const std::optional<double> av = get(a);
-      auto value = [&](const std::optional<double>& v) {
+      auto value = [&](const SummaryEntry* e, const std::optional<double>& v) {
+        if (r.iso2631 && e && !e->metrics.complete) return ended_early_text(e->metrics);
         return v ? number(*v * r.scale, r.unit, r.digits) : std::string("–");
       };
-      SummaryRow row{r.name, value(pv), value(av), "", std::nullopt};
+      SummaryRow row{r.name, value(p, pv), value(a, av), "", std::nullopt};
       if (r.improvement) {
         if (comparable && pv && av) {
           row.improvement_percent = metrics::improvement_percent(*pv, *av);
@@ -178,6 +231,7 @@ std::vector<SummaryTable> summary_tables(const std::vector<SummaryEntry>& entrie
       table.rows.push_back(std::move(row));
     }
     auto band = [](const SummaryEntry* e) {
+      if (e && !e->metrics.complete) return ended_early_text(e->metrics);
       return e && e->metrics.comfort_band ? *e->metrics.comfort_band : std::string("–");
     };
     table.rows.push_back({"comfort band (ISO 2631-1)", band(p), band(a), "", std::nullopt});
@@ -259,6 +313,9 @@ std::vector<SummaryTable> summary_tables(const std::vector<SummaryEntry>& entrie
            fmt::format("{:.3f} … {:.3f} bar", *a->metrics.p_min_bar, *a->metrics.p_max_bar), "",
            std::nullopt});
     }
+    if (std::string setup = setup_sentence(p, a); !setup.empty()) {
+      table.notes.push_back(std::move(setup));
+    }
     for (const SummaryEntry* e : {p, a}) {
       if (e && !e->metrics.reason.empty()) {
         table.notes.push_back(fmt::format(
@@ -286,7 +343,8 @@ std::vector<SummaryTable> summary_tables(const std::vector<SummaryEntry>& entrie
   return tables;
 }
 
-std::string summary_markdown(const std::vector<SummaryEntry>& entries) {
+std::string summary_markdown(const std::vector<SummaryEntry>& entries,
+                             const Provenance* provenance) {
   fmt::memory_buffer out;
   auto line = [&](const std::string& s) { fmt::format_to(std::back_inserter(out), "{}\n", s); };
   auto cell = [](const std::string& s) {
@@ -299,6 +357,10 @@ std::string summary_markdown(const std::vector<SummaryEntry>& entries) {
   };
   line("# airsusp results");
   line("");
+  if (provenance) {
+    line(provenance_sentence(*provenance));
+    line("");
+  }
   line(std::string(kSummaryIntroduction));
   for (const SummaryTable& table : summary_tables(entries)) {
     line("");

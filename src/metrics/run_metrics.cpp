@@ -197,6 +197,7 @@ RunMetrics compute_metrics(const sim::RunResult& result, const MetricsContext& c
   m.status = sim::to_string(result.status);
   m.reason = result.reason;
   m.t_end_s = result.t_end_s;
+  m.complete = result.status == sim::RunStatus::kOk;
   const bool active = result.system == sim::SuspensionSystem::kActive;
   const sim::Trace& trace = result.trace;
   if (trace.rows() == 0) return m;
@@ -217,11 +218,14 @@ RunMetrics compute_metrics(const sim::RunResult& result, const MetricsContext& c
   // (A grid of exactly 250 Hz may come out a rounding error below it.)
   if (grid && grid->rate_Hz >= kWkMinSampleRate_Hz * (1.0 - 1e-9)) {
     const std::span<const double> on_grid(accel.data(), grid->rows);
-    const ComfortFigures c = comfort_figures(on_grid, std::max(grid->rate_Hz, kWkMinSampleRate_Hz));
-    m.weighted_rms_body_accel_m_s2 = c.weighted_rms_m_s2;
-    m.crest_factor = c.crest_factor;
-    m.vdv_m_s1_75 = c.vdv_m_s1_75;
-    m.comfort_band = c.comfort_band;
+    if (m.complete) {
+      const ComfortFigures c =
+          comfort_figures(on_grid, std::max(grid->rate_Hz, kWkMinSampleRate_Hz));
+      m.weighted_rms_body_accel_m_s2 = c.weighted_rms_m_s2;
+      m.crest_factor = c.crest_factor;
+      m.vdv_m_s1_75 = c.vdv_m_s1_75;
+      m.comfort_band = c.comfort_band;
+    }
     const double rate = std::max(grid->rate_Hz, kWkMinSampleRate_Hz);
     const std::vector<double> high = high_pass(on_grid, rate, kHighFrequencyCorner_Hz);
     m.rms_body_accel_above_20Hz_m_s2 = rms(std::span<const double>(t.data(), grid->rows), high);

@@ -14,6 +14,7 @@ namespace airsusp::experiments {
 struct ReproduceOptions {
   std::filesystem::path out_dir = "results";
   bool figures = true;
+  io::Provenance provenance;  ///< the version and the command, in every file
 };
 
 /// Runs all tests and returns their results without writing anything.

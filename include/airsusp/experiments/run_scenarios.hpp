@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "airsusp/io/figures.hpp"
+#include "airsusp/io/provenance.hpp"
 #include "airsusp/io/summary.hpp"
 #include "airsusp/sim/scenario.hpp"
 
@@ -40,15 +41,33 @@ struct OutputOptions {
   bool figures = true;                    ///< per-scenario figures (each scenario may opt out)
   std::vector<io::Figure> extra_figures;  ///< drawn into figures/ as well (e.g. the thesis')
   std::string title = "airsusp results";
+  io::Provenance provenance;           ///< the version and the command, in every file
+  std::vector<std::string> overrides;  ///< the --set key.path=value given for every scenario
 };
 
 /// Writes into `out_dir`: "<scenario>_<system>.csv" per run, summary.json, summary.md,
-/// figures/*.svg and index.html. Every file is written whole or not at all. Throws
-/// std::runtime_error when a file cannot be written.
+/// figures/*.svg and index.html, each with the provenance, and the folder's manifest
+/// (io::OutputFolder: what an earlier command wrote there and this one does not is
+/// removed). Sets each summary entry's overrides and the report's markdown. Every file is
+/// written whole or not at all. Throws std::runtime_error when a file cannot be written.
 void write_outputs(RunReport& report, const std::vector<sim::Scenario>& scenarios,
                    const OutputOptions& options);
 
 /// File name of a run's CSV: "<scenario>_<system>.csv".
 std::string run_csv_name(const std::string& scenario, sim::SuspensionSystem system);
+
+/// Where `airsusp run` writes without --out: "runs/<stem>" of the scenario file, for several
+/// files their stems joined by '+' ("runs/a+b"); never `reproduce`'s "results".
+std::filesystem::path default_run_folder(const std::vector<std::string>& scenario_files);
+
+/// The controller a run of `system` uses: controller.type for the active system,
+/// "passive" for the passive one.
+std::string run_controller_name(const sim::Scenario& scenario, sim::SuspensionSystem system);
+
+/// The comment lines at the top of a run's CSV, without their "# ": "airsusp <version>",
+/// "command: ..." (when there is one), "scenario: <name>; preset: ...; controller: ...;
+/// overrides: ..." and how the run ended.
+std::vector<std::string> run_csv_comments(const ScenarioRun& run, const io::SummaryEntry& entry,
+                                          const io::Provenance& provenance);
 
 }  // namespace airsusp::experiments

@@ -4,6 +4,7 @@
 /// figures; no network, no external style sheet or script.
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -37,6 +38,8 @@ struct ReportOptions {
   std::vector<ReportSection> lead_sections;
   /// The summary.md table of every scenario (off for pages whose lead sections say it all).
   bool run_tables = true;
+  /// What wrote the page (version, command line), shown under the title; none: not shown.
+  std::optional<Provenance> provenance;
 };
 
 /// The page. Tests appear in the order of their first entry in `entries`; each figure of

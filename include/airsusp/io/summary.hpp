@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "airsusp/io/provenance.hpp"
 #include "airsusp/metrics/run_metrics.hpp"
 
 namespace airsusp::io {
@@ -17,6 +18,9 @@ struct SummaryEntry {
   std::string system;           ///< "active" or "passive"
   std::string expected_status;  ///< the end the run was expected to reach
   metrics::RunMetrics metrics;
+  std::string preset;                  ///< the defaults the scenario started from, e.g. "thesis"
+  std::string controller;              ///< controller.type of an active run, "passive" else
+  std::vector<std::string> overrides;  ///< the --set key.path=value that reached the run
 };
 
 /// Key of a run in summary.json: "<test>/<system>".
@@ -34,8 +38,23 @@ inline std::string summary_key(const SummaryEntry& e) { return e.test + "/" + e.
 /// the actuator's time_saturated_s, command_reversals_per_s, limit_cycle (from_s,
 /// duration_s, frequency_Hz, amplitude_V; null without one), air_mass_used_kg,
 /// air_mass_returned_kg, air_mass_vented_kg and air_mass_from_atmosphere_kg (see
-/// metrics::RunMetrics).
+/// metrics::RunMetrics). Last come `complete` (whether the run reached its end time: the
+/// ISO 2631 figures a_w, crest factor, VDV and comfort band are null when not), `preset`,
+/// `controller` and `overrides` (a list of "key.path=value").
 nlohmann::ordered_json summary_json(const std::vector<SummaryEntry>& entries);
+
+/// summary.json: the runs of summary_json, then "provenance": {airsusp_version,
+/// command_line} (command_line null when empty).
+nlohmann::ordered_json summary_document(const std::vector<SummaryEntry>& entries,
+                                        const Provenance& provenance);
+
+/// "Written by airsusp 0.1.0: `airsusp run ...`." ("Written by airsusp 0.1.0." without a
+/// command line).
+std::string provenance_sentence(const Provenance& provenance);
+
+/// "Preset thesis; controller backstepping (active run); overrides: none.": how a test's
+/// runs were set up, from its entries (`passive` or `active` may be null).
+std::string setup_sentence(const SummaryEntry* passive, const SummaryEntry* active);
 
 /// What the tables show, in a paragraph for the top of a summary.
 inline constexpr const char* kSummaryIntroduction =
@@ -56,7 +75,9 @@ struct SummaryRow {
 };
 
 /// The table of one test, as Table 5.2 with the comfort, tyre and actuator figures, and
-/// notes (how runs ended, road-adaptation states, pressure outside its range).
+/// notes (the set-up, how runs ended, road-adaptation states, pressure outside its range).
+/// A run that did not reach its end time shows no ISO 2631 figure or comfort band but
+/// "— (ended at 0.572 s: actuator_limit)".
 struct SummaryTable {
   std::string test;
   std::string description;
@@ -75,7 +96,9 @@ std::string run_end_text(const SummaryEntry& entry);
 /// The run's warnings in one line, "; " between them; empty when none.
 std::string warnings_text(const SummaryEntry& entry);
 
-/// One table per test (see summary_tables), with how each run ended.
-std::string summary_markdown(const std::vector<SummaryEntry>& entries);
+/// One table per test (see summary_tables), with how each run ended; with `provenance`, its
+/// sentence under the title (summary.md as written to a folder).
+std::string summary_markdown(const std::vector<SummaryEntry>& entries,
+                             const Provenance* provenance = nullptr);
 
 }  // namespace airsusp::io

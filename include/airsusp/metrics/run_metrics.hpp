@@ -65,10 +65,16 @@ struct RunMetrics {
   sim::PressureRangeRecord pressure_range;     ///< active only
   std::vector<sim::ModeSwitch> mode_switches;  ///< active only
 
+  /// The run reached its end time (status ok). A run that ended early saw only part of
+  /// the road: it has no ISO 2631 figures (a_w, crest factor, VDV, comfort band), since
+  /// an average over the stretch before a collapse says nothing of the ride.
+  bool complete = false;
+
   // Ride comfort, ISO 2631-1 (SPEC §6): body acceleration weighted by Wk on the trace's
   // uniform sample grid (an off-grid last row left out), the filter starting from rest.
-  // Absent (null) when the trace has no uniform grid of at least two rows sampled at
-  // 250 Hz or more (kWkMinSampleRate_Hz), which the Wk filter needs.
+  // Absent (null) when the run is not complete, or when the trace has no uniform grid of
+  // at least two rows sampled at 250 Hz or more (kWkMinSampleRate_Hz), which the Wk
+  // filter needs.
   std::optional<double> weighted_rms_body_accel_m_s2;  ///< a_w = [1/T ∫ a_w² dt]^½ [m/s²]
   std::optional<double> crest_factor;                  ///< max |a_w(t)| / a_w
   std::optional<double> vdv_m_s1_75;                   ///< VDV = [∫ a_w⁴ dt]^¼ [m/s^1.75]
@@ -76,7 +82,8 @@ struct RunMetrics {
 
   /// RMS of the body acceleration above kHighFrequencyCorner_Hz = 20 Hz [m/s²], unweighted:
   /// the acceleration through a 4th-order Butterworth high-pass (high_pass.hpp) on the
-  /// uniform grid, from rest. Absent where the Wk figures are.
+  /// uniform grid, from rest. Absent where the trace has no such grid (of a complete run
+  /// or not).
   std::optional<double> rms_body_accel_above_20Hz_m_s2;
   FinalWindow final_window;  ///< the last kFinalWindow_s of the trace
 
