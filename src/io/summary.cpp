@@ -85,7 +85,7 @@ nlohmann::ordered_json run_json(const SummaryEntry& e) {
   for (const auto& s : m.mode_switches) switches.push_back({{"t_s", s.t_s}, {"mode", s.mode}});
   j["mode_switches"] = switches;
   // New keys go last, so that every earlier key keeps its place.
-  j["complete"] = m.complete;
+  j["complete"] = m.complete();
   j["preset"] = e.preset;
   j["controller"] = e.controller;
   j["overrides"] = e.overrides;
@@ -216,7 +216,7 @@ std::vector<SummaryTable> summary_tables(const std::vector<SummaryEntry>& entrie
       const std::optional<double> pv = get(p);
       const std::optional<double> av = get(a);
       auto value = [&](const SummaryEntry* e, const std::optional<double>& v) {
-        if (r.iso2631 && e && !e->metrics.complete) return ended_early_text(e->metrics);
+        if (r.iso2631 && e && !e->metrics.complete()) return ended_early_text(e->metrics);
         return v ? number(*v * r.scale, r.unit, r.digits) : std::string("–");
       };
       SummaryRow row{r.name, value(p, pv), value(a, av), "", std::nullopt};
@@ -231,7 +231,7 @@ std::vector<SummaryTable> summary_tables(const std::vector<SummaryEntry>& entrie
       table.rows.push_back(std::move(row));
     }
     auto band = [](const SummaryEntry* e) {
-      if (e && !e->metrics.complete) return ended_early_text(e->metrics);
+      if (e && !e->metrics.complete()) return ended_early_text(e->metrics);
       return e && e->metrics.comfort_band ? *e->metrics.comfort_band : std::string("–");
     };
     table.rows.push_back({"comfort band (ISO 2631-1)", band(p), band(a), "", std::nullopt});

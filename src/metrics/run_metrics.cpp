@@ -197,7 +197,6 @@ RunMetrics compute_metrics(const sim::RunResult& result, const MetricsContext& c
   m.status = sim::to_string(result.status);
   m.reason = result.reason;
   m.t_end_s = result.t_end_s;
-  m.complete = result.status == sim::RunStatus::kOk;
   const bool active = result.system == sim::SuspensionSystem::kActive;
   const sim::Trace& trace = result.trace;
   if (trace.rows() == 0) return m;
@@ -218,7 +217,7 @@ RunMetrics compute_metrics(const sim::RunResult& result, const MetricsContext& c
   // (A grid of exactly 250 Hz may come out a rounding error below it.)
   if (grid && grid->rate_Hz >= kWkMinSampleRate_Hz * (1.0 - 1e-9)) {
     const std::span<const double> on_grid(accel.data(), grid->rows);
-    if (m.complete) {
+    if (m.complete()) {
       const ComfortFigures c =
           comfort_figures(on_grid, std::max(grid->rate_Hz, kWkMinSampleRate_Hz));
       m.weighted_rms_body_accel_m_s2 = c.weighted_rms_m_s2;

@@ -1,5 +1,5 @@
-// summary.json and summary.md: the figures of issue items 5–7 under their keys, and the
-// warnings of a run beside how it ended.
+// summary.json and summary.md: the figures under their keys, the warnings of a run beside
+// how it ended, what produced them, and no comfort verdict for a run that ended early.
 
 #include "airsusp/io/summary.hpp"
 
@@ -87,6 +87,119 @@ TEST(SummaryMarkdown, ShowsTheWarningsBesideHowTheRunEnded) {
   calm.metrics.warnings.clear();
   EXPECT_NE(summary_markdown({calm}).find("| end (active) | ok at t = 3.0000 s | | |"),
             std::string::npos);
+}
+
+SummaryEntry passive_entry() {
+  SummaryEntry e;
+  e.test = "t";
+  e.description = "d";
+  e.system = "passive";
+  e.expected_status = "ok";
+  e.metrics.status = "ok";
+  e.metrics.t_end_s = 3.0;
+  e.metrics.weighted_rms_body_accel_m_s2 = 1.322;
+  e.metrics.vdv_m_s1_75 = 3.421;
+  e.metrics.crest_factor = 4.94;
+  e.metrics.comfort_band = "very uncomfortable";
+  e.preset = "thesis";
+  e.controller = "passive";
+  e.overrides = {"air_spring.effective_area_m2=0.021"};
+  return e;
+}
+
+/// The active run of test 3a with A = 0.021 m²: collapsed at 0.572 s.
+SummaryEntry collapsed_entry() {
+  SummaryEntry e = active_entry();
+  e.metrics.status = "non_physical_state";
+  e.metrics.reason = "air spring collapsed";
+  e.metrics.t_end_s = 0.5719615872;
+  e.metrics.warnings.clear();
+  e.preset = "thesis";
+  e.controller = "backstepping";
+  e.overrides = {"air_spring.effective_area_m2=0.021"};
+  return e;
+}
+
+TEST(SummaryJson, ProvenanceComesLastAndEveryRunKeepsItsPlace) {
+  Provenance p;
+  p.command_line = "airsusp run a.yaml --set 'x=it'\''s'";
+  const auto runs = summary_json({passive_entry(), collapsed_entry()});
+  const auto doc = summary_document({passive_entry(), collapsed_entry()}, p);
+  std::vector<std::string> keys;
+  for (const auto& [key, value] : doc.items()) keys.push_back(key);
+  EXPECT_EQ(keys, (std::vector<std::string>{"t/passive", "t/active", "provenance"}));
+  EXPECT_EQ(doc["t/passive"], runs["t/passive"]);
+  EXPECT_EQ(doc["t/active"], runs["t/active"]);
+  EXPECT_EQ(doc["provenance"]["airsusp_version"], library_version());
+  EXPECT_EQ(doc["provenance"]["command_line"], p.command_line);
+  EXPECT_TRUE(summary_document({}, Provenance{})["provenance"]["command_line"].is_null());
+  // The new keys of a run come after every earlier one.
+  const auto& a = doc["t/active"];
+  std::vector<std::string> run_keys;
+  for (const auto& [key, value] : a.items()) run_keys.push_back(key);
+  const std::vector<std::string> last(run_keys.end() - 4, run_keys.end());
+  EXPECT_EQ(last, (std::vector<std::string>{"complete", "preset", "controller", "overrides"}));
+  EXPECT_EQ(run_keys.front(), "status");
+  EXPECT_EQ(a["preset"], "thesis");
+  EXPECT_EQ(a["controller"], "backstepping");
+  EXPECT_EQ(a["overrides"], nlohmann::ordered_json::array({"air_spring.effective_area_m2=0.021"}));
+}
+
+TEST(SummaryJson, NoComfortBandForARunThatEndedEarly) {
+  const auto j = summary_json({passive_entry(), collapsed_entry()});
+  EXPECT_EQ(j["t/passive"]["complete"], true);
+  EXPECT_EQ(j["t/passive"]["comfort_band"], "very uncomfortable");
+  const auto& a = j["t/active"];
+  EXPECT_EQ(a["complete"], false);
+  for (const char* key :
+       {"comfort_band", "weighted_rms_body_accel_m_s2", "crest_factor", "vdv_m_s1_75"}) {
+    EXPECT_TRUE(a[key].is_null()) << key;
+  }
+}
+
+TEST(SummaryMarkdown, NoComfortFiguresForARunThatEndedEarly) {
+  const std::string md = summary_markdown({passive_entry(), collapsed_entry()});
+  const std::string ended = "— (ended at 0.572 s: non_physical_state)";
+  EXPECT_NE(md.find("| comfort band (ISO 2631-1) | very uncomfortable | " + ended + " |"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| weighted RMS body acceleration a_w (ISO 2631-1 Wk) | 1.322 m/s² | " +
+                    ended + " | n/a |"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| vibration dose value VDV | 3.421 m/s^1.75 | " + ended + " | n/a |"),
+            std::string::npos);
+  EXPECT_NE(md.find("| crest factor of a_w | 4.94 | " + ended + " |  |"), std::string::npos);
+  EXPECT_EQ(md.find("not uncomfortable"), std::string::npos);
+}
+
+TEST(SummaryMarkdown, SaysWhatProducedItOnlyWhenGivenAProvenance) {
+  const std::vector<SummaryEntry> entries = {passive_entry(), collapsed_entry()};
+  Provenance p;
+  p.airsusp_version = "9.8.7";
+  p.command_line = "airsusp run a.yaml --out 'my out'";
+  const std::string md = summary_markdown(entries, &p);
+  EXPECT_EQ(md.rfind("# airsusp results\n\nWritten by airsusp 9.8.7: `airsusp run a.yaml --out "
+                     "'my out'`.\n\n",
+                     0),
+            0u)
+      << md;
+  const std::string plain = summary_markdown(entries);
+  EXPECT_EQ(plain.find("Written by"), std::string::npos);
+  // Apart from that line the two are the same text.
+  const std::string line = "Written by airsusp 9.8.7: `airsusp run a.yaml --out 'my out'`.\n\n";
+  std::string without = md;
+  without.erase(without.find(line), line.size());
+  EXPECT_EQ(without, plain);
+  // The set-up of the test's runs, in words.
+  EXPECT_NE(plain.find("\nPreset thesis; controller backstepping (active run); overrides: "
+                       "air_spring.effective_area_m2=0.021.\n"),
+            std::string::npos)
+      << plain;
+  Provenance code;
+  code.airsusp_version = "1";
+  code.command_line = "airsusp run `x`.yaml";
+  EXPECT_EQ(provenance_sentence(code), "Written by airsusp 1: `` airsusp run `x`.yaml ``.");
 }
 
 }  // namespace

@@ -377,6 +377,33 @@ TEST(RunMetrics, ComfortFiguresAreThoseOfTheBodyAcceleration) {
               0.005);
 }
 
+TEST(RunMetrics, NoComfortVerdictForARunThatEndedEarly) {
+  // The same 5 Hz trace as above, once as a run that reached its end and once as one cut
+  // short by a limit: the second has no a_w, crest factor, VDV or band, the rest alike.
+  const std::vector<double> t = grid(2.0);
+  const auto signals = [](double time) {
+    return Signals{{"body_accel_m_s2", 1.2 * std::sin(2.0 * kPi * 5.0 * time)}};
+  };
+  const auto whole = synthetic_run(SuspensionSystem::kPassive, t, signals);
+  auto cut = whole;
+  cut.status = sim::RunStatus::kActuatorLimit;
+  cut.reason = "limit";
+  const RunMetrics ok = compute_metrics(whole);
+  const RunMetrics early = compute_metrics(cut);
+  EXPECT_TRUE(ok.complete());
+  EXPECT_FALSE(early.complete());
+  EXPECT_TRUE(ok.weighted_rms_body_accel_m_s2 && ok.comfort_band);
+  EXPECT_FALSE(early.weighted_rms_body_accel_m_s2);
+  EXPECT_FALSE(early.crest_factor);
+  EXPECT_FALSE(early.vdv_m_s1_75);
+  EXPECT_FALSE(early.comfort_band);
+  // What is no verdict on comfort stays: the unweighted figures of the stretch it ran.
+  ASSERT_TRUE(early.rms_body_accel_above_20Hz_m_s2);
+  EXPECT_EQ(*early.rms_body_accel_above_20Hz_m_s2, *ok.rms_body_accel_above_20Hz_m_s2);
+  EXPECT_EQ(early.rms_body_accel_m_s2, ok.rms_body_accel_m_s2);
+  EXPECT_NEAR(early.rms_body_accel_m_s2, 1.2 / std::sqrt(2.0), 1e-3);
+}
+
 TEST(RunMetrics, AnOffGridLastRowCountsWithItsTrueSpacingAndIsLeftOutOfTheWkFilter) {
   // A run that ended at 0.9995 s: grid rows up to 0.999 s, then the row where it ended.
   std::vector<double> t = grid(0.999);

@@ -68,7 +68,7 @@ struct RunMetrics {
   /// The run reached its end time (status ok). A run that ended early saw only part of
   /// the road: it has no ISO 2631 figures (a_w, crest factor, VDV, comfort band), since
   /// an average over the stretch before a collapse says nothing of the ride.
-  bool complete = false;
+  bool complete() const { return status == "ok"; }
 
   // Ride comfort, ISO 2631-1 (SPEC §6): body acceleration weighted by Wk on the trace's
   // uniform sample grid (an off-grid last row left out), the filter starting from rest.
