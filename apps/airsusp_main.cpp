@@ -545,7 +545,7 @@ int main(int argc, char** argv) {
     if (reproduce->parsed()) {
       airsusp::app::ProgressBar bar(!quiet);
       const auto report = airsusp::experiments::reproduce(
-          {out_dir, !no_figures, provenance}, [&](double fraction) { bar.update(fraction); });
+          {out_dir, !no_figures}, [&](double fraction) { bar.update(fraction); }, provenance);
       bar.finish();
       if (!quiet) print_report(report, out_dir, !no_figures);
       return report.all_as_expected ? 0 : kExitUnexpected;

@@ -20,7 +20,8 @@ RunReport run_thesis_tests(const ProgressFn& progress) {
   return run_scenarios(thesis_tests(), progress);
 }
 
-RunReport reproduce(const ReproduceOptions& options, const ProgressFn& progress) {
+RunReport reproduce(const ReproduceOptions& options, const ProgressFn& progress,
+                    const io::Provenance& provenance) {
   const std::vector<sim::Scenario> tests = thesis_tests();
   RunReport report = run_scenarios(tests, progress);
   OutputOptions output;
@@ -28,7 +29,7 @@ RunReport reproduce(const ReproduceOptions& options, const ProgressFn& progress)
   output.figures = options.figures;
   output.extra_figures = thesis_figures(options.out_dir);
   output.title = "airsusp: the thesis' tests reproduced";
-  output.provenance = options.provenance;
+  output.provenance = provenance;
   write_outputs(report, tests, output);
   return report;
 }

@@ -61,11 +61,15 @@ TEST_F(Cli, DefaultsRunAsTheyArePrintedReproduceTest2) {
   EXPECT_NEAR(j.at("test2_bump_5cm/active").at("max_abs_body_accel_m_s2").get<double>(), 1.3964,
               1e-4);
   EXPECT_NEAR(j.at("test2_bump_5cm/passive").at("max_travel_m").get<double>(), 0.03883, 1e-5);
-  // The same bytes as the thesis scenario file of test 2 gives.
+  // The same bytes as the thesis scenario file of test 2 gives, but for the command line.
   const fs::path thesis = fs::path(AIRSUSP_SOURCE_DIR) / "scenarios" / "test2_bump_5cm.yaml";
   ASSERT_EQ(cli("run '" + thesis.string() + "' --out thesis --quiet --no-figures", dir_).status, 0);
-  EXPECT_EQ(slurp(dir_ / "mine" / "test2_bump_5cm_active.csv"),
-            slurp(dir_ / "thesis" / "test2_bump_5cm_active.csv"));
+  const auto without_command = [](std::string csv) {
+    const std::size_t from = csv.find("\n# command: ");
+    return from == std::string::npos ? csv : csv.erase(from, csv.find('\n', from + 1) - from);
+  };
+  EXPECT_EQ(without_command(slurp(dir_ / "mine" / "test2_bump_5cm_active.csv")),
+            without_command(slurp(dir_ / "thesis" / "test2_bump_5cm_active.csv")));
   EXPECT_TRUE(fs::exists(dir_ / "mine" / "index.html"));
   EXPECT_TRUE(fs::exists(dir_ / "mine" / "figures" / "test2_bump_5cm_body_accel.svg"));
 }

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "airsusp/io/atomic_file.hpp"
+#include "airsusp/io/provenance.hpp"
 
 namespace airsusp {
 namespace {
@@ -51,12 +52,13 @@ TEST(Reproduce, TwoRunsWriteIdenticalBytes) {
   std::size_t in_b = 0;
   for (const auto& entry : fs::recursive_directory_iterator(b)) in_b += entry.is_regular_file();
   EXPECT_EQ(in_b, compared);
-  // 12 CSV files, summary.json, summary.md, index.html and the figures: 11 of the thesis,
-  // and per test its own (7 with a body force, 6 without; 4 for a passive-only run).
+  // 12 CSV files, summary.json, summary.md, index.html, the manifest .airsusp-outputs and
+  // the figures: 11 of the thesis, and per test its own (7 with a body force, 6 without; 4
+  // for a passive-only run).
   EXPECT_EQ(csv, 12u);
   EXPECT_TRUE(fs::exists(a / "index.html"));
   EXPECT_EQ(svg, figures ? 11u + 7u + 5u * 6u : 0u);
-  EXPECT_EQ(compared, csv + svg + 3u);
+  EXPECT_EQ(compared, csv + svg + 4u);
 }
 
 TEST(Reproduce, SummaryJsonHoldsEveryRunWithItsStatusAndFigures) {
@@ -86,10 +88,12 @@ TEST(Reproduce, SummaryJsonHoldsEveryRunWithItsStatusAndFigures) {
               1e-4);
   // The CSV header carries units, pressure absolute.
   std::ifstream csv(dir / "test2_bump_5cm_active.csv");
+  // After the comment lines: the version, the scenario's set-up and how the run ended.
   std::string comment, header;
   std::getline(csv, comment);
-  std::getline(csv, header);
-  EXPECT_EQ(comment.rfind("# ", 0), 0u);
+  EXPECT_EQ(comment, std::string("# airsusp ") + io::library_version());
+  while (std::getline(csv, header) && header.rfind("# ", 0) == 0) comment = header;
+  EXPECT_EQ(comment.rfind("# airsusp active run of test2_bump_5cm: status ok", 0), 0u) << comment;
   EXPECT_NE(header.find("t_s,road_m,body_m"), std::string::npos);
   EXPECT_NE(header.find("pressure_Pa_abs"), std::string::npos);
   // summary.md has Table 5.2's layout for every test.
