@@ -53,8 +53,26 @@ def cli_error(*args: str) -> str:
 
 
 def load_summary(folder: pathlib.Path) -> dict:
+    """The runs of a folder's summary.json by key, without its "provenance" (which says
+    what command wrote the file)."""
     with open(folder / "summary.json", encoding="utf-8") as f:
-        return json.load(f)
+        summary = json.load(f)
+    summary.pop("provenance")
+    return summary
+
+
+def without_provenance(text: str) -> str:
+    """A summary.md or run CSV without what says which command wrote it: summary.md's
+    "Written by airsusp ..." paragraph, a CSV's "# command: ..." line."""
+    lines = text.splitlines(keepends=True)
+    kept = []
+    for i, line in enumerate(lines):
+        if line.startswith("# command: ") or line.startswith("Written by airsusp "):
+            continue
+        if i > 0 and lines[i - 1].startswith("Written by airsusp ") and line == "\n":
+            continue
+        kept.append(line)
+    return "".join(kept)
 
 
 def python_env() -> dict[str, str]:

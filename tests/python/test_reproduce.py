@@ -10,7 +10,7 @@ import sys
 import pytest
 
 import airsusp
-from conftest import load_summary, python_env, run_cli
+from conftest import load_summary, python_env, run_cli, without_provenance
 
 
 @pytest.fixture(scope="module")
@@ -27,7 +27,9 @@ def test_reproduce_is_summary_json(cli_results: pathlib.Path):
     assert len(report) == 12
     for key in summary:
         assert report[key] == summary[key], key
-    assert report.markdown == (cli_results / "summary.md").read_text(encoding="utf-8")
+    assert report.markdown == without_provenance(
+        (cli_results / "summary.md").read_text(encoding="utf-8")
+    )
     assert report.all_as_expected
     r = report.results["test2_bump_5cm/active"]
     assert r.metrics == summary["test2_bump_5cm/active"]
@@ -49,7 +51,15 @@ def test_the_acceptance_one_liner_prints_summary_json_s_figures(cli_results: pat
 
 def test_reproduce_into_a_folder_writes_the_cli_s_files(cli_results: pathlib.Path, tmp_path):
     report = airsusp.reproduce(tmp_path, figures=False)
-    files = ["summary.json", "summary.md", "test2_bump_5cm_active.csv", "test1_roll_passive.csv"]
+    # The same files but for the command line the CLI's name (Python's have none).
+    files = ["summary.md", "test2_bump_5cm_active.csv", "test1_roll_passive.csv"]
     for name in files:
-        assert (tmp_path / name).read_bytes() == (cli_results / name).read_bytes(), name
-    assert json.loads((tmp_path / "summary.json").read_text()) == dict(report)
+        ours = (tmp_path / name).read_text(encoding="utf-8")
+        cli = (cli_results / name).read_text(encoding="utf-8")
+        assert "# command: " not in ours, name
+        assert without_provenance(ours) == without_provenance(cli), name
+    md = (tmp_path / "summary.md").read_text(encoding="utf-8")
+    assert f"\n\nWritten by airsusp {airsusp.__version__}.\n\n" in md
+    assert load_summary(tmp_path) == load_summary(cli_results) == dict(report)
+    provenance = json.loads((tmp_path / "summary.json").read_text())["provenance"]
+    assert provenance == {"airsusp_version": airsusp.__version__, "command_line": None}

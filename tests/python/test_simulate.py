@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 import airsusp
-from conftest import SCENARIOS, TEST2, load_summary, run_cli
+from conftest import SCENARIOS, TEST2, load_summary, run_cli, without_provenance
 
 
 @pytest.fixture(scope="module")
@@ -33,9 +33,15 @@ def test_metrics_are_summary_json_s(cli_test2: pathlib.Path, system: str):
 def test_signals_are_the_cli_csv_columns(cli_test2: pathlib.Path, system: str):
     result = airsusp.simulate(airsusp.load_scenario(TEST2), system)
     with open(cli_test2 / f"test2_bump_5cm_{system}.csv", encoding="utf-8") as f:
-        comment = f.readline()
+        comments = [f.readline() for _ in range(4)]
         rows = list(csv.reader(f))
-    assert comment.startswith(f"# airsusp {system} run of test2_bump_5cm: status ok")
+    assert comments[0] == f"# airsusp {airsusp.__version__}\n"
+    assert comments[1].startswith("# command: airsusp run ")
+    assert comments[2] == (
+        "# scenario: test2_bump_5cm; preset: thesis; controller: "
+        f"{'backstepping' if system == 'active' else 'passive'}; overrides: none\n"
+    )
+    assert comments[3].startswith(f"# airsusp {system} run of test2_bump_5cm: status ok")
     header, values = rows[0], np.array(rows[1:], dtype=float)
     assert result.columns == header
     assert result.rows == len(values) == 3001
@@ -116,7 +122,9 @@ def test_run_is_the_cli_run(tmp_path: pathlib.Path):
     report = airsusp.run(files)
     assert dict(report) == load_summary(tmp_path)
     assert list(report) == list(load_summary(tmp_path))  # same order
-    assert report.markdown == (tmp_path / "summary.md").read_text(encoding="utf-8")
+    assert report.markdown == without_provenance(
+        (tmp_path / "summary.md").read_text(encoding="utf-8")
+    )
     assert report.all_as_expected
     assert list(report.results) == list(report)
     assert report.results["test1_roll/active"].has_body_force
