@@ -486,8 +486,8 @@ int main(int argc, char** argv) {
           scenarios, [&](double fraction) { bar.update(fraction); });
       bar.finish();
       airsusp::experiments::OutputOptions output;
-      output.out_dir =
-          run_out.empty() ? airsusp::experiments::default_run_folder(files) : std::filesystem::path(run_out);
+      output.out_dir = run_out.empty() ? airsusp::experiments::default_run_folder(files)
+                                       : std::filesystem::path(run_out);
       output.figures = !no_figures;
       output.provenance = provenance;
       output.overrides = sets;

@@ -146,8 +146,9 @@ def margins(scenario: ScenarioSource) -> dict[str, Any]:
 
 class Report(dict):
     """The summary of a set of runs: a dict of summary.json's objects by run key
-    ("<scenario>/<system>", e.g. "test2_bump_5cm/active"), equal to what the command line
-    writes to summary.json, with the runs themselves besides.
+    ("<scenario>/<system>", e.g. "test2_bump_5cm/active"), equal to the runs the command
+    line writes to summary.json (which adds a "provenance" object: the version and the
+    command line), with the runs themselves besides.
 
     Attributes:
         results: the Result of each run by the same keys, in the order they ran (for each

@@ -60,10 +60,10 @@ std::vector<std::string> run_csv_comments(const ScenarioRun& run, const io::Summ
       entry.overrides.empty() ? "none" : fmt::format("{}", fmt::join(entry.overrides, " "));
   lines.push_back(fmt::format("scenario: {}; preset: {}; controller: {}; overrides: {}",
                               run.scenario, entry.preset, entry.controller, overrides));
-  lines.push_back(fmt::format(
-      "airsusp {} run of {}: status {}, t_end {:.6f} s; SI units, pressure absolute",
-      sim::to_string(run.result.system), run.scenario, sim::to_string(run.result.status),
-      run.result.t_end_s));
+  lines.push_back(
+      fmt::format("airsusp {} run of {}: status {}, t_end {:.6f} s; SI units, pressure absolute",
+                  sim::to_string(run.result.system), run.scenario,
+                  sim::to_string(run.result.status), run.result.t_end_s));
   return lines;
 }
 

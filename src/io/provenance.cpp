@@ -8,9 +8,9 @@ const char* library_version() { return AIRSUSP_VERSION; }
 
 std::string shell_quoted(const std::string& word) {
   const auto safe = [](char c) {
-    return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') ||
-           c == '_' || c == '@' || c == '%' || c == '+' || c == '=' || c == ':' || c == ',' ||
-           c == '.' || c == '/' || c == '-';
+    return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' ||
+           c == '@' || c == '%' || c == '+' || c == '=' || c == ':' || c == ',' || c == '.' ||
+           c == '/' || c == '-';
   };
   bool bare = !word.empty();
   for (const char c : word) bare = bare && safe(c);

@@ -180,8 +180,8 @@ std::vector<SummaryTable> summary_tables(const std::vector<SummaryEntry>& entrie
     std::variant<double RunMetrics::*, std::optional<double> RunMetrics::*> field;
     const char* unit;
     int digits;
-    double scale;      ///< display unit per SI unit
-    bool improvement;  ///< whether 1 − |active| / |passive| means something
+    double scale;          ///< display unit per SI unit
+    bool improvement;      ///< whether 1 − |active| / |passive| means something
     bool iso2631 = false;  ///< a comfort figure: none for a run that ended early
   };
   const Row rows[] = {

@@ -49,8 +49,7 @@ class Provenance : public ::testing::Test {
     fs::remove_all(dir_);
     // The thesis' scenario files, under scenarios/ as in the repository.
     for (const char* name : {"test2_bump_5cm.yaml", "test3a_bump_10cm.yaml"}) {
-      write(dir_ / "scenarios" / name,
-            slurp(fs::path(AIRSUSP_SOURCE_DIR) / "scenarios" / name));
+      write(dir_ / "scenarios" / name, slurp(fs::path(AIRSUSP_SOURCE_DIR) / "scenarios" / name));
     }
   }
   /// "0.1.0": the version `airsusp --version` prints.
@@ -100,8 +99,8 @@ TEST_F(Provenance, SummaryAndCsvSayTheVersionCommandPresetControllerAndOverride)
             std::string::npos)
       << md;
   const std::string html = slurp(dir_ / "X" / "index.html");
-  EXPECT_NE(html.find("<p class=\"note provenance\">Written by airsusp " + version() +
-                      ": <code>" + line + "</code>.</p>"),
+  EXPECT_NE(html.find("<p class=\"note provenance\">Written by airsusp " + version() + ": <code>" +
+                      line + "</code>.</p>"),
             std::string::npos);
   // The same command again: the same bytes, file for file.
   std::vector<std::string> before;
@@ -169,10 +168,10 @@ TEST_F(Provenance, ASecondRunIntoTheFolderLeavesNoFiguresOfTheFirstAndKeepsTheUs
   ASSERT_TRUE(fs::exists(dir_ / "X" / "figures" / "test2_bump_5cm_body_accel.svg"));
   ASSERT_TRUE(fs::exists(dir_ / "X" / "other_active.csv"));
   write(dir_ / "X" / "notes.txt", "what I tried");
-  ASSERT_EQ(cli("run scenarios/test2_bump_5cm.yaml --set duration_s=0.2 --out X --no-figures -q",
-                dir_)
-                .status,
-            0);
+  ASSERT_EQ(
+      cli("run scenarios/test2_bump_5cm.yaml --set duration_s=0.2 --out X --no-figures -q", dir_)
+          .status,
+      0);
   EXPECT_FALSE(fs::exists(dir_ / "X" / "figures"));
   EXPECT_FALSE(fs::exists(dir_ / "X" / "other_active.csv"));
   EXPECT_FALSE(fs::exists(dir_ / "X" / "other_passive.csv"));
@@ -185,10 +184,10 @@ TEST_F(Provenance, ASecondRunIntoTheFolderLeavesNoFiguresOfTheFirstAndKeepsTheUs
 
 TEST_F(Provenance, Test3aWithTheLargeAreaHasNoComfortBand) {
   // The active car's spring collapses at 0.572 s (an end test 3a does not expect: exit 1).
-  const Outcome o = cli(
-      "run scenarios/test3a_bump_10cm.yaml --set air_spring.effective_area_m2=0.021 --out big "
-      "--no-figures -q",
-      dir_);
+  const Outcome o =
+      cli("run scenarios/test3a_bump_10cm.yaml --set air_spring.effective_area_m2=0.021 --out big "
+          "--no-figures -q",
+          dir_);
   EXPECT_EQ(o.status, 1) << o.output;
   const auto j = nlohmann::json::parse(slurp(dir_ / "big" / "summary.json"));
   const auto& active = j.at("test3a_bump_10cm/active");

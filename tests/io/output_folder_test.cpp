@@ -81,9 +81,8 @@ TEST(OutputFolder, AManifestEditedByHandRemovesNothingOutsideItsFolder) {
   const fs::path dir = root / "out";
   write(root / "precious.txt", "outside");
   write(dir / "sub" / "x.txt", "listed through a sub-folder");
-  write(dir / kOutputManifest,
-        "../precious.txt\n" + (root / "precious.txt").string() + "\nsub/../../precious.txt\n" +
-            "sub\n\n# a comment\n");
+  write(dir / kOutputManifest, "../precious.txt\n" + (root / "precious.txt").string() +
+                                   "\nsub/../../precious.txt\n" + "sub\n\n# a comment\n");
   command_writes(dir, {"summary.json"});
   EXPECT_EQ(slurp(root / "precious.txt"), "outside");
   EXPECT_TRUE(fs::exists(dir / "sub" / "x.txt")) << "a folder is no file a manifest lists";

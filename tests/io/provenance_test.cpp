@@ -27,11 +27,14 @@ std::string words_as_the_shell_reads_them(const std::string& line) {
 }
 
 TEST(ShellQuoted, TheShellReadsEveryWordBackAsItWas) {
-  const std::vector<std::string> words = {
-      "run",         "scenarios/test2_bump_5cm.yaml", "--set", "vehicle.sprung_mass_kg=320",
-      "my out",      "it's",                          "",      "$HOME",
-      "a;b|c&d",     "'quoted'",                      "*",     "normal(290,15)",
-      "tab\there",   "back\\slash",                   "~",     "new\nline"};
+  const std::vector<std::string> words = {"run",       "scenarios/test2_bump_5cm.yaml",
+                                          "--set",     "vehicle.sprung_mass_kg=320",
+                                          "my out",    "it's",
+                                          "",          "$HOME",
+                                          "a;b|c&d",   "'quoted'",
+                                          "*",         "normal(290,15)",
+                                          "tab\there", "back\\slash",
+                                          "~",         "new\nline"};
   std::string line;
   std::string expected;
   for (const std::string& w : words) {
@@ -51,8 +54,7 @@ TEST(ShellQuoted, PlainWordsStayBareOthersGetSingleQuotes) {
 }
 
 TEST(CommandLine, TheProgramByItsFileNameThenTheArgumentsQuoted) {
-  const char* argv[] = {"/opt/build/apps/airsusp", "run", "a b.yaml", "--set",
-                        "road.type=iso8608"};
+  const char* argv[] = {"/opt/build/apps/airsusp", "run", "a b.yaml", "--set", "road.type=iso8608"};
   EXPECT_EQ(command_line_of(5, argv), "airsusp run 'a b.yaml' --set road.type=iso8608");
   EXPECT_STREQ(library_version(), Provenance{}.airsusp_version.c_str());
   EXPECT_NE(std::string(library_version()), "");

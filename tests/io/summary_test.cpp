@@ -163,8 +163,8 @@ TEST(SummaryMarkdown, NoComfortFiguresForARunThatEndedEarly) {
   EXPECT_NE(md.find("| comfort band (ISO 2631-1) | very uncomfortable | " + ended + " |"),
             std::string::npos)
       << md;
-  EXPECT_NE(md.find("| weighted RMS body acceleration a_w (ISO 2631-1 Wk) | 1.322 m/s² | " +
-                    ended + " | n/a |"),
+  EXPECT_NE(md.find("| weighted RMS body acceleration a_w (ISO 2631-1 Wk) | 1.322 m/s² | " + ended +
+                    " | n/a |"),
             std::string::npos)
       << md;
   EXPECT_NE(md.find("| vibration dose value VDV | 3.421 m/s^1.75 | " + ended + " | n/a |"),
