@@ -18,3 +18,8 @@ airsusp_add_test(apps_compare_cli_test compare_cli_test.cpp)
 target_compile_definitions(apps_compare_cli_test PRIVATE AIRSUSP_CLI="$<TARGET_FILE:airsusp>")
 target_link_libraries(apps_compare_cli_test PRIVATE nlohmann_json::nlohmann_json)
 add_dependencies(apps_compare_cli_test airsusp)
+
+airsusp_add_test(apps_provenance_test provenance_cli_test.cpp)
+target_compile_definitions(apps_provenance_test PRIVATE AIRSUSP_CLI="$<TARGET_FILE:airsusp>")
+target_link_libraries(apps_provenance_test PRIVATE nlohmann_json::nlohmann_json)
+add_dependencies(apps_provenance_test airsusp)

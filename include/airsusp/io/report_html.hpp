@@ -4,6 +4,7 @@
 /// figures; no network, no external style sheet or script.
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -42,6 +43,8 @@ struct ReportOptions {
   /// CSV found there ("<test>_<system>.csv") is linked beside its table. Empty: figures as
   /// <img>, no CSV links. write_index_html sets it to its folder.
   std::filesystem::path folder{};
+  /// What wrote the page (version, command line), shown under the title; none: not shown.
+  std::optional<Provenance> provenance;
 };
 
 /// The page. Tests appear in the order of their first entry in `entries`; each figure of
