@@ -13,6 +13,7 @@
 #include <stdexcept>
 
 #include "airsusp/io/atomic_file.hpp"
+#include "airsusp/io/provenance.hpp"
 #include "airsusp/io/report_html.hpp"
 
 namespace airsusp::io {
@@ -25,18 +26,6 @@ std::string quoted(const std::string& s) {
   for (char c : s) {
     out += c;
     if (c == '\'') out += '\'';
-  }
-  return out + "'";
-}
-
-std::string shell_quoted(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) {
-    if (c == '\'') {
-      out += "'\\''";
-    } else {
-      out += c;
-    }
   }
   return out + "'";
 }
