@@ -232,6 +232,8 @@ def psd(
             raise ValueError("psd: give sample_rate_Hz for plain samples")
         samples = [float(v) for v in signal]
     return _core._psd(samples, float(sample_rate_Hz), int(segment_samples))
+
+
 def describe(scenario: ScenarioSource) -> dict[str, Any]:
     """The scenario's car described at rest, as ``airsusp check --json`` prints it; nothing
     is simulated.

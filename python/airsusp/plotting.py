@@ -42,6 +42,7 @@ def plot(
         systems = [r.system for r in group]
         body_force = any(r.has_body_force for r in group)
         specs.extend(_core._scenario_figures(scenario, systems, body_force))
+        specs.extend(_spectrum_specs(scenario, group))
 
     if which is not None:
         wanted = list(which)
@@ -87,12 +88,57 @@ def _by_scenario(results: Iterable[Result]) -> dict[str, list[Result]]:
 
 
 def _matches(name: str, wanted: str) -> bool:
+    # "travel" is every scenario's travel figure, not its PSD ("psd_travel" is that).
+    if name.endswith("_psd_" + wanted) and not wanted.startswith("psd_"):
+        return False
     return name == wanted or name.endswith("_" + wanted)
+
+
+# The PSD figures `airsusp run` draws beside the traces (io/spectrum_figures.cpp): file
+# suffix, title, column, unit.
+_SPECTRA = [
+    ("psd_body_accel", "PSD of the body acceleration", "body_accel_m_s2", "(m/s²)²/Hz"),
+    ("psd_travel", "PSD of the suspension travel", "travel_m", "m²/Hz"),
+    ("psd_tyre_load", "PSD of the dynamic tyre load", "tyre_force_N", "N²/Hz"),
+]
+
+
+def _spectrum_specs(scenario: str, group: list[Result]) -> list[dict[str, Any]]:
+    """The PSD figures of a scenario's runs: a run whose signal never moved is left out."""
+    from . import psd
+
+    specs = []
+    for suffix, title, column, unit in _SPECTRA:
+        series = []
+        for run in group:
+            if len(run["t_s"]) < 16:
+                continue
+            spectrum = psd(run, column)
+            density = spectrum["density"][1:]
+            if not (density > 0).any():
+                continue
+            label = run.system if run.status == "ok" else (
+                f"{run.system} (to {run.t_end_s:.3f} s: {run.status})")
+            series.append({"label": label, "frequency_Hz": spectrum["frequency_Hz"][1:],
+                           "density": density})
+        if series:
+            specs.append({"name": f"{scenario}_{suffix}",
+                          "title": f"{scenario} - {title} (Welch, Hann, 50 % overlap)",
+                          "x_label": "frequency [Hz]", "y_label": f"PSD [dB re 1 {unit}]",
+                          "log_x": True, "spectra": series, "series": []})
+    return specs
 
 
 def _draw(spec: Mapping[str, Any], runs: Mapping[str, Result], figsize: tuple[float, float]):
     figure = Figure(figsize=figsize)
     axes = figure.add_subplot()
+    for spectrum in spec.get("spectra", []):
+        import numpy as np
+
+        density = spectrum["density"]
+        db = np.full(len(density), np.nan)
+        db[density > 0] = 10.0 * np.log10(density[density > 0])
+        axes.plot(spectrum["frequency_Hz"], db, label=spectrum["label"])
     for series in spec["series"]:
         run = runs[series["run"]]
         x = run[series["x"]]

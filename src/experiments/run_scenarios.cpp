@@ -151,6 +151,12 @@ void write_outputs(RunReport& report, const std::vector<sim::Scenario>& scenario
     for (const auto& f : figures) {
       figure_files.push_back("figures/" + f.file_name);
       folder.file(figure_files.back());
+      // The data a figure drew that it wrote itself (the PSDs' CSV files) is the command's
+      // output too.
+      for (const auto& series : f.series) {
+        const auto relative = series.csv.lexically_relative(options.out_dir);
+        if (!relative.empty() && *relative.begin() != "..") folder.file(relative.string());
+      }
     }
   }
   io::ReportOptions page;

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+
 #include <cmath>
 #include <filesystem>
 #include <optional>
@@ -83,18 +85,32 @@ void append_spectrum_figures(const std::string& scenario_name, const std::vector
     if (!spectra) continue;
     std::filesystem::path data = run.csv;
     data.replace_filename(run.csv.stem().string() + "_psd.csv");
-    write_file_atomically(data, spectra_csv(*spectra));
+    bool drawn = false;
     for (std::size_t i = 0; i < std::size(kQuantities); ++i) {
+      // A signal that never moved (a run that ended before its road began) has no spectrum
+      // to draw on a dB scale.
+      const auto& density = (*spectra)[i].density;
+      if (density.size() < 2 ||
+          std::none_of(density.begin() + 1, density.end(), [](double d) { return d > 0.0; })) {
+        continue;
+      }
       Series s;
-      s.label = run.label;
+      // A run that ended early has the spectrum of what it ran: its legend says how long.
+      s.label = run.end_status == "ok"
+                    ? run.label
+                    : fmt::format("{} (to {:.3f} s: {})", run.label, run.t_end_s, run.end_status);
       s.csv = data;
       s.x_column = 1;
       s.y_column = 2 * static_cast<int>(i) + 3;  // the dB column
       list[i].series.push_back(std::move(s));
+      drawn = true;
     }
+    // Written only when a figure draws it, so that it is one of the figures' outputs.
+    if (drawn) write_file_atomically(data, spectra_csv(*spectra));
   }
-  if (list.front().series.empty()) return;
-  figures.insert(figures.end(), list.begin(), list.end());
+  for (Figure& f : list) {
+    if (!f.series.empty()) figures.push_back(std::move(f));
+  }
 }
 
 }  // namespace airsusp::io

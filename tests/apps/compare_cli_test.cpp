@@ -100,7 +100,7 @@ TEST(CompareCli, ImprovementsAreRecomputedFromSummaryJsonAndPassiveRunsOncePerFi
   }
   EXPECT_EQ(runs_of_system["passive"], 1);
   EXPECT_EQ(runs_of_system["active"], 4);  // backstepping, limited_backstepping, skyhook, lqr
-  EXPECT_EQ(summary.size(), 5u);
+  EXPECT_EQ(summary.size(), 5u + 1u);  // and the provenance
 
   // compare.csv: each improvement is 100 (passive − lqr) / passive of summary.json's figures.
   const auto rows = read_csv(out / "compare.csv");
@@ -149,8 +149,9 @@ TEST(CompareCli, ImprovementsAreRecomputedFromSummaryJsonAndPassiveRunsOncePerFi
     const std::string command = slurp(out / "figures" / "heavy_c80_command.svg");
     EXPECT_EQ(command.find(">passive<"), std::string::npos);  // the passive car has no valve
     EXPECT_NE(command.find(">lqr<"), std::string::npos);
-    EXPECT_NE(html.find("figures/heavy_c80_travel.svg"), std::string::npos);
-    EXPECT_NE(html.find("figures/comfort_vs_travel.svg"), std::string::npos);
+    // The figures are part of the page, named in their captions.
+    EXPECT_NE(html.find("<code>heavy_c80_travel.svg</code>"), std::string::npos);
+    EXPECT_NE(html.find("<code>comfort_vs_travel.svg</code>"), std::string::npos);
   }
 }
 

@@ -623,7 +623,7 @@ class ReportOfReproduce : public ::testing::Test {
 };
 
 TEST_F(ReportOfReproduce, PageCopiedAloneShowsEveryFigureWritten) {
-  ASSERT_EQ(svgs_.size(), 11u + 7u + 5u * 6u);
+  ASSERT_EQ(svgs_.size(), 11u + 7u + 5u * 6u + 6u * 3u);  // with each test's 3 PSDs
   EXPECT_EQ(count_of(html_, "<div class=\"plot\""), svgs_.size());
   expect_self_contained(html_);
   expect_ids_unique_and_references_resolved(html_);
@@ -644,7 +644,13 @@ TEST_F(ReportOfReproduce, RunThatEndedEarlyIsMarkedOnEveryFigureOfItsTest) {
   for (const fs::path& svg : svgs_) {
     const std::string name = svg.filename().string();
     const std::string text = slurp(svg);
-    if (name.rfind("test3a_bump_10cm_", 0) == 0 && name.find("area") == std::string::npos) {
+    const bool spectrum = name.find("_psd_") != std::string::npos;
+    if (spectrum && name.rfind("test3a_bump_10cm_psd", 0) == 0) {
+      // A spectrum has no time axis: its legend says how long the run it is of ran.
+      EXPECT_NE(text.find("active (to 0.581 s: actuator_limit)"), std::string::npos) << name;
+    } else if (spectrum) {
+      continue;
+    } else if (name.rfind("test3a_bump_10cm_", 0) == 0 && name.find("area") == std::string::npos) {
       EXPECT_EQ(count_of(text, "<g class=\"x-marker\" data-x=\"0.581"), 1u) << name;
       EXPECT_EQ(count_of(text, ">" + label + "</text>"), 1u) << name;
       ++marked;

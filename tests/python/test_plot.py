@@ -17,6 +17,7 @@ import airsusp
 from conftest import SCENARIOS, TEST2, run_cli
 
 QUANTITIES = ["body_accel", "travel", "tyre_load", "road", "pressure", "command"]
+SPECTRA = ["psd_body_accel", "psd_travel", "psd_tyre_load"]  # after the traces, as the CLI
 
 
 @pytest.fixture(scope="module")
@@ -28,7 +29,7 @@ def test2_runs() -> list[airsusp.Result]:
 def test_a_scenario_s_figures_axes_and_lines(test2_runs):
     passive, active = test2_runs
     figures = airsusp.plot(test2_runs)
-    assert list(figures) == [f"test2_bump_5cm_{q}" for q in QUANTITIES]
+    assert list(figures) == [f"test2_bump_5cm_{q}" for q in QUANTITIES + SPECTRA]
     accel = figures["test2_bump_5cm_body_accel"].axes
     assert len(accel) == 1
     ax = accel[0]
@@ -53,12 +54,12 @@ def test_a_scenario_s_figures_axes_and_lines(test2_runs):
 def test_roll_figure_with_a_body_force_and_single_runs():
     roll = airsusp.load_scenario(SCENARIOS / "test1_roll.yaml")
     figures = airsusp.plot(airsusp.simulate(roll, "active"))
-    assert list(figures) == [f"test1_roll_{q}" for q in QUANTITIES + ["roll"]]
+    assert list(figures) == [f"test1_roll_{q}" for q in QUANTITIES + ["roll"] + SPECTRA]
     (line,) = figures["test1_roll_roll"].axes[0].get_lines()
     assert line.get_label() == "active"
     passive_only = airsusp.plot(airsusp.simulate(roll, "passive"))
     passive_quantities = ["body_accel", "travel", "tyre_load", "road", "roll"]
-    assert list(passive_only) == [f"test1_roll_{q}" for q in passive_quantities]
+    assert list(passive_only) == [f"test1_roll_{q}" for q in passive_quantities + SPECTRA]
 
 
 def test_which_and_saving(test2_runs, tmp_path: pathlib.Path):
