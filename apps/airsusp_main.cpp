@@ -77,6 +77,16 @@ std::vector<airsusp::io::Override> parse_overrides(const std::vector<std::string
   return overrides;
 }
 
+/// `folder`/scenario.resolved.yaml: the scenario a command ran, every key as run, headed by
+/// what wrote it.
+void write_resolved(const std::filesystem::path& folder, const std::string& file,
+                    const std::vector<std::string>& sets,
+                    const airsusp::io::Provenance& provenance) {
+  const auto scenario = airsusp::io::load_scenario_file(file, parse_overrides(sets));
+  airsusp::io::write_resolved_scenario(folder / "scenario.resolved.yaml", scenario,
+                                       airsusp::io::resolved_header(provenance));
+}
+
 /// Loads every file; all must be valid before anything runs.
 std::vector<airsusp::sim::Scenario> load_all(const std::vector<std::string>& files,
                                              const std::vector<std::string>& sets) {
@@ -454,6 +464,7 @@ int main(int argc, char** argv) {
       const auto report = airsusp::experiments::run_robustness(
           options, [&](std::uint64_t done, std::uint64_t total) { bar.update_count(done, total); });
       bar.finish();
+      write_resolved(robustness_out, robustness_file, sets, provenance);
       if (!quiet) {
         std::fputs(report.markdown.c_str(), stdout);
         fmt::print("{} runs in {:.2f} s on {} thread{}; written to {}\n", report.stats.runs,
@@ -494,6 +505,7 @@ int main(int argc, char** argv) {
       bar.finish();
       const auto outputs =
           airsusp::experiments::write_frequency_outputs(study, options.out_dir, options.figures);
+      write_resolved(options.out_dir, frequency_file, sets, provenance);
       if (!quiet) {
         std::fputs(outputs.markdown.c_str(), stdout);
         fmt::print("{} runs in {:.2f} s on {} thread{}; written to {}\n", study.runs,
@@ -581,6 +593,7 @@ int main(int argc, char** argv) {
             [&](std::uint64_t done, std::uint64_t total) { bar.update_count(done, total); });
         bar.finish();
         table.commit();
+        write_resolved(folder.path, sweep_file, sets, provenance);
         const auto report = airsusp::experiments::write_sweep_report(folder.path, !no_figures);
         if (!quiet) {
           print_sweep_end(

@@ -10,6 +10,7 @@
 #include "airsusp/io/output_folder.hpp"
 #include "airsusp/io/report_html.hpp"
 #include "airsusp/io/run_figures.hpp"
+#include "airsusp/io/scenario_file.hpp"
 #include "airsusp/metrics/run_metrics.hpp"
 
 namespace airsusp::experiments {
@@ -127,6 +128,13 @@ void write_outputs(RunReport& report, const std::vector<sim::Scenario>& scenario
       io::summary_document(report.summary, options.provenance).dump(2) + "\n");
   io::write_file_atomically(folder.file("summary.md"),
                             io::summary_markdown(report.summary, &options.provenance));
+  // Every scenario as it ran, every key: scenario.resolved.yaml, or one per scenario.
+  for (const sim::Scenario& scenario : scenarios) {
+    const std::string name =
+        scenarios.size() == 1 ? "scenario.resolved.yaml" : scenario.name + ".resolved.yaml";
+    io::write_resolved_scenario(folder.file(name), scenario,
+                                io::resolved_header(options.provenance));
+  }
 
   std::vector<io::Figure> figures;
   if (options.figures) {

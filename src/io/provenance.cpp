@@ -37,4 +37,10 @@ std::string command_line_of(int argc, const char* const* argv) {
   return line;
 }
 
+std::vector<std::string> resolved_header(const Provenance& provenance) {
+  std::vector<std::string> lines = {"written by airsusp " + provenance.airsusp_version};
+  if (!provenance.command_line.empty()) lines.push_back("command: " + provenance.command_line);
+  return lines;
+}
+
 }  // namespace airsusp::io

@@ -120,4 +120,38 @@ TEST_F(Workflow, RealisticDefaultsAreTheStartingPointForYourOwnCar) {
       << bad.output;
 }
 
+// Every output folder says what ran: scenario.resolved.yaml, every key as run, runs again to
+// the same traces.
+TEST_F(Workflow, EveryOutputFolderHoldsTheScenarioAsRunAndItRunsAgainTheSame) {
+  const std::string test2 = std::string("'") + AIRSUSP_SOURCE_DIR + "/scenarios/test2_bump_5cm.yaml'";
+  ASSERT_EQ(cli("run " + test2 + " --set preset=realistic --set vehicle.sprung_mass_kg=450 "
+                "--set duration_s=1.5 --out first --no-figures -q",
+                dir_)
+                .status,
+            0);
+  const std::string resolved = slurp(dir_ / "first" / "scenario.resolved.yaml");
+  EXPECT_EQ(resolved.rfind("# written by airsusp ", 0), 0u) << resolved.substr(0, 200);
+  EXPECT_NE(resolved.find("# command: airsusp run "), std::string::npos);
+  EXPECT_NE(resolved.find("sprung_mass_kg: 450"), std::string::npos);
+  EXPECT_NE(resolved.find("preset: realistic"), std::string::npos);
+  ASSERT_EQ(cli("run first/scenario.resolved.yaml --out again --no-figures -q", dir_).status, 0);
+  for (const char* csv : {"test2_bump_5cm_active.csv", "test2_bump_5cm_passive.csv"}) {
+    EXPECT_EQ(data_rows(dir_ / "again" / csv), data_rows(dir_ / "first" / csv)) << csv;
+  }
+  EXPECT_EQ(summary("again")["test2_bump_5cm/active"]["design_fingerprint"],
+            summary("first")["test2_bump_5cm/active"]["design_fingerprint"]);
+  // Several scenarios: one file each, by name.
+  ASSERT_EQ(cli(std::string("reproduce --out res --no-figures -q"), dir_).status, 0);
+  EXPECT_TRUE(fs::exists(dir_ / "res" / "test3b_rough_road.resolved.yaml"));
+  EXPECT_FALSE(fs::exists(dir_ / "res" / "scenario.resolved.yaml"));
+  // The commands that run one scenario many times hold it too.
+  ASSERT_EQ(cli("sweep " + test2 + " --set systems=active --set duration_s=0.5 "
+                "--vary vehicle.damping_N_s_m=800,1200 --out sw --no-figures -q",
+                dir_)
+                .status,
+            0);
+  EXPECT_NE(slurp(dir_ / "sw" / "scenario.resolved.yaml").find("duration_s: 0.5"),
+            std::string::npos);
+}
+
 }  // namespace

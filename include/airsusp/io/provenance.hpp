@@ -26,4 +26,8 @@ std::string shell_quoted(const std::string& word);
 /// run from), then every argument as given, each shell_quoted, spaces between.
 std::string command_line_of(int argc, const char* const* argv);
 
+/// The comment lines that head a scenario.resolved.yaml: "written by airsusp <version>" and,
+/// when known, the command.
+std::vector<std::string> resolved_header(const Provenance& provenance);
+
 }  // namespace airsusp::io
