@@ -141,8 +141,9 @@ TEST_F(Provenance, RunWithoutOutWritesIntoRunsStemAndNothingIntoResults) {
   EXPECT_EQ(names_in(dir_), (std::set<std::string>{"runs", "scenarios"}));
   EXPECT_EQ(names_in(dir_ / "runs"), (std::set<std::string>{"test2_bump_5cm"}));
   EXPECT_EQ(names_in(dir_ / "runs" / "test2_bump_5cm"),
-            (std::set<std::string>{".airsusp-outputs", "index.html", "summary.json", "summary.md",
-                                   "test2_bump_5cm_active.csv", "test2_bump_5cm_passive.csv"}));
+            (std::set<std::string>{".airsusp-outputs", "index.html", "scenario.resolved.yaml",
+                                   "summary.json", "summary.md", "test2_bump_5cm_active.csv",
+                                   "test2_bump_5cm_passive.csv"}));
   // Several files: their stems joined by '+'.
   std::string other = slurp(dir_ / "scenarios" / "test2_bump_5cm.yaml");
   other.replace(other.find("name: test2_bump_5cm"), 20, "name: other");
@@ -177,9 +178,9 @@ TEST_F(Provenance, ASecondRunIntoTheFolderLeavesNoFiguresOfTheFirstAndKeepsTheUs
   EXPECT_FALSE(fs::exists(dir_ / "X" / "other_passive.csv"));
   EXPECT_EQ(slurp(dir_ / "X" / "notes.txt"), "what I tried");
   EXPECT_EQ(names_in(dir_ / "X"),
-            (std::set<std::string>{".airsusp-outputs", "index.html", "notes.txt", "summary.json",
-                                   "summary.md", "test2_bump_5cm_active.csv",
-                                   "test2_bump_5cm_passive.csv"}));
+            (std::set<std::string>{".airsusp-outputs", "index.html", "notes.txt",
+                                   "scenario.resolved.yaml", "summary.json", "summary.md",
+                                   "test2_bump_5cm_active.csv", "test2_bump_5cm_passive.csv"}));
 }
 
 TEST_F(Provenance, Test3aWithTheLargeAreaHasNoComfortBand) {

@@ -6,8 +6,8 @@
 
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 
 #include "../support/cli_runner.hpp"
@@ -54,10 +54,10 @@ class Workflow : public ::testing::Test {
 // the bump's description.
 TEST_F(Workflow, RoughRoadExampleOnTheDefaultsRunsAnIso8608DRoadThatSaysSo) {
   ASSERT_EQ(cli("defaults > my.yaml", dir_).status, 0);
-  const Outcome o = cli(
-      "run my.yaml --set road.type=iso8608 --set road.road_class=D --set road.speed_m_s=25 "
-      "--out rough --no-figures",
-      dir_);
+  const Outcome o =
+      cli("run my.yaml --set road.type=iso8608 --set road.road_class=D --set road.speed_m_s=25 "
+          "--out rough --no-figures",
+          dir_);
   // The thesis' unbounded law meets its valve's limit on this road (exit 1, a diagnosed end);
   // what matters here is that the scenario is accepted and says what it is.
   ASSERT_NE(o.status, 2) << o.output;
@@ -123,9 +123,11 @@ TEST_F(Workflow, RealisticDefaultsAreTheStartingPointForYourOwnCar) {
 // Every output folder says what ran: scenario.resolved.yaml, every key as run, runs again to
 // the same traces.
 TEST_F(Workflow, EveryOutputFolderHoldsTheScenarioAsRunAndItRunsAgainTheSame) {
-  const std::string test2 = std::string("'") + AIRSUSP_SOURCE_DIR + "/scenarios/test2_bump_5cm.yaml'";
-  ASSERT_EQ(cli("run " + test2 + " --set preset=realistic --set vehicle.sprung_mass_kg=450 "
-                "--set duration_s=1.5 --out first --no-figures -q",
+  const std::string test2 =
+      std::string("'") + AIRSUSP_SOURCE_DIR + "/scenarios/test2_bump_5cm.yaml'";
+  ASSERT_EQ(cli("run " + test2 +
+                    " --set preset=realistic --set vehicle.sprung_mass_kg=450 "
+                    "--set duration_s=1.5 --out first --no-figures -q",
                 dir_)
                 .status,
             0);
@@ -145,8 +147,9 @@ TEST_F(Workflow, EveryOutputFolderHoldsTheScenarioAsRunAndItRunsAgainTheSame) {
   EXPECT_TRUE(fs::exists(dir_ / "res" / "test3b_rough_road.resolved.yaml"));
   EXPECT_FALSE(fs::exists(dir_ / "res" / "scenario.resolved.yaml"));
   // The commands that run one scenario many times hold it too.
-  ASSERT_EQ(cli("sweep " + test2 + " --set systems=active --set duration_s=0.5 "
-                "--vary vehicle.damping_N_s_m=800,1200 --out sw --no-figures -q",
+  ASSERT_EQ(cli("sweep " + test2 +
+                    " --set systems=active --set duration_s=0.5 "
+                    "--vary vehicle.damping_N_s_m=800,1200 --out sw --no-figures -q",
                 dir_)
                 .status,
             0);

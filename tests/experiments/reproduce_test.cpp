@@ -58,7 +58,7 @@ TEST(Reproduce, TwoRunsWriteIdenticalBytes) {
   EXPECT_EQ(csv, 24u);
   EXPECT_TRUE(fs::exists(a / "index.html"));
   EXPECT_EQ(svg, figures ? 11u + 7u + 5u * 6u + 6u * 3u : 0u);
-  EXPECT_EQ(compared, csv + svg + 4u);
+  EXPECT_EQ(compared, csv + svg + 4u + 6u);  // and each scenario's <name>.resolved.yaml
 }
 
 TEST(Reproduce, SummaryJsonHoldsEveryRunWithItsStatusAndFigures) {
