@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -82,6 +83,18 @@ std::size_t count_of(const std::string& text, const std::string& what) {
   return n;
 }
 
+/// What a shell command prints on its standard output.
+std::string shell_output(const std::string& command) {
+  std::string out;
+  FILE* pipe = ::popen(command.c_str(), "r");
+  if (pipe == nullptr) return out;
+  char buffer[4096];
+  std::size_t n = 0;
+  while ((n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0) out.append(buffer, n);
+  ::pclose(pipe);
+  return out;
+}
+
 TEST(CompareCli, ImprovementsAreRecomputedFromSummaryJsonAndPassiveRunsOncePerFile) {
   const fs::path dir = fresh_folder("heavy");
   write(dir / "my.yaml", kHeavyCar);
@@ -152,6 +165,24 @@ TEST(CompareCli, ImprovementsAreRecomputedFromSummaryJsonAndPassiveRunsOncePerFi
     // The figures are part of the page, named in their captions.
     EXPECT_NE(html.find("<code>heavy_c80_travel.svg</code>"), std::string::npos);
     EXPECT_NE(html.find("<code>comfort_vs_travel.svg</code>"), std::string::npos);
+    // Copied alone to another folder, the page still draws every figure compare wrote.
+    if (fs::exists("/usr/bin/chromium")) {
+      const fs::path alone = dir / "alone";
+      fs::create_directories(alone);
+      fs::copy_file(out / "index.html", alone / "index.html");
+      std::size_t svgs = 0;
+      for (const auto& e : fs::directory_iterator(out / "figures")) {
+        svgs += e.path().extension() == ".svg";
+      }
+      const std::string dom = shell_output(
+          "cd '" + dir.string() + "' && timeout 90 /usr/bin/chromium --headless --no-sandbox --disable-gpu --disable-quic "
+          "--no-first-run --disable-background-networking --disable-component-update "
+          "--disable-sync --user-data-dir=profile --virtual-time-budget=5000 --dump-dom "
+          "file://" + (alone / "index.html").string() + " 2>/dev/null");
+      const std::string drawn = fmt::format("data-figures-loaded=\"{}/{}\"", svgs, svgs);
+      EXPECT_GE(svgs, 5u);
+      EXPECT_NE(dom.find(drawn), std::string::npos) << drawn;
+    }
   }
 }
 
