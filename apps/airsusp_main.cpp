@@ -87,6 +87,24 @@ void write_resolved(const std::filesystem::path& folder, const std::string& file
                                        airsusp::io::resolved_header(provenance));
 }
 
+/// `--out FOLDER`: refused (exit 2) when it is empty, or it or a folder above it is a file.
+void check_out_folder(const std::string& folder) {
+  if (folder.empty()) {
+    throw airsusp::io::ScenarioError("--out: an empty folder name; give the folder to write to");
+  }
+  std::error_code ec;
+  for (std::filesystem::path p = folder; !p.empty(); p = p.parent_path()) {
+    const auto status = std::filesystem::status(p, ec);
+    if (std::filesystem::exists(status) && !std::filesystem::is_directory(status)) {
+      throw airsusp::io::ScenarioError(
+          p == std::filesystem::path(folder)
+              ? fmt::format("--out {}: is a file, not a folder", folder)
+              : fmt::format("--out {}: {} is a file, not a folder", folder, p.string()));
+    }
+    if (p == p.parent_path()) break;
+  }
+}
+
 /// Loads every file; all must be valid before anything runs.
 std::vector<airsusp::sim::Scenario> load_all(const std::vector<std::string>& files,
                                              const std::vector<std::string>& sets) {
@@ -438,6 +456,14 @@ int main(int argc, char** argv) {
   }
 
   try {
+    // An output folder that cannot be one is refused before anything runs.
+    const std::pair<CLI::App*, const std::string*> outs[] = {
+        {reproduce, &out_dir},   {run, &run_out},         {compare, &compare_out},
+        {sizing, &out_dir},      {sweep, &sweep_out},     {merge, &merge_out},
+        {robustness, &robustness_out}, {frequency, &frequency_out}};
+    for (const auto& [command, folder] : outs) {
+      if (command->parsed() && command->count("--out") > 0) check_out_folder(*folder);
+    }
     if (defaults->parsed()) {
       std::fputs(airsusp::io::default_scenario_yaml(defaults_preset).c_str(), stdout);
       return 0;
@@ -504,7 +530,8 @@ int main(int argc, char** argv) {
           });
       bar.finish();
       const auto outputs =
-          airsusp::experiments::write_frequency_outputs(study, options.out_dir, options.figures);
+          airsusp::experiments::write_frequency_outputs(study, options.out_dir, options.figures,
+                                                        provenance);
       write_resolved(options.out_dir, frequency_file, sets, provenance);
       if (!quiet) {
         std::fputs(outputs.markdown.c_str(), stdout);
@@ -664,6 +691,7 @@ int main(int argc, char** argv) {
       airsusp::experiments::CompareOptions options;
       options.files.assign(compare_files.begin(), compare_files.end());
       options.out_dir = compare_out;
+      options.provenance = provenance;
       options.controllers = split(controllers_text);
       if (compare->count("--controllers") > 0 && options.controllers.empty()) {
         throw airsusp::io::ScenarioError(
@@ -689,7 +717,8 @@ int main(int argc, char** argv) {
       airsusp::app::ProgressBar bar(!quiet);
       auto report = airsusp::experiments::run_compare(plan, [&](double f) { bar.update(f); });
       bar.finish();
-      airsusp::experiments::write_compare(report, plan, options.out_dir, options.figures);
+      airsusp::experiments::write_compare(report, plan, options.out_dir, options.figures,
+                                          options.provenance, options.overrides);
       if (!quiet) {
         std::fputs(report.table_markdown.c_str(), stdout);
         fmt::print("\n{} runs in {:.1f} s; written to {}\n", report.runs.runs.size(),

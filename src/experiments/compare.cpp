@@ -488,6 +488,7 @@ ComparePlan compare_plan(const std::vector<CompareRoad>& roads,
       }
       cell.scenario.figures = false;
       cell.scenario.description = road.name + ", " + controller;
+      cell.scenario.description_given = true;
       // Every run is expected to reach its end; one that does not is reported as such.
       for (const auto system : cell.scenario.systems) {
         cell.scenario.expected[system] = sim::RunStatus::kOk;
@@ -557,18 +558,14 @@ CompareReport run_compare(const ComparePlan& plan, const ProgressFn& progress) {
   return report;
 }
 
-void write_compare(CompareReport& report, const ComparePlan& plan,
-                   const std::filesystem::path& out_dir, bool figures) {
-  std::vector<sim::Scenario> scenarios;
-  for (const CompareCell& c : plan.cells) scenarios.push_back(c.scenario);
-  OutputOptions output;
-  output.out_dir = out_dir;
-  output.figures = false;  // compare draws its own: every run of a road in one figure
-  output.title = plan.title;
-  write_outputs(report.runs, scenarios, output);
-  io::write_file_atomically(out_dir / "compare.md", report.table_markdown);
-  io::write_file_atomically(out_dir / "compare.csv", report.csv);
-  io::write_file_atomically(out_dir / "compare_margins.csv", report.margins_csv);
+/// compare's own outputs beside the runs': its tables, the scatter's data, the figures and
+/// its page, each through `folder` (its manifest).
+void write_compare_outputs(io::OutputFolder& folder, CompareReport& report,
+                           const ComparePlan& plan, const std::filesystem::path& out_dir,
+                           bool figures, const io::Provenance& provenance) {
+  io::write_file_atomically(folder.file("compare.md"), report.table_markdown);
+  io::write_file_atomically(folder.file("compare.csv"), report.csv);
+  io::write_file_atomically(folder.file("compare_margins.csv"), report.margins_csv);
 
   // The scatter's data: one file per controller, a point per road that ran to its end.
   std::vector<io::ComfortPoints> points;
@@ -580,13 +577,14 @@ void write_compare(CompareReport& report, const ComparePlan& plan,
       fmt::format_to(std::back_inserter(data), "{:.10g},{:.10g},{}\n", *max_abs_travel(r),
                      *r.weighted_rms_body_accel_m_s2, r.road);
     }
-    const auto file = out_dir / ("comfort_vs_travel_" + controller + ".csv");
+    const auto file = folder.file("comfort_vs_travel_" + controller + ".csv");
     io::write_file_atomically(file, fmt::to_string(data));
     points.push_back({controller, file});
   }
 
   io::ReportOptions page;
   page.run_tables = false;
+  page.provenance = provenance;
   io::ReportSection lead{"comparison", "Comparison", {}, {report.tables[0]}, {}};
   for (const std::string& line : report.ended_early) {
     lead.paragraphs.push_back("Ended early, so no figures: " + line + ".");
@@ -616,6 +614,7 @@ void write_compare(CompareReport& report, const ComparePlan& plan,
     list.push_back(scatter);
     lead.figures.push_back({"figures/" + scatter.file_name, scatter.title});
     io::render_figures(list, out_dir / "figures");
+    for (const io::Figure& f : list) folder.file("figures/" + f.file_name);
   }
   page.lead_sections.push_back(std::move(lead));
   for (auto& s : road_sections) page.lead_sections.push_back(std::move(s));
@@ -624,11 +623,29 @@ void write_compare(CompareReport& report, const ComparePlan& plan,
   io::write_index_html(out_dir, plan.title, report.runs.summary, {}, page);
 }
 
+void write_compare(CompareReport& report, const ComparePlan& plan,
+                   const std::filesystem::path& out_dir, bool figures,
+                   const io::Provenance& provenance, const std::vector<std::string>& overrides) {
+  std::vector<sim::Scenario> scenarios;
+  for (const CompareCell& c : plan.cells) scenarios.push_back(c.scenario);
+  OutputOptions output;
+  output.out_dir = out_dir;
+  output.figures = false;  // compare draws its own: every run of a road in one figure
+  output.title = plan.title;
+  output.provenance = provenance;
+  output.overrides = overrides;
+  output.more_outputs = [&](io::OutputFolder& folder) {
+    write_compare_outputs(folder, report, plan, out_dir, figures, provenance);
+  };
+  write_outputs(report.runs, scenarios, output);
+}
+
 CompareReport compare(const CompareOptions& options, const ProgressFn& progress) {
   const ComparePlan plan =
       compare_plan(comparison_roads(options), options.controllers, options.files.empty());
   CompareReport report = run_compare(plan, progress);
-  write_compare(report, plan, options.out_dir, options.figures);
+  write_compare(report, plan, options.out_dir, options.figures, options.provenance,
+                options.overrides);
   return report;
 }
 

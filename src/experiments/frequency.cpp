@@ -14,9 +14,11 @@
 #include "airsusp/analysis/linear_loop.hpp"
 #include "airsusp/control/controller_choice.hpp"
 #include "airsusp/io/atomic_file.hpp"
+#include "airsusp/io/output_folder.hpp"
 #include "airsusp/io/figures.hpp"
 #include "airsusp/io/report_html.hpp"
 #include "airsusp/io/scenario_file.hpp"
+#include "airsusp/io/summary.hpp"
 #include "airsusp/metrics/spectrum.hpp"
 #include "airsusp/physics/road_profiles.hpp"
 
@@ -531,17 +533,19 @@ std::string unwrap_data(const FrequencyStudy& study, const FrequencyCurve& c) {
 }  // namespace
 
 FrequencyOutputs write_frequency_outputs(const FrequencyStudy& study,
-                                         const std::filesystem::path& out_dir, bool figures) {
-  std::filesystem::create_directories(out_dir);
-  io::write_file_atomically(out_dir / "frequency.csv", frequency_csv(study));
+                                         const std::filesystem::path& out_dir, bool figures,
+                                         const io::Provenance& provenance) {
+  // What an earlier command wrote here and this one does not is removed (the manifest).
+  io::OutputFolder outputs(out_dir);
+  io::write_file_atomically(outputs.file("frequency.csv"), frequency_csv(study));
   const std::vector<io::ReportTable> tables = frequency_tables(study);
   FrequencyOutputs out;
-  std::string md = fmt::format("# Frequency response: {}\n\n{}\n\n", study.title,
-                               lead_paragraph(study));
+  std::string md = fmt::format("# Frequency response: {}\n\n{}\n\n{}\n\n", study.title,
+                               io::provenance_sentence(provenance), lead_paragraph(study));
   for (const std::string& note : study.notes) md += "Note: " + note + ".\n\n";
   for (const io::ReportTable& t : tables) md += markdown_table(t);
   out.markdown = md;
-  io::write_file_atomically(out_dir / "frequency.md", md);
+  io::write_file_atomically(outputs.file("frequency.md"), md);
 
   if (figures && !study.curves.empty()) {
     const std::filesystem::path folder = out_dir / "figures";
@@ -561,8 +565,8 @@ FrequencyOutputs write_frequency_outputs(const FrequencyStudy& study,
     }
     for (std::size_t c = 0; c < study.curves.size(); ++c) {
       const FrequencyCurve& curve = study.curves[c];
-      const std::filesystem::path data =
-          folder / fmt::format("frequency_{}_{}.csv", curve.system, curve.method);
+      const std::filesystem::path data = outputs.file(
+          fmt::format("figures/frequency_{}_{}.csv", curve.system, curve.method));
       io::write_file_atomically(data, unwrap_data(study, curve));
       for (std::size_t k = 0; k < std::size(kQuantities); ++k) {
         for (int g = 0; g < 2; ++g) {
@@ -577,7 +581,10 @@ FrequencyOutputs write_frequency_outputs(const FrequencyStudy& study,
       }
     }
     io::render_figures(list, folder);
-    for (const auto& f : list) out.figure_files.push_back("figures/" + f.file_name);
+    for (const auto& f : list) {
+      out.figure_files.push_back("figures/" + f.file_name);
+      outputs.file(out.figure_files.back());
+    }
   }
 
   io::ReportSection section;
@@ -590,7 +597,11 @@ FrequencyOutputs write_frequency_outputs(const FrequencyStudy& study,
   io::ReportOptions report;
   report.lead_sections.push_back(std::move(section));
   report.run_tables = false;
+  report.provenance = provenance;
   io::write_index_html(out_dir, "airsusp frequency response: " + study.title, {}, {}, report);
+  outputs.file("index.html");
+  outputs.file("scenario.resolved.yaml");  // written beside them by the command
+  outputs.commit();
   return out;
 }
 

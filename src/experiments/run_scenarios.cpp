@@ -171,6 +171,7 @@ void write_outputs(RunReport& report, const std::vector<sim::Scenario>& scenario
   page.provenance = options.provenance;
   io::write_index_html(options.out_dir, options.title, report.summary, figure_files, page);
   folder.file("index.html");
+  if (options.more_outputs) options.more_outputs(folder);
   folder.commit();
   report.output_seconds = seconds_since(start);
 }

@@ -21,6 +21,17 @@ bool safe_relative(const std::string& text) {
   return true;
 }
 
+/// Whether a folder on the way from `folder` to `relative` (not `folder` itself) is a link.
+bool through_link(const std::filesystem::path& folder, const std::string& relative) {
+  std::error_code ec;
+  std::filesystem::path dir = folder;
+  for (const auto& part : std::filesystem::path(relative).parent_path()) {
+    dir /= part;
+    if (std::filesystem::is_symlink(std::filesystem::symlink_status(dir, ec))) return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 std::vector<std::string> manifest_paths(const std::string& text) {
@@ -54,7 +65,9 @@ void OutputFolder::commit() {
   for (const std::string& old : previous_) {
     if (written_.count(old) != 0) continue;
     const std::filesystem::path target = folder_ / old;
-    // Regular files only (not through a link): the manifest lists files, never folders.
+    // Regular files only, and never through a link (a linked figures/ is the user's folder):
+    // the manifest lists files, never folders.
+    if (through_link(folder_, old)) continue;
     if (!std::filesystem::is_regular_file(std::filesystem::symlink_status(target, ec))) continue;
     std::filesystem::remove(target, ec);
     // The folders the file was in, up to the output folder, while they are empty.

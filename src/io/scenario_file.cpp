@@ -463,7 +463,7 @@ Section<Scenario> scenario_schema() {
                 positive(), [](S& s) -> double& { return s.stroke_compression_m; }),
   };
 
-  Section<S> spring{"air_spring", "constant effective area (thesis 3.3)", {}, {}};
+  Section<S> spring{"air_spring", "the air spring: constant effective area (thesis 3.3) or a characteristic over travel", {}, {}};
   spring.fields = {
       number<S>("effective_area_m2", "m^2", "A_eff", positive(),
                 [](S& s) -> double& { return s.setup.active.spring.effective_area_m2; }),
@@ -1360,8 +1360,17 @@ Scenario read_tree(YAML::Node root, const std::string& origin,
   // type's defaults: its old keys are dropped, so the type's `--set` goes first and the
   // section's other `--set`s, in any order on the command line, apply to the new type.
   std::vector<TreeOverride> ordered;
+  const TreeOverride* speed_m_s = nullptr;
+  const TreeOverride* speed_km_h = nullptr;
   for (const TreeOverride& given : overrides) {
     if (is_type_key(given.set.path)) ordered.push_back(given);
+    if (given.set.path == "road.speed_m_s") speed_m_s = &given;
+    if (given.set.path == "road.speed_km_h") speed_km_h = &given;
+  }
+  if (speed_m_s != nullptr && speed_km_h != nullptr) {
+    throw ScenarioError(fmt::format("--set {} and --set {}: give the road's speed once, in m/s "
+                                    "or in km/h",
+                                    speed_km_h->text, speed_m_s->text));
   }
   for (const TreeOverride& given : overrides) {
     if (!is_type_key(given.set.path)) ordered.push_back(given);
@@ -1566,7 +1575,10 @@ Scenario read_tree(YAML::Node root, const std::string& origin,
   // The passive reference shares the vehicle.
   scenario.setup.passive.car = a.car;
   scenario.setup.road = build_road(reader, road, base_dir);
-  if (scenario.description.empty()) scenario.description = said_of(road, forces);
+  if (scenario.description.empty()) {
+    scenario.description = said_of(road, forces);
+    scenario.description_given = false;
+  }
   scenario.setup.body_force = build_forces(reader, forces, base_dir);
   scenario.base_dir =
       std::filesystem::absolute(base_dir.empty() ? std::filesystem::path(".") : base_dir)
@@ -1968,11 +1980,17 @@ std::string resolved_scenario_yaml(const Scenario& scenario,
                                    const std::vector<std::string>& header) {
   Scenario s = scenario;
   s.spring_table_file = absolute_file(s.base_dir, s.spring_table_file);
+  // A description said of the road stays so: the file's road may be edited.
+  if (!s.description_given) s.description.clear();
   const Section<Scenario> schema = scenario_schema();
   std::string out;
-  for (const std::string& line : header) out += "# " + line + "\n";
+  for (const std::string& line : header) {
+    // Every line of a header line a comment (a --set value can hold a newline).
+    std::istringstream pieces(line);
+    for (std::string piece; std::getline(pieces, piece);) out += "# " + piece + "\n";
+  }
   out += "# airsusp scenario as run: every key with its value, unit and accepted range.\n";
-  out += "# Run it again with: airsusp run scenario.resolved.yaml\n\n";
+  out += "# Run it again with: airsusp run <this file>\n\n";
   write_fields(out, schema.fields, s, "");
   for (const auto& c : schema.children) {
     out += fmt::format("\n{:<44} # {}\n", c.key + ":", c.doc);

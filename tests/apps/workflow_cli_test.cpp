@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -155,6 +156,56 @@ TEST_F(Workflow, EveryOutputFolderHoldsTheScenarioAsRunAndItRunsAgainTheSame) {
             0);
   EXPECT_NE(slurp(dir_ / "sw" / "scenario.resolved.yaml").find("duration_s: 0.5"),
             std::string::npos);
+}
+
+// Found by review: compare and frequency kept the files of an earlier run in their folder
+// (their own outputs were not in the manifest) and wrote no command line.
+TEST_F(Workflow, CompareAndFrequencyRerunsLeaveNothingOfTheFirstAndSayWhatRan) {
+  const std::string text = "name: test2_bump_5cm\npreset: realistic\nduration_s: 1\n";
+  std::ofstream(dir_ / "a.yaml") << text;
+  std::string other = text;
+  other.replace(other.find("name: test2_bump_5cm"), 20, "name: other");
+  std::ofstream(dir_ / "b.yaml") << other;
+  ASSERT_EQ(cli("compare a.yaml b.yaml --controllers lqr,skyhook --out cmp -q", dir_).status, 0);
+  ASSERT_TRUE(fs::exists(dir_ / "cmp" / "comfort_vs_travel_skyhook.csv"));
+  ASSERT_EQ(cli("compare a.yaml --controllers lqr --out cmp -q", dir_).status, 0);
+  EXPECT_FALSE(fs::exists(dir_ / "cmp" / "comfort_vs_travel_skyhook.csv"));
+  for (const auto& e : fs::recursive_directory_iterator(dir_ / "cmp")) {
+    EXPECT_EQ(e.path().filename().string().find("other"), std::string::npos) << e.path();
+  }
+  EXPECT_TRUE(fs::exists(dir_ / "cmp" / "compare.md"));
+  EXPECT_TRUE(fs::exists(dir_ / "cmp" / "figures" / "comfort_vs_travel.svg"));
+  EXPECT_EQ(summary("cmp")["provenance"]["command_line"],
+            "airsusp compare a.yaml --controllers lqr --out cmp -q");
+  EXPECT_NE(slurp(dir_ / "cmp" / "index.html").find("airsusp compare a.yaml"), std::string::npos);
+
+  const std::string f = " --points 3 --method linear --out fr -q";
+  ASSERT_EQ(cli("frequency a.yaml --controllers lqr,skyhook" + f, dir_).status, 0);
+  ASSERT_TRUE(fs::exists(dir_ / "fr" / "figures" / "frequency_skyhook_linear.csv"));
+  ASSERT_EQ(cli("frequency a.yaml --controllers lqr" + f, dir_).status, 0);
+  EXPECT_FALSE(fs::exists(dir_ / "fr" / "figures" / "frequency_skyhook_linear.csv"));
+  EXPECT_TRUE(fs::exists(dir_ / "fr" / "figures" / "frequency_lqr_linear.csv"));
+  EXPECT_NE(slurp(dir_ / "fr" / "frequency.md").find("airsusp frequency a.yaml"),
+            std::string::npos);
+  EXPECT_TRUE(fs::exists(dir_ / "fr" / "scenario.resolved.yaml"));
+}
+
+// Found by review: `--out` at a file failed after the runs with a raw filesystem error and
+// exit 1; `--out ""` wrote to the default folder.
+TEST_F(Workflow, AnOutputFolderThatCannotBeOneIsRefusedBeforeAnythingRuns) {
+  std::ofstream(dir_ / "afile") << "mine";
+  const std::string test2 = std::string("'") + AIRSUSP_SOURCE_DIR + "/scenarios/test2_bump_5cm.yaml'";
+  for (const std::string& command : std::vector<std::string>{
+           "run " + test2 + " --out afile", "run " + test2 + " --out afile/sub", "run " + test2 +
+        " --out ''", "reproduce --out afile", "compare " + test2 + " --out afile",
+        "sweep " + test2 + " --vary duration_s=0.5,0.6 --out afile"}) {
+    const Outcome o = cli(command, dir_);
+    EXPECT_EQ(o.status, 2) << command << ": " << o.output;
+    EXPECT_EQ(o.output.rfind("airsusp: error: --out", 0), 0u) << o.output;
+    EXPECT_EQ(std::count(o.output.begin(), o.output.end(), '\n'), 1) << o.output;
+  }
+  EXPECT_EQ(slurp(dir_ / "afile"), "mine");
+  EXPECT_FALSE(fs::exists(dir_ / "runs"));
 }
 
 }  // namespace

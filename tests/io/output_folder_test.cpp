@@ -91,6 +91,22 @@ TEST(OutputFolder, AManifestEditedByHandRemovesNothingOutsideItsFolder) {
             (std::vector<std::string>{"a.csv", "figures/e.svg"}));
 }
 
+// A figures/ that the user replaced by a link to a folder of their own is not followed: the
+// files in that folder, the old figures' names among them, stay, and so does the link.
+TEST(OutputFolder, ALinkedFolderIsNotFollowed) {
+  const fs::path dir = fresh_dir("linked");
+  const fs::path mine = fresh_dir("linked_mine");
+  command_writes(dir, {"a.csv", "figures/a.svg"});
+  fs::create_directories(mine);
+  fs::rename(dir / "figures" / "a.svg", mine / "a.svg");
+  fs::remove(dir / "figures");
+  fs::create_directory_symlink(mine, dir / "figures");
+  command_writes(dir, {"a.csv"});
+  EXPECT_EQ(slurp(mine / "a.svg"), "output figures/a.svg");
+  EXPECT_TRUE(fs::is_symlink(dir / "figures"));
+  fs::remove_all(mine);
+}
+
 TEST(OutputFolder, AFailedCommandLeavesTheOldManifest) {
   const fs::path dir = fresh_dir("failed");
   command_writes(dir, {"a.csv"});

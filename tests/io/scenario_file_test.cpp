@@ -181,6 +181,25 @@ TEST(ScenarioFile, RealisticDefaultsAreThePresetWrittenOut) {
   EXPECT_THROW(io::default_scenario_yaml("sporty"), io::ScenarioError);
 }
 
+// Found by review: a --set value with a newline broke the resolved file's header; a
+// description said of the road was frozen into it; both speeds by --set, the last won.
+TEST(ScenarioFile, ResolvedScenarioHeaderAndDescriptionStayFaithful) {
+  const auto s = io::load_scenario_text("road: {type: iso8608, road_class: D}\n", "x.yaml");
+  const std::string text = io::resolved_scenario_yaml(s, {"command: airsusp run 'a\nb'"});
+  EXPECT_EQ(text.rfind("# command: airsusp run 'a\n# b'\n", 0), 0u) << text.substr(0, 80);
+  EXPECT_NE(text.find("description: \"\""), std::string::npos);
+  std::string edited = text;
+  edited.replace(edited.find("road_class: D"), 13, "road_class: A");
+  EXPECT_EQ(io::load_scenario_text(edited, "r.yaml").description,
+            "ISO 8608 class A road at 20 m/s (72 km/h), seed 1");
+  const auto given = io::load_scenario_text("description: mine\n", "x.yaml");
+  EXPECT_NE(io::resolved_scenario_yaml(given).find("description: mine"), std::string::npos);
+  EXPECT_EQ(error_of("road: {type: iso8608}\n",
+                     {{"road.speed_km_h", "90"}, {"road.speed_m_s", "10"}}),
+            "--set road.speed_km_h=90 and --set road.speed_m_s=10: give the road's speed once, "
+            "in m/s or in km/h");
+}
+
 TEST(ScenarioFile, BarAtTheBoundarySiInside) {
   const auto s = io::load_scenario_text("valve: {supply_pressure_bar: 12}\n", "x.yaml");
   EXPECT_DOUBLE_EQ(s.setup.active.valve.supply_pressure_Pa, 12e5);

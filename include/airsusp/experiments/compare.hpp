@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "airsusp/experiments/run_scenarios.hpp"
+#include "airsusp/io/provenance.hpp"
 #include "airsusp/io/report_html.hpp"
 #include "airsusp/io/scenario_file.hpp"
 
@@ -31,6 +32,7 @@ struct CompareOptions {
   bool figures = true;
   /// `--set` overrides applied to every run (e.g. valve.max_area_m2=6e-5).
   std::vector<std::string> overrides;
+  io::Provenance provenance;  ///< the version and the command, in every file written
 };
 
 /// A road's scenario loaded again with `extra` overrides after its own (a cell's system and
@@ -134,9 +136,13 @@ CompareReport run_compare(const ComparePlan& plan, const ProgressFn& progress = 
 /// Writes into `out_dir`: every run's CSV, summary.json, summary.md, compare.md,
 /// compare.csv, compare_margins.csv, the scatter's data, with `figures` figures/*.svg (per
 /// road the overlaid traces, and comfort_vs_travel.svg), and index.html leading with the
-/// comparison. Throws std::runtime_error when a file cannot be written.
+/// comparison, each with the provenance, and the folder's manifest (what an earlier command
+/// wrote there and this one does not is removed). Throws std::runtime_error when a file
+/// cannot be written.
 void write_compare(CompareReport& report, const ComparePlan& plan,
-                   const std::filesystem::path& out_dir, bool figures);
+                   const std::filesystem::path& out_dir, bool figures,
+                   const io::Provenance& provenance = {},
+                   const std::vector<std::string>& overrides = {});
 
 /// comparison_roads, compare_plan, run_compare and write_compare.
 CompareReport compare(const CompareOptions& options, const ProgressFn& progress = {});

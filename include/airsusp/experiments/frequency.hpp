@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "airsusp/analysis/frequency_response.hpp"
+#include "airsusp/io/provenance.hpp"
 #include "airsusp/sim/scenario.hpp"
 
 namespace airsusp::experiments {
@@ -125,6 +126,7 @@ struct FrequencyOutputs {
 /// frequency.csv, frequency.md, index.html and (with `figures`) figures/frequency_*.svg and
 /// their data into `out_dir` (created when missing), each file atomically.
 FrequencyOutputs write_frequency_outputs(const FrequencyStudy& study,
-                                         const std::filesystem::path& out_dir, bool figures);
+                                         const std::filesystem::path& out_dir, bool figures,
+                                         const io::Provenance& provenance = {});
 
 }  // namespace airsusp::experiments

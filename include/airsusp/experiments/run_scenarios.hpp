@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "airsusp/io/figures.hpp"
+#include "airsusp/io/output_folder.hpp"
 #include "airsusp/io/provenance.hpp"
 #include "airsusp/io/summary.hpp"
 #include "airsusp/sim/scenario.hpp"
@@ -43,6 +44,9 @@ struct OutputOptions {
   std::string title = "airsusp results";
   io::Provenance provenance;           ///< the version and the command, in every file
   std::vector<std::string> overrides;  ///< the --set key.path=value given for every scenario
+  /// What a command writes beside these outputs (compare's tables and figures), through the
+  /// folder so that its manifest lists them; called before the manifest is written.
+  std::function<void(io::OutputFolder&)> more_outputs;
 };
 
 /// Writes into `out_dir`: "<scenario>_<system>.csv" per run, summary.json, summary.md,

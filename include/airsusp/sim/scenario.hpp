@@ -13,6 +13,7 @@ struct Scenario {
   std::string preset = "thesis";  ///< "thesis" or "realistic": the defaults the file starts from
   std::string name;               ///< names the outputs; [A-Za-z0-9_.-]+
   std::string description;        ///< one line for tables
+  bool description_given = true;  ///< false: said of the road by the loader (none in the file)
   std::string source;             ///< the file (or "<text>") it was read from
   std::vector<SuspensionSystem> systems{SuspensionSystem::kActive, SuspensionSystem::kPassive};
   /// The end each run is expected to reach; a diagnosed limit can be expected.
