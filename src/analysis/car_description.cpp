@@ -57,6 +57,11 @@ VibrationMode real_pair_mode(double a, double b, double body_share) {
   return m;
 }
 
+/// A damping ratio with three decimals; one that rounds to zero is 0.000, not −0.000.
+std::string ratio_text(double damping_ratio) {
+  return fmt::format("{:.3f}", std::fabs(damping_ratio) < 5e-4 ? 0.0 : damping_ratio);
+}
+
 /// Bar with two decimals, for sentences.
 std::string bar(double pressure_Pa) { return fmt::format("{:.2f} bar", pressure_Pa / kPa_per_bar); }
 
@@ -138,7 +143,8 @@ std::optional<VibrationMode> nearest(const std::vector<VibrationMode>& modes, bo
   return best;
 }
 
-ActiveLoopModes active_modes(const sim::RunSetup& setup, const QuarterCarModes& passive) {
+ActiveLoopModes active_modes(const sim::RunSetup& setup, const QuarterCarModes& passive,
+                             const StaticPoint& p) {
   ActiveLoopModes a;
   a.controller = control::to_string(setup.controller.type);
   a.sample_rate_Hz = setup.ecu.sample_rate_Hz;
@@ -148,20 +154,33 @@ ActiveLoopModes active_modes(const sim::RunSetup& setup, const QuarterCarModes& 
         "the sampled loop, as airsusp margins)";
     return a;
   }
+  // With the supply at or below the static pressure the charging side cannot fill the
+  // spring: its linearisation describes a flow that does not exist, and only venting is left.
+  const bool can_charge = p.pressure_Pa < p.supply_pressure_Pa;
+  if (!can_charge) {
+    a.side_note = fmt::format(
+        "the charging side cannot fill the spring: {} {} abs is at or below the static "
+        "pressure {} abs",
+        p.reservoir ? "the reservoir's initial pressure" : "the supply", bar(p.supply_pressure_Pa),
+        bar(p.pressure_Pa));
+  }
   LoopPoles charging, venting;
   try {
-    charging = loop_poles(linearise_loop(setup, ValveSide::kCharging));
+    if (can_charge) charging = loop_poles(linearise_loop(setup, ValveSide::kCharging));
     venting = loop_poles(linearise_loop(setup, ValveSide::kVenting));
   } catch (const LinearisationError& e) {
     a.reason = fmt::format("not linearised: {}", e.what());
+    if (!can_charge) a.reason += fmt::format(" (venting side; {})", a.side_note);
     return a;
   }
   // The less stable side, as margins' worst poles.
-  const bool charging_side = charging.spectral_radius >= venting.spectral_radius;
+  const bool charging_side = can_charge && charging.spectral_radius >= venting.spectral_radius;
   const LoopPoles& poles = charging_side ? charging : venting;
   a.side = charging_side ? ValveSide::kCharging : ValveSide::kVenting;
   a.linearised = true;
   a.pole_count = static_cast<int>(poles.modes.size());
+  a.growing_pole_count =
+      static_cast<int>(std::count_if(poles.modes.begin(), poles.modes.end(), grows));
   a.body = nearest(poles.modes, true, passive.body.natural_frequency_Hz);
   a.wheel = nearest(poles.modes, false, passive.wheel.natural_frequency_Hz);
   return a;
@@ -196,9 +215,45 @@ void warn_low_damping(std::vector<std::string>& warnings, const std::string& car
                       const VibrationMode& m) {
   if (m.damping_ratio >= kLowDampingRatio) return;
   warnings.push_back(
-      fmt::format("The {} mode of {} at {:.3g} Hz has a damping ratio of {:.3f}, "
+      fmt::format("The {} mode of {} at {:.3g} Hz has a damping ratio of {}, "
                   "below {:.1f}: it rings.",
-                  mode, car, m.undamped_frequency_Hz, m.damping_ratio, kLowDampingRatio));
+                  mode, car, m.undamped_frequency_Hz, ratio_text(m.damping_ratio),
+                  kLowDampingRatio));
+}
+
+/// s = +3.73 ± 58.7i 1/s of a pole, or s = +3.73 1/s of a real one.
+std::string pole_text(const VibrationMode& m) {
+  const std::complex<double> s = m.eigenvalue_1_s;
+  return s.imag() > 0.0 ? fmt::format("s = {:+.3g} ± {:.3g}i 1/s", s.real(), s.imag())
+                        : fmt::format("s = {:+.3g} 1/s", s.real());
+}
+
+/// The active loop's modes: a growing one is an unstable loop, said so; a slow one rings.
+void warn_active_modes(std::vector<std::string>& warnings, const ActiveLoopModes& a) {
+  const std::string loop = fmt::format("the linearised {} loop", a.controller);
+  int named = 0;
+  const auto see = [&](const std::optional<VibrationMode>& m, const char* kind) {
+    if (!m) return;
+    if (!grows(*m)) {
+      warn_low_damping(warnings, loop, kind, *m);
+      return;
+    }
+    ++named;
+    warnings.push_back(fmt::format(
+        "The linearised active loop ({}, {} side) is unstable: a {} {} at {} Hz grows ({}, "
+        "doubling in {:.2g} s).",
+        a.controller, to_string(a.side), kind,
+        m->damped_frequency_Hz > 0.0 ? "pole" : "real pole",
+        fmt::format("{:.3g}", m->natural_frequency_Hz), pole_text(*m), doubling_time_s(*m)));
+  };
+  see(a.body, "body-like");
+  see(a.wheel, "wheel-like");
+  if (a.growing_pole_count > named) {
+    warnings.push_back(fmt::format(
+        "The linearised active loop ({}, {} side) is unstable: {} of its {} poles grow{}.",
+        a.controller, to_string(a.side), a.growing_pole_count, a.pole_count,
+        named > 0 ? fmt::format(" ({} of them named above)", named) : std::string()));
+  }
 }
 
 std::vector<std::string> warnings_of(const CarDescription& d, const sim::Scenario& s) {
@@ -253,11 +308,7 @@ std::vector<std::string> warnings_of(const CarDescription& d, const sim::Scenari
     warn_low_damping(w, "the passive reference", "body", d.passive_reference->modes.body);
     warn_low_damping(w, "the passive reference", "wheel", d.passive_reference->modes.wheel);
   }
-  if (d.active && d.active->linearised) {
-    const std::string loop = fmt::format("the linearised {} loop", d.active->controller);
-    if (d.active->body) warn_low_damping(w, loop, "body-like", *d.active->body);
-    if (d.active->wheel) warn_low_damping(w, loop, "wheel-like", *d.active->wheel);
-  }
+  if (d.active && d.active->linearised) warn_active_modes(w, *d.active);
   const TravelAtRest& t = d.travel;
   const auto stroke = [&](double travel_m, const char* side) {
     return t.to_bump_stops ? fmt::format("the {:.3f} m to the {} bump stop", travel_m, side)
@@ -298,6 +349,10 @@ std::vector<std::string> warnings_of(const CarDescription& d, const sim::Scenari
 }
 
 }  // namespace
+
+double doubling_time_s(const VibrationMode& m) {
+  return grows(m) ? std::numbers::ln2 / m.eigenvalue_1_s.real() : 0.0;
+}
 
 QuarterCarModes quarter_car_modes(double sprung_mass_kg, double unsprung_mass_kg,
                                   double stiffness_N_m, double damping_N_s_m,
@@ -398,7 +453,7 @@ CarDescription describe_car(const sim::Scenario& scenario) {
                                       setup.passive.bump_stops);
   }
   if (runs(scenario, sim::SuspensionSystem::kActive)) {
-    d.active = active_modes(setup, d.closed_valve.modes);
+    d.active = active_modes(setup, d.closed_valve.modes, d.static_point);
   }
   d.warnings = warnings_of(d, scenario);
   return d;

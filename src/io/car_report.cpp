@@ -32,6 +32,9 @@ ordered_json mode_json(const analysis::VibrationMode& m) {
   j["eigenvalue_real_1_s"] = m.eigenvalue_1_s.real();
   j["eigenvalue_imag_rad_s"] = m.eigenvalue_1_s.imag();
   j["body_share"] = m.body_share;
+  j["grows"] = analysis::grows(m);
+  j["doubling_time_s"] = analysis::grows(m) ? ordered_json(analysis::doubling_time_s(m))
+                                            : ordered_json(nullptr);
   return j;
 }
 
@@ -55,8 +58,11 @@ ordered_json active_json(const analysis::ActiveLoopModes& a) {
   j["controller"] = a.controller;
   j["valve_side"] =
       a.linearised ? ordered_json(analysis::to_string(a.side)) : ordered_json(nullptr);
+  j["valve_side_note"] = a.side_note;
   j["sample_rate_Hz"] = a.linearised ? ordered_json(a.sample_rate_Hz) : ordered_json(nullptr);
   j["pole_count"] = a.pole_count;
+  j["growing_pole_count"] = a.growing_pole_count;
+  j["stable"] = a.linearised ? ordered_json(a.growing_pole_count == 0) : ordered_json(nullptr);
   j["body"] = a.body ? mode_json(*a.body) : ordered_json(nullptr);
   j["wheel"] = a.wheel ? mode_json(*a.wheel) : ordered_json(nullptr);
   return j;
@@ -73,23 +79,41 @@ std::string hz(double frequency_Hz) {
                                : fmt::format("{:#.3g}", frequency_Hz);
 }
 
+/// A damping ratio with three decimals; one that rounds to zero is 0.000, not −0.000.
+std::string ratio(double damping_ratio) {
+  return fmt::format("{:.3f}", std::fabs(damping_ratio) < 5e-4 ? 0.0 : damping_ratio);
+}
+
+/// "3.21 bar below the spring's upper limit" or, past it, "21.45 bar above ..." [Pa].
+std::string distance(double limit_minus_value_Pa, const char* below, const char* above) {
+  return fmt::format("{:.2f} bar {}", std::fabs(to_bar(limit_minus_value_Pa)),
+                     limit_minus_value_Pa >= 0.0 ? below : above);
+}
+
 std::string kN_m(double stiffness_N_m) { return fmt::format("{:.1f}", stiffness_N_m / 1e3); }
 
 std::string passive_mode_text(const analysis::VibrationMode& m) {
   if (m.damped_frequency_Hz == 0.0) {
-    return fmt::format("{} Hz undamped; overdamped, damping ratio {:.3f}",
-                       hz(m.undamped_frequency_Hz), m.damping_ratio);
+    return fmt::format("{} Hz undamped; overdamped, damping ratio {}",
+                       hz(m.undamped_frequency_Hz), ratio(m.damping_ratio));
   }
-  return fmt::format("{} Hz undamped, {} Hz damped, damping ratio {:.3f}",
-                     hz(m.undamped_frequency_Hz), hz(m.damped_frequency_Hz), m.damping_ratio);
+  return fmt::format("{} Hz undamped, {} Hz damped, damping ratio {}",
+                     hz(m.undamped_frequency_Hz), hz(m.damped_frequency_Hz),
+                     ratio(m.damping_ratio));
 }
 
 std::string active_mode_text(const std::optional<analysis::VibrationMode>& m) {
   if (!m) return "none among the poles";
-  return fmt::format("{} Hz, damping ratio {:.3f} (s = {:.4g} {} {:.4g}i 1/s)",
-                     hz(m->natural_frequency_Hz), m->damping_ratio, m->eigenvalue_1_s.real(),
-                     m->eigenvalue_1_s.imag() < 0.0 ? '-' : '+',
-                     std::fabs(m->eigenvalue_1_s.imag()));
+  const std::string pole =
+      fmt::format("s = {:+.4g} {} {:.4g}i 1/s", m->eigenvalue_1_s.real(),
+                  m->eigenvalue_1_s.imag() < 0.0 ? '-' : '+', std::fabs(m->eigenvalue_1_s.imag()));
+  if (analysis::grows(*m)) {
+    return fmt::format("{} Hz, UNSTABLE: it grows, doubling in {:.2g} s (damping ratio {}, {})",
+                       hz(m->natural_frequency_Hz), analysis::doubling_time_s(*m),
+                       ratio(m->damping_ratio), pole);
+  }
+  return fmt::format("{} Hz, damping ratio {} ({})", hz(m->natural_frequency_Hz),
+                     ratio(m->damping_ratio), pole);
 }
 
 }  // namespace
@@ -152,15 +176,16 @@ std::string car_text(const analysis::CarDescription& d) {
                           to_bar(p.pressure_Pa), to_bar(p.pressure_Pa - p.atmospheric_pressure_Pa),
                           d.sprung_mass_kg, p.effective_area_m2));
   out += line("pressure range",
-              fmt::format("{:.2f} bar below the spring's upper limit ({:g} bar), {:.2f} bar "
-                          "above its lower ({:g} bar)",
-                          to_bar(p.max_pressure_Pa - p.pressure_Pa), to_bar(p.max_pressure_Pa),
-                          to_bar(p.pressure_Pa - p.min_pressure_Pa), to_bar(p.min_pressure_Pa)));
+              fmt::format("{} the spring's upper limit ({:g} bar), {} its lower ({:g} bar)",
+                          distance(p.max_pressure_Pa - p.pressure_Pa, "below", "above"),
+                          to_bar(p.max_pressure_Pa),
+                          distance(p.pressure_Pa - p.min_pressure_Pa, "above", "below"),
+                          to_bar(p.min_pressure_Pa)));
   const std::string cut_in = p.reservoir ? fmt::format(", its compressor starts at {:g} bar",
                                                        to_bar(p.reservoir_cut_in_Pa))
                                          : std::string();
-  out += line("supply", fmt::format("{:.2f} bar below the {} ({:g} bar{})",
-                                    to_bar(p.supply_pressure_Pa - p.pressure_Pa),
+  out += line("supply", fmt::format("{} the {} ({:g} bar{})",
+                                    distance(p.supply_pressure_Pa - p.pressure_Pa, "below", "above"),
                                     p.reservoir ? "reservoir's initial pressure" : "valve's supply",
                                     to_bar(p.supply_pressure_Pa), cut_in));
   std::string spring =
@@ -199,9 +224,14 @@ std::string car_text(const analysis::CarDescription& d) {
     } else {
       out += line(
           "active, linearised",
-          fmt::format("{} at {:g} Hz, {} side of the valve; of its {} poles the body-like "
-                      "(|x1| >= |x3|) and wheel-like nearest the passive modes",
-                      a.controller, a.sample_rate_Hz, analysis::to_string(a.side), a.pole_count));
+          fmt::format("{} at {:g} Hz, {} side of the valve{}; of its {} poles the body-like "
+                      "(|x1| >= |x3|) and wheel-like nearest the passive modes{}",
+                      a.controller, a.sample_rate_Hz, analysis::to_string(a.side),
+                      a.side_note.empty() ? std::string() : " (" + a.side_note + ")", a.pole_count,
+                      a.growing_pole_count > 0
+                          ? fmt::format("; UNSTABLE: {} of them grow{}", a.growing_pole_count,
+                                        a.growing_pole_count == 1 ? "s" : "")
+                          : std::string()));
       out += line("  body-like mode", active_mode_text(a.body));
       out += line("  wheel-like mode", active_mode_text(a.wheel));
     }

@@ -7,11 +7,13 @@
 
 #include "airsusp/analysis/car_description.hpp"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -264,6 +266,89 @@ TEST(CarDescription, IsoRoadHasItsSpeed) {
   EXPECT_DOUBLE_EQ(*d.travel.road_speed_m_s, 25.0);
   EXPECT_GT(d.travel.road_max_height_m, 0.0);
   EXPECT_LT(d.travel.road_min_height_m, 0.0);
+}
+
+}  // namespace
+}  // namespace airsusp::analysis
+
+namespace airsusp::analysis {
+namespace {
+
+/// The poles s = ln z / T of one side's linearised loop, z the eigenvalues of its closed-loop
+/// matrix (Eigen, unbalanced: its z agree with the balanced ones to about 1e-6, which
+/// s = ln z / T magnifies by 1/T, so poles are matched to 1e-3 of |s|).
+std::vector<std::complex<double>> side_poles(const sim::Scenario& s, ValveSide side) {
+  const LinearLoop loop = linearise_loop(s.setup_for(sim::SuspensionSystem::kActive), side);
+  const Eigen::EigenSolver<Eigen::MatrixXd> solver(loop.closed_a, false);
+  std::vector<std::complex<double>> out;
+  for (Eigen::Index i = 0; i < solver.eigenvalues().size(); ++i) {
+    const std::complex<double> z = solver.eigenvalues()(i);
+    if (std::abs(z) > 1e-6) out.push_back(std::log(z) / loop.sample_period_s);
+  }
+  return out;
+}
+
+bool among(const std::vector<std::complex<double>>& poles, std::complex<double> s) {
+  double nearest = std::numeric_limits<double>::infinity();
+  for (std::complex<double> p : poles) nearest = std::min(nearest, std::abs(p - s));
+  EXPECT_LT(nearest, 1e-3 * std::abs(s)) << "nearest pole to " << s;
+  return nearest < 1e-3 * std::abs(s);
+}
+
+TEST(CarDescription, UndampedRealisticLqrLoopIsUnstableNotRinging) {
+  // Without its damper the realistic LQR's wheel-like pole lies in the right half-plane:
+  // |z| > 1, it grows by e^(Re s · t) and doubles in ln 2 / Re s.
+  const sim::Scenario s = thesis_car({{"preset", "realistic"}, {"vehicle.damping_N_s_m", "0"}});
+  const CarDescription d = describe_car(s);
+  ASSERT_TRUE(d.active && d.active->linearised) << (d.active ? d.active->reason : "");
+  ASSERT_TRUE(d.active->wheel.has_value());
+  const VibrationMode& wheel = *d.active->wheel;
+  const std::complex<double> p = wheel.eigenvalue_1_s;
+  EXPECT_TRUE(among(side_poles(s, ValveSide::kCharging), p));
+  ASSERT_GT(p.real(), 0.0);
+  EXPECT_TRUE(grows(wheel));
+  EXPECT_FALSE(grows(*d.active->body));
+  EXPECT_DOUBLE_EQ(doubling_time_s(wheel), std::log(2.0) / p.real());
+  EXPECT_EQ(doubling_time_s(*d.active->body), 0.0);
+  EXPECT_EQ(d.active->growing_pole_count, 1);
+  const std::string warning = fmt::format(
+      "The linearised active loop (lqr, charging side) is unstable: a wheel-like pole at {:.3g} "
+      "Hz grows (s = {:+.3g} ± {:.3g}i 1/s, doubling in {:.2g} s).",
+      std::abs(p) / (2.0 * kPi), p.real(), p.imag(), std::log(2.0) / p.real());
+  EXPECT_EQ(warning,
+            "The linearised active loop (lqr, charging side) is unstable: a wheel-like pole at "
+            "9.36 Hz grows (s = +3.73 ± 58.7i 1/s, doubling in 0.19 s).");
+  EXPECT_TRUE(has_warning(d, warning));
+  for (const std::string& w : d.warnings) {
+    EXPECT_FALSE(w.find("wheel-like") != std::string::npos && w.find("rings") != std::string::npos)
+        << w;
+    EXPECT_EQ(w.find("-0.000"), std::string::npos) << w;
+  }
+  // The undamped passive car's modes are marginal (Re λ ≈ ±1e-17), neither growing nor −0.
+  EXPECT_FALSE(grows(d.closed_valve.modes.body));
+  EXPECT_TRUE(has_warning(d,
+                          "The body mode of the passive car (valve closed) at 1.92 Hz has a "
+                          "damping ratio of 0.000, below 0.1: it rings."));
+}
+
+TEST(CarDescription, SupplyBelowStaticPressureDescribesTheVentingSide) {
+  // A 4 bar supply under the realistic car's 4.79 bar abs: the valve can only vent, so the
+  // modes are the venting side's poles.
+  const sim::Scenario s =
+      thesis_car({{"preset", "realistic"}, {"valve.supply_pressure_bar", "4"}});
+  const CarDescription d = describe_car(s);
+  ASSERT_TRUE(d.active && d.active->linearised) << (d.active ? d.active->reason : "");
+  EXPECT_EQ(d.active->side, ValveSide::kVenting);
+  EXPECT_EQ(d.active->side_note,
+            "the charging side cannot fill the spring: the supply 4.00 bar abs is at or below "
+            "the static pressure 4.79 bar abs");
+  const auto venting = side_poles(s, ValveSide::kVenting);
+  ASSERT_TRUE(d.active->body && d.active->wheel);
+  EXPECT_TRUE(among(venting, d.active->body->eigenvalue_1_s));
+  EXPECT_TRUE(among(venting, d.active->wheel->eigenvalue_1_s));
+  // With a supply above the static pressure the side is chosen by stability, with no note.
+  const CarDescription normal = describe_car(thesis_car({{"preset", "realistic"}}));
+  EXPECT_TRUE(normal.active->side_note.empty());
 }
 
 }  // namespace

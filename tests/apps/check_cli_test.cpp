@@ -197,4 +197,76 @@ TEST(CheckCli, BadFileStillGivesOneErrorAndStatusTwo) {
   fs::remove_all(dir);
 }
 
+TEST(CheckCli, UndampedRealisticLqrIsSaidUnstableAndZeroDampingIsNotNegative) {
+  const std::string text =
+      run_ok("check '" + kTest2 + "' --set preset=realistic --set vehicle.damping_N_s_m=0");
+  // The passive car without a damper: its modes are marginal, damping ratio 0 (not −0).
+  EXPECT_EQ(text.find("-0.000"), std::string::npos) << text;
+  EXPECT_TRUE(has_line(text, "    body mode            1.92 Hz undamped, 1.92 Hz damped, "
+                             "damping ratio 0.000"))
+      << text;
+  // The loop's wheel-like pole s with Re s > 0: said unstable in its line and a warning,
+  // with its doubling time ln 2 / Re s, and never "it rings".
+  const auto j = nlohmann::json::parse(
+      run_ok("check '" + kTest2 + "' --set preset=realistic --set vehicle.damping_N_s_m=0 --json"));
+  const auto& wheel = j.at("active").at("wheel");
+  const double re = wheel.at("eigenvalue_real_1_s").get<double>();
+  const double im = wheel.at("eigenvalue_imag_rad_s").get<double>();
+  ASSERT_GT(re, 0.0);
+  EXPECT_TRUE(wheel.at("grows").get<bool>());
+  EXPECT_DOUBLE_EQ(wheel.at("doubling_time_s").get<double>(), std::log(2.0) / re);
+  EXPECT_EQ(j.at("active").at("stable"), false);
+  EXPECT_EQ(j.at("active").at("growing_pole_count"), 1);
+  EXPECT_TRUE(j.at("active").at("body").at("doubling_time_s").is_null());
+  EXPECT_TRUE(has_line(text,
+                       fmt::format("    wheel-like mode      {:#.3g} Hz, UNSTABLE: it grows, "
+                                   "doubling in {:.2g} s (damping ratio {:.3f}, s = {:+.4g} + "
+                                   "{:.4g}i 1/s)",
+                                   std::hypot(re, im) / (2.0 * kPi), std::log(2.0) / re,
+                                   -re / std::hypot(re, im), re, im)))
+      << text;
+  EXPECT_TRUE(has_line(text,
+                       "  warning                The linearised active loop (lqr, charging "
+                       "side) is unstable: a wheel-like pole at 9.36 Hz grows (s = +3.73 ± "
+                       "58.7i 1/s, doubling in 0.19 s)."))
+      << text;
+  EXPECT_EQ(text.find("-0.063, below 0.1: it rings"), std::string::npos) << text;
+}
+
+TEST(CheckCli, PressuresPastALimitAreSaidAboveItNotNegativelyBelow) {
+  // A 0.001 m^2 spring under 290 kg: P0 = 1 + 290 · 9.81 / 0.001 / 1e5 = 29.45 bar abs,
+  // 21.45 bar over the spring's 8 bar and 19.45 bar over the valve's 10 bar supply.
+  const double p0 = 1.0 + 290.0 * 9.81 / 0.001 / 1e5;
+  const std::string tiny = run_ok("check '" + kTest2 +
+                                  "' --set preset=realistic --set air_spring.effective_area_m2=0.001");
+  EXPECT_EQ(tiny.find("bar below"), std::string::npos) << tiny;
+  EXPECT_TRUE(has_line(tiny, fmt::format("  pressure range         {:.2f} bar above the spring's "
+                                         "upper limit (8 bar), {:.2f} bar above its lower (1 bar)",
+                                         p0 - 8.0, p0 - 1.0)))
+      << tiny;
+  EXPECT_TRUE(has_line(tiny, fmt::format("  supply                 {:.2f} bar above the valve's "
+                                         "supply (10 bar)",
+                                         p0 - 10.0)))
+      << tiny;
+  // A 4 bar supply under the realistic car's 1 + 290 · 9.81 / 0.0075 / 1e5 = 4.79 bar abs:
+  // 0.79 bar above it, and the loop is described on the only side the valve can act on.
+  const double p1 = 1.0 + 290.0 * 9.81 / 0.0075 / 1e5;
+  const std::string low =
+      run_ok("check '" + kTest2 + "' --set preset=realistic --set valve.supply_pressure_bar=4");
+  EXPECT_TRUE(has_line(low, fmt::format("  supply                 {:.2f} bar above the valve's "
+                                        "supply (4 bar)",
+                                        p1 - 4.0)))
+      << low;
+  EXPECT_NE(low.find("lqr at 1000 Hz, venting side of the valve (the charging side cannot fill "
+                     "the spring: the supply 4.00 bar abs is at or below the static pressure "
+                     "4.79 bar abs)"),
+            std::string::npos)
+      << low;
+  EXPECT_EQ(low.find("charging side of the valve"), std::string::npos) << low;
+  const auto j = nlohmann::json::parse(run_ok(
+      "check '" + kTest2 + "' --set preset=realistic --set valve.supply_pressure_bar=4 --json"));
+  EXPECT_EQ(j.at("active").at("valve_side"), "venting");
+  EXPECT_NEAR(j.at("static").at("below_supply_bar").get<double>(), 4.0 - p1, 1e-12);
+}
+
 }  // namespace

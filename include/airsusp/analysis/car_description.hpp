@@ -19,7 +19,8 @@
 ///
 /// Active modes. The poles of the sampled closed loop F + g h of linearise_loop (the ones
 /// `airsusp margins` lists, s = ln z / T), on the less stable side of the valve (the charging
-/// side when both are alike). Of the oscillating and real poles (z ≠ 0), those whose
+/// side when both are alike; the venting side alone when the supply is at or below the static
+/// pressure, since the charging side cannot fill the spring there). Of the oscillating and real poles (z ≠ 0), those whose
 /// eigenvector moves the body at least as much as the wheel are body-like, the others
 /// wheel-like (|x1| against |x3|, both in metres); of each kind the one nearest in
 /// frequency (ratio) to the passive car's body or wheel mode is reported. The continuous
@@ -45,6 +46,16 @@ struct VibrationMode {
   std::complex<double> eigenvalue_1_s;  ///< λ with Im λ ≥ 0 [1/s]
   double body_share = 0.0;              ///< |v_x1| / (|v_x1| + |v_x3|) of its eigenvector
 };
+
+/// Below this damping ratio a mode grows (its pole has a positive real part): the numerical
+/// noise of a marginal pole (an undamped car's ±1e-17) is not counted.
+inline constexpr double kGrowingDampingRatio = -1e-9;
+
+/// True when the mode's pole lies in the right half-plane (|z| > 1 for a sampled loop).
+inline bool grows(const VibrationMode& m) { return m.damping_ratio < kGrowingDampingRatio; }
+
+/// The time a growing mode takes to double, ln 2 / Re λ [s]; 0 when it does not grow.
+double doubling_time_s(const VibrationMode& m);
 
 /// Body and wheel modes of the 2-DOF quarter car.
 struct QuarterCarModes {
@@ -73,9 +84,13 @@ struct ActiveLoopModes {
   std::string reason;      ///< why not, when not linearised
   std::string controller;  ///< the sampled law's name
   ValveSide side = ValveSide::kCharging;
+  /// Why the side was chosen when not by stability ("the charging side cannot fill ..."),
+  /// else empty.
+  std::string side_note;
   double sample_rate_Hz = 0.0;
   std::optional<VibrationMode> body, wheel;  ///< none: no pole of that kind
   int pole_count = 0;  ///< poles with Im s ≥ 0 and z ≠ 0 among which they were picked
+  int growing_pole_count = 0;  ///< of those, the ones that grow (Re s > 0, |z| > 1)
 };
 
 /// The air spring at rest and its distance to the limits of pressure.
