@@ -387,24 +387,25 @@ int main(int argc, char** argv) {
   std::string frequency_controllers;
   std::string frequency_method = "both";
   std::string frequency_out = "frequency";
-  airsusp::experiments::FrequencySpec frequency_spec;
   frequency->add_option("file", frequency_file, "Scenario file (YAML)")->required();
   frequency->add_option("--set", sets, "Override a key of every run: key.path=value (repeatable)")
       ->allow_extra_args(false);
   frequency->add_option("--controllers", frequency_controllers,
                         "Comma-separated controller.type values (default: the scenario's own)");
-  frequency->add_option("--f-min", frequency_spec.f_min_Hz, "Lowest frequency [Hz]")
+  // Numbers read as text: airsusp checks them and names the option, value and range.
+  airsusp::experiments::FrequencySpecText frequency_text;
+  frequency->add_option("--f-min", frequency_text.f_min_Hz, "Lowest frequency [Hz]")
       ->capture_default_str();
-  frequency->add_option("--f-max", frequency_spec.f_max_Hz, "Highest frequency [Hz]")
+  frequency->add_option("--f-max", frequency_text.f_max_Hz, "Highest frequency [Hz]")
       ->capture_default_str();
-  frequency->add_option("--points", frequency_spec.points, "Log-spaced frequencies, 2 to 2000")
+  frequency->add_option("--points", frequency_text.points, "Log-spaced frequencies, 2 to 2000")
       ->capture_default_str();
   frequency->add_option("--method", frequency_method, "linear, simulation or both")
       ->capture_default_str();
-  frequency->add_option("--amplitude-m", frequency_spec.amplitude_m,
+  frequency->add_option("--amplitude-m", frequency_text.amplitude_m,
                         "Road amplitude of the stepped sines [m]")
       ->capture_default_str();
-  frequency->add_option("--threads", frequency_spec.threads, "Worker threads; 0 = every core")
+  frequency->add_option("--threads", frequency_text.threads, "Worker threads; 0 = every core")
       ->capture_default_str();
   frequency->add_option("--out", frequency_out, "Output folder")->capture_default_str();
   frequency->add_flag("--no-figures", no_figures, "Skip the gnuplot figures");
@@ -479,12 +480,12 @@ int main(int argc, char** argv) {
       options.overrides = sets;
       std::stringstream list(frequency_controllers);
       for (std::string item; std::getline(list, item, ',');) options.controllers.push_back(item);
-      options.spec = frequency_spec;
       options.out_dir = frequency_out;
       options.figures = !no_figures;
       std::vector<airsusp::experiments::FrequencySystem> systems;
       try {
-        options.spec.method = airsusp::experiments::frequency_method_from(frequency_method);
+        options.spec = airsusp::experiments::parse_frequency_spec(
+            frequency_text, airsusp::experiments::frequency_method_from(frequency_method));
         if (frequency->count("--controllers") > 0 && options.controllers.empty()) {
           throw airsusp::experiments::FrequencyError(
               "--controllers: an empty list; give at least one of backstepping, "

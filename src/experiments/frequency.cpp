@@ -4,6 +4,9 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cctype>
+#include <charconv>
+#include <cstdlib>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -168,11 +171,20 @@ FrequencyMethod frequency_method_from(const std::string& name) {
 }
 
 void validate_frequency_spec(const FrequencySpec& spec) {
-  if (!(std::isfinite(spec.f_min_Hz) && spec.f_min_Hz > 0.0)) {
+  if (!std::isfinite(spec.f_min_Hz)) {
+    throw FrequencyError(fmt::format(
+        "--f-min: value {} Hz is not a finite number; accepted (0, inf) Hz", spec.f_min_Hz));
+  }
+  if (!(spec.f_min_Hz > 0.0)) {
     throw FrequencyError(
         fmt::format("--f-min: value {} Hz is not positive; accepted (0, inf) Hz", spec.f_min_Hz));
   }
-  if (!(std::isfinite(spec.f_max_Hz) && spec.f_max_Hz > spec.f_min_Hz)) {
+  if (!std::isfinite(spec.f_max_Hz)) {
+    throw FrequencyError(
+        fmt::format("--f-max: value {} Hz is not a finite number; accepted ({}, inf) Hz",
+                    spec.f_max_Hz, spec.f_min_Hz));
+  }
+  if (!(spec.f_max_Hz > spec.f_min_Hz)) {
     throw FrequencyError(fmt::format(
         "--f-max: value {} Hz is not above --f-min = {} Hz; accepted ({}, inf) Hz", spec.f_max_Hz,
         spec.f_min_Hz, spec.f_min_Hz));
@@ -181,7 +193,11 @@ void validate_frequency_spec(const FrequencySpec& spec) {
     throw FrequencyError(fmt::format("--points: value {} is out of range; accepted [{}, {}]",
                                      spec.points, kMinPoints, kMaxPoints));
   }
-  if (!(std::isfinite(spec.amplitude_m) && spec.amplitude_m > 0.0)) {
+  if (!std::isfinite(spec.amplitude_m)) {
+    throw FrequencyError(fmt::format(
+        "--amplitude-m: value {} m is not a finite number; accepted (0, inf) m", spec.amplitude_m));
+  }
+  if (!(spec.amplitude_m > 0.0)) {
     throw FrequencyError(fmt::format(
         "--amplitude-m: value {} m is not positive; accepted (0, inf) m", spec.amplitude_m));
   }
@@ -190,6 +206,125 @@ void validate_frequency_spec(const FrequencySpec& spec) {
         fmt::format("--threads: value {} is negative; accepted [0, inf), 0 = every core",
                     spec.threads));
   }
+}
+
+namespace {
+
+/// A number option's text read whole (strtod: "inf" and "nan" are read, and refused later
+/// as not finite); throws FrequencyError naming the option, value, unit and range.
+double number_option(const std::string& option, const std::string& text, const char* unit,
+                     const std::string& range) {
+  const char* begin = text.c_str();
+  char* end = nullptr;
+  const double v = text.empty() || std::isspace(static_cast<unsigned char>(text[0]))
+                       ? 0.0
+                       : std::strtod(begin, &end);
+  if (end == nullptr || end == begin || *end != '\0') {
+    throw FrequencyError(fmt::format("{}: value '{}' is not a number; accepted {} {}", option, text,
+                                     range, unit));
+  }
+  return v;
+}
+
+/// A whole-number option's text: digits with an optional sign, in [lo, hi] (hi < 0: no
+/// upper bound); throws FrequencyError "--points: value 1e9 is not a whole number in [2, 2000]".
+int whole_option(const std::string& option, const std::string& text, int lo, int hi,
+                 const std::string& range) {
+  long long v = 0;
+  const char* first = text.data() + (!text.empty() && text[0] == '+' ? 1 : 0);
+  const char* last = text.data() + text.size();
+  const auto [ptr, ec] = std::from_chars(first, last, v);
+  const bool whole = !text.empty() && ec != std::errc::invalid_argument && ptr == last;
+  if (!whole) {
+    throw FrequencyError(
+        fmt::format("{}: value {} is not a whole number in {}", option, text, range));
+  }
+  if (ec == std::errc::result_out_of_range || v < lo || (hi >= 0 && v > hi)) {
+    throw FrequencyError(
+        fmt::format("{}: value {} is out of range; accepted {}", option, text, range));
+  }
+  return static_cast<int>(v);
+}
+
+}  // namespace
+
+FrequencySpec parse_frequency_spec(const FrequencySpecText& text, FrequencyMethod method) {
+  FrequencySpec spec;
+  spec.method = method;
+  spec.f_min_Hz = number_option("--f-min", text.f_min_Hz, "Hz", "(0, inf)");
+  spec.f_max_Hz = number_option("--f-max", text.f_max_Hz, "Hz",
+                                std::isfinite(spec.f_min_Hz) && spec.f_min_Hz > 0.0
+                                    ? fmt::format("({}, inf)", spec.f_min_Hz)
+                                    : std::string("(--f-min, inf)"));
+  spec.points = whole_option("--points", text.points, kMinPoints, kMaxPoints,
+                             fmt::format("[{}, {}]", kMinPoints, kMaxPoints));
+  spec.amplitude_m = number_option("--amplitude-m", text.amplitude_m, "m", "(0, inf)");
+  spec.threads = whole_option("--threads", text.threads, 0, -1, "[0, inf), 0 = every core");
+  validate_frequency_spec(spec);
+  return spec;
+}
+
+const char* to_string(ResonanceEdge edge) {
+  switch (edge) {
+    case ResonanceEdge::kNone:
+      return "";
+    case ResonanceEdge::kGridLowerEnd:
+      return "grid_lower_end";
+    case ResonanceEdge::kGridUpperEnd:
+      return "grid_upper_end";
+    case ResonanceEdge::kSplit:
+      return "split";
+  }
+  return "";
+}
+
+namespace {
+
+/// The largest finite `score` among the grid points [first, last) (a band) and whether it is
+/// a peak: a lower finite score on each side on the whole grid.
+Resonance band_resonance(const std::vector<double>& f, const std::vector<double>& score,
+                         const std::vector<double>& gain, std::size_t first, std::size_t last) {
+  Resonance r;
+  std::size_t best = std::string::npos;
+  for (std::size_t i = first; i < last; ++i) {
+    if (!std::isfinite(score[i])) continue;
+    if (best == std::string::npos || score[i] > score[best]) best = i;
+  }
+  if (best == std::string::npos) return r;
+  r.any = true;
+  r.largest_at_Hz = f[best];
+  r.gain = gain[best];
+  r.band_lo_Hz = f[first];
+  r.band_hi_Hz = f[last - 1];
+  const auto lower = [&](std::size_t i) { return std::isfinite(score[i]) && score[i] < score[best]; };
+  if (best == 0) {
+    r.edge = ResonanceEdge::kGridLowerEnd;
+  } else if (best + 1 == f.size()) {
+    r.edge = ResonanceEdge::kGridUpperEnd;
+  } else if (!lower(best - 1) || !lower(best + 1)) {
+    r.edge = ResonanceEdge::kSplit;  // inside a band its neighbours are lower: the band's edge
+  }
+  r.found = r.edge == ResonanceEdge::kNone;
+  return r;
+}
+
+}  // namespace
+
+CurveResonances resonances_of(const FrequencyStudy& study, const FrequencyCurve& c) {
+  const std::vector<double>& f = study.frequency_Hz;
+  std::vector<double> body(f.size()), accel(f.size()), tyre(f.size());
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    const double omega = 2.0 * kPi * f[i];
+    accel[i] = std::abs(c.values[i].body_accel_m_s2_per_m);
+    body[i] = accel[i] / (omega * omega);
+    tyre[i] = std::abs(c.values[i].tyre_load_N_per_m);
+  }
+  const auto split = static_cast<std::size_t>(
+      std::lower_bound(f.begin(), f.end(), study.split_Hz) - f.begin());
+  CurveResonances r;
+  if (split > 0) r.body = band_resonance(f, body, accel, 0, split);
+  if (split < f.size()) r.wheel_hop = band_resonance(f, tyre, tyre, split, f.size());
+  return r;
 }
 
 std::vector<double> study_frequencies(const FrequencySpec& spec) {
@@ -375,17 +510,6 @@ std::string fixed(double v, int digits) {
 /// Significant digits for a table.
 std::string sig(double v) { return std::isfinite(v) ? fmt::format("{:.4g}", v) : "–"; }
 
-/// The index of the largest finite `score` with f inside [lo, hi), or npos.
-std::size_t peak_index(const std::vector<double>& f, const std::vector<double>& score, double lo,
-                       double hi) {
-  std::size_t best = std::string::npos;
-  for (std::size_t i = 0; i < f.size(); ++i) {
-    if (f[i] < lo || f[i] >= hi || !std::isfinite(score[i])) continue;
-    if (best == std::string::npos || score[i] > score[best]) best = i;
-  }
-  return best;
-}
-
 std::size_t index_of(const std::vector<double>& f, double hz) {
   for (std::size_t i = 0; i < f.size(); ++i) {
     if (std::fabs(f[i] - hz) <= 1e-12 * hz) return i;
@@ -393,21 +517,22 @@ std::size_t index_of(const std::vector<double>& f, double hz) {
   return std::string::npos;
 }
 
-struct Peaks {
-  std::size_t body = std::string::npos;   ///< of |X1| = |H_a| / ω², below the split
-  std::size_t wheel = std::string::npos;  ///< of |H_F|, above it
-};
-
-Peaks peaks_of(const FrequencyStudy& study, const FrequencyCurve& c) {
-  const std::vector<double>& f = study.frequency_Hz;
-  std::vector<double> body(f.size()), tyre(f.size());
-  for (std::size_t i = 0; i < f.size(); ++i) {
-    const double omega = 2.0 * kPi * f[i];
-    body[i] = std::abs(c.values[i].body_accel_m_s2_per_m) / (omega * omega);
-    tyre[i] = std::abs(c.values[i].tyre_load_N_per_m);
+/// The grid's text of a resonance for the tables: its frequency [Hz] when found, else where
+/// the band's largest value lies.
+std::string resonance_text(const Resonance& r) {
+  if (!r.any) return "–";
+  switch (r.edge) {
+    case ResonanceEdge::kNone:
+      return fixed(r.largest_at_Hz, 2);
+    case ResonanceEdge::kGridLowerEnd:
+      return fmt::format("≤ {:.2f} (at the grid's lower end)", r.largest_at_Hz);
+    case ResonanceEdge::kGridUpperEnd:
+      return fmt::format("≥ {:.2f} (at the grid's upper end)", r.largest_at_Hz);
+    case ResonanceEdge::kSplit:
+      break;
   }
-  return {peak_index(f, body, 0.0, study.split_Hz),
-          peak_index(f, tyre, study.split_Hz, std::numeric_limits<double>::infinity())};
+  return fmt::format("no peak inside {:.2f}–{:.2f} Hz (largest at {:.2f})", r.band_lo_Hz,
+                     r.band_hi_Hz, r.largest_at_Hz);
 }
 
 std::string frequency_csv(const FrequencyStudy& study) {
@@ -441,15 +566,10 @@ std::vector<io::ReportTable> frequency_tables(const FrequencyStudy& study) {
   peaks.header = {"system", "method", "body [Hz]", "body accel. gain there [(m/s²)/m]",
                   "wheel hop [Hz]", "tyre load gain there [N/m]"};
   for (const FrequencyCurve& c : study.curves) {
-    const Peaks p = peaks_of(study, c);
-    const auto at = [&](std::size_t i) {
-      return i == std::string::npos ? kNaN : study.frequency_Hz[i];
-    };
-    const auto value = [&](std::size_t i, const Quantity& q) {
-      return i == std::string::npos ? kNaN : std::abs(c.values[i].*q.value);
-    };
-    peaks.rows.push_back({c.system, c.method, fixed(at(p.body), 2), sig(value(p.body, kQuantities[0])),
-                          fixed(at(p.wheel), 2), sig(value(p.wheel, kQuantities[2]))});
+    const CurveResonances r = resonances_of(study, c);
+    const auto gain = [](const Resonance& x) { return x.any ? sig(x.gain) : sig(kNaN); };
+    peaks.rows.push_back({c.system, c.method, resonance_text(r.body), gain(r.body),
+                          resonance_text(r.wheel_hop), gain(r.wheel_hop)});
   }
   tables.push_back(std::move(peaks));
   std::vector<double> at;

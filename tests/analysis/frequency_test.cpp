@@ -196,5 +196,94 @@ TEST(FrequencySpecValidation, RefusesEachBadOptionNamingItsRange) {
   EXPECT_EQ(frequency_method_from("linear"), FrequencyMethod::kLinear);
 }
 
+TEST(FrequencySpecParsing, RefusesNonWholeAndNonFiniteNumbersNamingOptionAndRange) {
+  const auto refused = [](FrequencySpecText text, const std::string& expected) {
+    try {
+      parse_frequency_spec(text);
+      ADD_FAILURE() << "accepted: " << expected;
+    } catch (const FrequencyError& e) {
+      EXPECT_EQ(std::string(e.what()), expected);
+    }
+  };
+  FrequencySpecText t;
+  t.points = "1e9";
+  refused(t, "--points: value 1e9 is not a whole number in [2, 2000]");
+  t.points = "2.5";
+  refused(t, "--points: value 2.5 is not a whole number in [2, 2000]");
+  t.points = "";
+  refused(t, "--points: value  is not a whole number in [2, 2000]");
+  t = {};
+  t.f_max_Hz = "inf";
+  refused(t, "--f-max: value inf Hz is not a finite number; accepted (0.5, inf) Hz");
+  t.f_max_Hz = "nan";
+  refused(t, "--f-max: value nan Hz is not a finite number; accepted (0.5, inf) Hz");
+  t = {};
+  t.f_min_Hz = "-inf";
+  refused(t, "--f-min: value -inf Hz is not a finite number; accepted (0, inf) Hz");
+  t.f_min_Hz = "1Hz";
+  refused(t, "--f-min: value '1Hz' is not a number; accepted (0, inf) Hz");
+  t = {};
+  t.amplitude_m = "nan";
+  refused(t, "--amplitude-m: value nan m is not a finite number; accepted (0, inf) m");
+  t = {};
+  t.threads = "-2";
+  refused(t, "--threads: value -2 is out of range; accepted [0, inf), 0 = every core");
+  // Good text reads exactly, the method passed through.
+  t = {"0.25", "30", "+7", "2e-3", "3"};
+  const FrequencySpec s = parse_frequency_spec(t, FrequencyMethod::kLinear);
+  EXPECT_EQ(s.f_min_Hz, 0.25);
+  EXPECT_EQ(s.f_max_Hz, 30.0);
+  EXPECT_EQ(s.points, 7);
+  EXPECT_EQ(s.amplitude_m, 2e-3);
+  EXPECT_EQ(s.threads, 3);
+  EXPECT_EQ(s.method, FrequencyMethod::kLinear);
+}
+
+TEST(FrequencyResonances, LargestValueAtTheGridsEndIsNotAResonanceFound) {
+  const sim::Scenario scenario = io::load_scenario_file(kTest2);
+  const auto systems = frequency_systems(scenario, {});
+  // The independent answer: on the same grid, the largest |X1| = |H_a|/ω² of the closed form
+  // below the split, and the largest |H_F| from it on.
+  const auto expected = [](const FrequencyStudy& study, bool body) {
+    double best = -1.0, at = 0.0;
+    for (double f : study.frequency_Hz) {
+      if ((f < study.split_Hz) != body) continue;
+      const auto h = closed_form(290.0, 59.0, 16812.0, 1000.0, 190000.0, f);
+      const double w = 2.0 * kPi * f;
+      const double v = body ? std::abs(h.body_accel_m_s2_per_m) / (w * w)
+                            : std::abs(h.tyre_load_N_per_m);
+      if (v > best) {
+        best = v;
+        at = f;
+      }
+    }
+    return at;
+  };
+  FrequencySpec spec;
+  spec.method = FrequencyMethod::kLinear;
+  const FrequencyStudy full = run_frequency_study("t", systems, spec);
+  const CurveResonances inside = resonances_of(full, full.curves.front());
+  EXPECT_TRUE(inside.body.found);
+  EXPECT_EQ(inside.body.edge, ResonanceEdge::kNone);
+  EXPECT_DOUBLE_EQ(inside.body.largest_at_Hz, expected(full, true));
+  EXPECT_GT(inside.body.largest_at_Hz, full.frequency_Hz.front());
+  EXPECT_TRUE(inside.wheel_hop.found);
+  EXPECT_DOUBLE_EQ(inside.wheel_hop.largest_at_Hz, expected(full, false));
+  // From 1.2 Hz, past the body peak, to 6 Hz, short of the wheel hop: the largest values lie
+  // at the grid's ends, and neither is a resonance found.
+  spec.f_min_Hz = 1.2;
+  spec.f_max_Hz = 6.0;
+  const FrequencyStudy cut = run_frequency_study("t", systems, spec);
+  const CurveResonances ends = resonances_of(cut, cut.curves.front());
+  EXPECT_FALSE(ends.body.found);
+  EXPECT_EQ(ends.body.edge, ResonanceEdge::kGridLowerEnd);
+  EXPECT_DOUBLE_EQ(ends.body.largest_at_Hz, 1.2);
+  EXPECT_DOUBLE_EQ(ends.body.largest_at_Hz, expected(cut, true));
+  EXPECT_FALSE(ends.wheel_hop.found);
+  EXPECT_EQ(ends.wheel_hop.edge, ResonanceEdge::kGridUpperEnd);
+  EXPECT_DOUBLE_EQ(ends.wheel_hop.largest_at_Hz, 6.0);
+  EXPECT_STREQ(to_string(ends.wheel_hop.edge), "grid_upper_end");
+}
+
 }  // namespace
 }  // namespace airsusp::experiments

@@ -60,6 +60,50 @@ TEST_F(FrequencyCli, BadOptionsAreRefusedWithNothingWritten) {
   expect_refused("--set vehicle.sprung_mass_kg=-1", "vehicle.sprung_mass_kg");
 }
 
+TEST_F(FrequencyCli, NonWholeAndNonFiniteNumbersGetTheirOptionAndRangeNotCli11s) {
+  expect_refused("--points 1e9", "--points: value 1e9 is not a whole number in [2, 2000]");
+  expect_refused("--points 2.5", "--points: value 2.5 is not a whole number in [2, 2000]");
+  expect_refused("--points 99999999999",
+                 "--points: value 99999999999 is out of range; accepted [2, 2000]");
+  expect_refused("--threads 1.5",
+                 "--threads: value 1.5 is not a whole number in [0, inf), 0 = every core");
+  expect_refused("--f-max inf",
+                 "--f-max: value inf Hz is not a finite number; accepted (0.5, inf) Hz");
+  expect_refused("--f-max nan",
+                 "--f-max: value nan Hz is not a finite number; accepted (0.5, inf) Hz");
+  expect_refused("--f-min nan", "--f-min: value nan Hz is not a finite number; accepted (0, inf) Hz");
+  expect_refused("--f-min abc", "--f-min: value 'abc' is not a number; accepted (0, inf) Hz");
+  expect_refused("--amplitude-m inf",
+                 "--amplitude-m: value inf m is not a finite number; accepted (0, inf) m");
+}
+
+TEST_F(FrequencyCli, BodyPeakAtTheGridsLowerEndIsNotPrintedAsAResonance) {
+  // Skyhook's body displacement falls from the grid's first point on: its largest value on
+  // the grid is at f_min = 0.5 Hz, a bound, not a resonance; the passive car peaks inside.
+  const Outcome o = cli("frequency '" + kTest2 +
+                            "' --set preset=realistic --controllers skyhook --method linear "
+                            "--no-figures --out out",
+                        dir_);
+  ASSERT_EQ(o.status, 0) << o.output;
+  const std::string md = slurp(dir_ / "out" / "frequency.md");
+  EXPECT_NE(md.find("| skyhook | linear | ≤ 0.50 (at the grid's lower end) |"), std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| passive | linear | 1.17 |"), std::string::npos) << md;
+  EXPECT_NE(o.output.find("| skyhook | linear | ≤ 0.50 (at the grid's lower end) |"),
+            std::string::npos)
+      << o.output;
+  // A grid starting at 1.2 Hz, past the passive body peak: its largest body displacement is
+  // the grid's first point too.
+  const Outcome high = cli("frequency '" + kTest2 +
+                               "' --method linear --f-min 1.2 --no-figures -q --out high",
+                           dir_);
+  ASSERT_EQ(high.status, 0) << high.output;
+  EXPECT_NE(slurp(dir_ / "high" / "frequency.md")
+                .find("| passive | linear | ≤ 1.20 (at the grid's lower end) |"),
+            std::string::npos)
+      << slurp(dir_ / "high" / "frequency.md");
+}
+
 TEST_F(FrequencyCli, LinearRunWritesTableAndPageWithTheSameBytesTwice) {
   const std::string args = "frequency '" + kTest2 +
                            "' --method linear --points 5 --no-figures -q --out ";

@@ -56,8 +56,24 @@ struct FrequencySpec {
   int threads = 0;              ///< 0: every core
 };
 
-/// Checks the ranges above; throws FrequencyError naming the option, value, range and unit.
+/// Checks the ranges above; throws FrequencyError naming the option, value, range and unit
+/// (a NaN or infinite frequency or amplitude "is not a finite number").
 void validate_frequency_spec(const FrequencySpec& spec);
+
+/// The numeric options of `airsusp frequency` as typed on the command line.
+struct FrequencySpecText {
+  std::string f_min_Hz = "0.5";
+  std::string f_max_Hz = "20";
+  std::string points = "40";
+  std::string amplitude_m = "0.001";
+  std::string threads = "0";
+};
+
+/// Reads the options' text into a spec (method left as given) and validates it; throws
+/// FrequencyError: "--points: value 1e9 is not a whole number in [2, 2000]",
+/// "--f-min: value abc Hz is not a number; accepted (0, inf) Hz", or validate_frequency_spec's.
+FrequencySpec parse_frequency_spec(const FrequencySpecText& text,
+                                   FrequencyMethod method = FrequencyMethod::kBoth);
 
 /// The frequencies of a study (see above).
 std::vector<double> study_frequencies(const FrequencySpec& spec);
@@ -92,6 +108,29 @@ struct FrequencyStudy {
   double seconds = 0.0;   ///< wall time of the runs
   int threads = 1;
 };
+
+/// A resonance looked for in one band of the grid: the largest value of a quantity there, and
+/// whether it is a peak. It is one (`found`) when a grid point on each side of it is lower;
+/// the largest value at the grid's first or last point, or at the band's edge next to the
+/// other band with a higher point beyond, is not a resonance found: `edge` says where it lies.
+enum class ResonanceEdge { kNone, kGridLowerEnd, kGridUpperEnd, kSplit };
+const char* to_string(ResonanceEdge edge);  ///< "", "grid_lower_end", "grid_upper_end", "split"
+
+struct Resonance {
+  bool found = false;
+  bool any = false;                  ///< false: no finite value in the band
+  double largest_at_Hz = 0.0;        ///< where the band's largest value lies (found or not)
+  double gain = 0.0;                 ///< the reported quantity's gain there
+  ResonanceEdge edge = ResonanceEdge::kNone;  ///< where it lies when not found
+  double band_lo_Hz = 0.0, band_hi_Hz = 0.0;  ///< the band's first and last grid points
+};
+
+/// The body resonance (the largest body displacement |H_a|/ω² below split_Hz, gain of the
+/// body acceleration) and the wheel hop (the largest |H_F| from split_Hz on, its gain).
+struct CurveResonances {
+  Resonance body, wheel_hop;
+};
+CurveResonances resonances_of(const FrequencyStudy& study, const FrequencyCurve& curve);
 
 /// Called after each simulated run with (done, total).
 using FrequencyProgressFn = std::function<void(int done, int total)>;
