@@ -177,8 +177,11 @@ def frequency(
         A dict: ``frequency_Hz`` (numpy array); ``curves`` by "<system>/<method>" (e.g.
         "passive/linear", "lqr/simulation"), each a dict of numpy arrays
         ``body_accel_gain`` [(m/s²)/m], ``travel_gain`` [m/m], ``tyre_load_gain`` [N/m] and
-        their ``*_phase_deg``, and ``status`` per frequency; ``notes``: curves left out
-        and why.
+        their ``*_phase_deg``, ``status`` per frequency, and ``body_resonance`` and
+        ``wheel_hop``: dicts with ``frequency_Hz`` (None unless a peak lies inside the grid),
+        ``found``, ``largest_at_Hz``, ``gain`` and ``edge`` ("grid_lower_end",
+        "grid_upper_end" or "split" when not found); ``split_Hz``: the frequency between
+        the two bands; ``notes``: curves left out and why.
 
     Raises:
         ValueError: a bad scenario, option or controller name.
@@ -188,11 +191,20 @@ def frequency(
         list(controllers or []),
         float(f_min),
         float(f_max),
-        int(points),
+        _whole("--points", points, "[2, 2000]"),
         method,
         float(amplitude_m),
-        int(threads),
+        _whole("--threads", threads, "[0, inf), 0 = every core"),
     )
+
+
+def _whole(option: str, value: Any, accepted: str) -> int:
+    """A whole-number option as int, refused as the command line refuses it (2.5 is not 2)."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not (
+        isinstance(value, int) or float(value).is_integer()
+    ):
+        raise ValueError(f"{option}: value {value} is not a whole number in {accepted}")
+    return int(value)
 
 
 def psd(

@@ -54,6 +54,19 @@ py::dict curve_dict(const experiments::FrequencyCurve& c) {
   return d;
 }
 
+/// A resonance: its frequency [Hz] only when found inside the grid, else None, with where the
+/// band's largest value lies and, when not found, which edge it sits on.
+py::dict resonance_dict(const experiments::Resonance& r) {
+  py::dict d;
+  d["found"] = r.found;
+  d["frequency_Hz"] = r.found ? py::object(py::float_(r.largest_at_Hz)) : py::object(py::none());
+  d["largest_at_Hz"] = r.any ? py::object(py::float_(r.largest_at_Hz)) : py::object(py::none());
+  d["gain"] = r.any ? py::object(py::float_(r.gain)) : py::object(py::none());
+  d["edge"] = r.found || !r.any ? py::object(py::none())
+                                : py::object(py::str(experiments::to_string(r.edge)));
+  return d;
+}
+
 }  // namespace
 
 void bind_frequency(py::module_& m) {
@@ -91,11 +104,18 @@ void bind_frequency(py::module_& m) {
           study = experiments::run_frequency_study(loaded.scenario.name, systems, spec);
         }
         py::dict curves;
-        for (const auto& c : study.curves) curves[py::str(c.system + "/" + c.method)] = curve_dict(c);
+        for (const auto& c : study.curves) {
+          py::dict curve = curve_dict(c);
+          const experiments::CurveResonances r = experiments::resonances_of(study, c);
+          curve["body_resonance"] = resonance_dict(r.body);
+          curve["wheel_hop"] = resonance_dict(r.wheel_hop);
+          curves[py::str(c.system + "/" + c.method)] = curve;
+        }
         py::dict out;
         out["frequency_Hz"] = array_of(study.frequency_Hz);
         out["curves"] = curves;
         out["notes"] = study.notes;
+        out["split_Hz"] = study.split_Hz;
         return out;
       },
       py::arg("scenario"), py::arg("controllers"), py::arg("f_min"), py::arg("f_max"),

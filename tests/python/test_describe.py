@@ -54,3 +54,18 @@ def test_describe_bad_scenario_raises_the_check_message():
     with pytest.raises(ValueError) as raised:
         airsusp.describe(airsusp.load_scenario(str(TEST2), {"vehicle.sprung_mass_kg": -1}))
     assert str(raised.value) == message
+
+
+def test_undamped_realistic_lqr_grows_and_a_low_supply_is_vented():
+    d = airsusp.describe(
+        airsusp.load_scenario(str(TEST2), {"preset": "realistic", "vehicle.damping_N_s_m": 0})
+    )
+    wheel = d["active"]["wheel"]
+    assert wheel["grows"] is True and d["active"]["stable"] is False
+    assert wheel["doubling_time_s"] == pytest.approx(math.log(2) / wheel["eigenvalue_real_1_s"])
+    assert any("is unstable: a wheel-like pole" in w for w in d["warnings"])
+    low = airsusp.describe(
+        airsusp.load_scenario(str(TEST2), {"preset": "realistic", "valve.supply_pressure_bar": 4})
+    )
+    assert low["active"]["valve_side"] == "venting"
+    assert "cannot fill the spring" in low["active"]["valve_side_note"]

@@ -62,3 +62,27 @@ def test_psd_of_a_run_and_of_samples_keeps_the_variance():
     assert q["frequency_Hz"][1] == pytest.approx(1000.0 / 1024)
     with pytest.raises(ValueError, match="column"):
         airsusp.psd(r)
+
+
+def test_a_peak_at_the_grids_end_is_none_not_a_resonance():
+    # Skyhook on the realistic car: its body displacement is largest at the grid's first
+    # point, a bound rather than a resonance; the passive car peaks inside the grid.
+    scenario = airsusp.load_scenario(SCENARIO, {"preset": "realistic"})
+    out = airsusp.frequency(scenario, controllers=["skyhook"], method="linear")
+    f = out["frequency_Hz"]
+    sky = out["curves"]["skyhook/linear"]["body_resonance"]
+    assert sky["found"] is False and sky["frequency_Hz"] is None
+    assert sky["edge"] == "grid_lower_end" and sky["largest_at_Hz"] == f[0] == 0.5
+    body = out["curves"]["passive/linear"]["body_resonance"]
+    below = f < out["split_Hz"]
+    x1 = out["curves"]["passive/linear"]["body_accel_gain"] / (2 * math.pi * f) ** 2
+    i = int(np.argmax(np.where(below, x1, -1.0)))
+    assert 0 < i and body["found"] is True and body["edge"] is None
+    assert body["frequency_Hz"] == f[i]
+
+
+def test_non_whole_points_are_refused_not_truncated():
+    with pytest.raises(ValueError, match=r"--points: value 2.5 is not a whole number in \[2, 2000\]"):
+        airsusp.frequency(SCENARIO, points=2.5, method="linear")
+    with pytest.raises(ValueError, match="--f-max: value inf Hz is not a finite number"):
+        airsusp.frequency(SCENARIO, f_max=math.inf, method="linear")
