@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <chrono>
 #include <cmath>
+#include <iterator>
 #include <limits>
 #include <mutex>
 #include <numbers>
@@ -550,7 +551,7 @@ std::string frequency_csv(const FrequencyStudy& study) {
         const std::complex<double> h = c.values[i].*q.value;
         out += fmt::format(",{},{}", number(std::abs(h)), number(phase_deg(h)));
       }
-      out += "," + csv_field(c.status[i]) + "\n";
+      fmt::format_to(std::back_inserter(out), ",{}\n", csv_field(c.status[i]));
     }
   }
   return out;

@@ -36,7 +36,10 @@ fs::path fresh_folder(const std::string& name) {
   return dir;
 }
 
-void write(const fs::path& file, const std::string& text) { std::ofstream(file) << text; }
+void write(const fs::path& file, const std::string& text) {
+  fs::create_directories(file.parent_path());
+  std::ofstream(file) << text;
+}
 
 /// The loaded car of the acceptance: realistic preset, 450 kg, ISO 8608 class C at 80 km/h.
 constexpr const char* kHeavyCar =
@@ -187,14 +190,15 @@ TEST(CompareCli, ImprovementsAreRecomputedFromSummaryJsonAndPassiveRunsOncePerFi
 }
 
 TEST(CompareCli, SameInputWritesTheSameBytes) {
+  // The same command (its line is in the outputs) in two folders.
   const fs::path dir = fresh_folder("bytes");
-  write(dir / "my.yaml", kHeavyCar);
-  const auto a = cli("compare my.yaml --controllers lqr --no-figures --out a", dir);
-  const auto b = cli("compare my.yaml --controllers lqr --no-figures --out b", dir);
+  for (const char* run : {"a", "b"}) write(dir / run / "my.yaml", kHeavyCar);
+  const auto a = cli("compare my.yaml --controllers lqr --no-figures --out out", dir / "a");
+  const auto b = cli("compare my.yaml --controllers lqr --no-figures --out out", dir / "b");
   ASSERT_EQ(a.status, 0) << a.output;
   ASSERT_EQ(b.status, 0) << b.output;
   for (const char* file : {"compare.md", "compare.csv", "summary.json", "index.html"}) {
-    EXPECT_EQ(slurp(dir / "a" / file), slurp(dir / "b" / file)) << file;
+    EXPECT_EQ(slurp(dir / "a" / "out" / file), slurp(dir / "b" / "out" / file)) << file;
   }
   // The table is printed too.
   EXPECT_NE(a.output.find("| heavy_c80 | lqr | ok |"), std::string::npos) << a.output;

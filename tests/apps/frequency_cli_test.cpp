@@ -105,12 +105,17 @@ TEST_F(FrequencyCli, BodyPeakAtTheGridsLowerEndIsNotPrintedAsAResonance) {
 }
 
 TEST_F(FrequencyCli, LinearRunWritesTableAndPageWithTheSameBytesTwice) {
-  const std::string args = "frequency '" + kTest2 +
-                           "' --method linear --points 5 --no-figures -q --out ";
-  const Outcome a = cli(args + "a", dir_);
+  // The same command (its line is in the outputs) in two folders, writing a/ and b/.
+  const std::string args =
+      "frequency '" + kTest2 + "' --method linear --points 5 --no-figures -q --out out";
+  fs::create_directories(dir_ / "one");
+  fs::create_directories(dir_ / "two");
+  const Outcome a = cli(args, dir_ / "one");
   ASSERT_EQ(a.status, 0) << a.output;
-  const Outcome b = cli(args + "b", dir_);
+  const Outcome b = cli(args, dir_ / "two");
   ASSERT_EQ(b.status, 0) << b.output;
+  fs::rename(dir_ / "one" / "out", dir_ / "a");
+  fs::rename(dir_ / "two" / "out", dir_ / "b");
   for (const char* file : {"frequency.csv", "frequency.md", "index.html"}) {
     ASSERT_TRUE(fs::exists(dir_ / "a" / file)) << file;
     EXPECT_EQ(slurp(dir_ / "a" / file), slurp(dir_ / "b" / file)) << file;
