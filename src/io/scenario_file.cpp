@@ -1726,7 +1726,8 @@ std::string design_fingerprint(const Scenario& design) {
 std::string design_differences_yaml(const Scenario& plant, const Scenario& design) {
   const Section<Scenario> schema = scenario_schema();
   std::string out;
-  for (const auto& [name, keys] : design_keys()) {
+  for (const auto& [section_name, keys] : design_keys()) {
+    const std::string& name = section_name;  // a structured binding cannot be captured (Clang 14)
     const auto section = std::find_if(schema.children.begin(), schema.children.end(),
                                       [&](const auto& c) { return c.key == name; });
     std::string lines;
