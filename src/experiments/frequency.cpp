@@ -1,4 +1,5 @@
 #include "airsusp/experiments/frequency.hpp"
+#include "airsusp/experiments/worker_threads.hpp"
 
 #include <fmt/format.h>
 
@@ -399,8 +400,8 @@ FrequencyStudy run_frequency_study(const std::string& title,
       }
     };
     study.threads = thread_count(spec.threads, total);
-    std::vector<std::thread> pool;
-    for (int i = 1; i < study.threads; ++i) pool.emplace_back(work);
+    std::vector<std::thread> pool = start_worker_threads(study.threads - 1, work);
+    study.threads = static_cast<int>(pool.size()) + 1;
     work();
     for (auto& t : pool) t.join();
   }

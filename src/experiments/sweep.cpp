@@ -1,4 +1,5 @@
 #include "airsusp/experiments/sweep.hpp"
+#include "airsusp/experiments/worker_threads.hpp"
 
 #include <fmt/format.h>
 #include <unistd.h>
@@ -864,8 +865,7 @@ void validate_sweep_runs(const SweepPlan& plan, RunRange range, int threads) {
       }
     }
   };
-  std::vector<std::thread> pool;
-  for (int i = 1; i < n; ++i) pool.emplace_back(work);
+  std::vector<std::thread> pool = start_worker_threads(n - 1, work);
   work();
   for (auto& t : pool) t.join();
   if (failure) std::rethrow_exception(failure);
@@ -928,9 +928,13 @@ SweepStats run_sweep(const SweepPlan& plan, RunRange range, const SweepOptions& 
     }
   };
 
-  std::vector<std::thread> pool;
-  pool.reserve(static_cast<std::size_t>(stats.threads));
-  for (int i = 0; i < stats.threads; ++i) pool.emplace_back(worker);
+  std::vector<std::thread> pool = start_worker_threads(stats.threads, worker);
+  if (pool.empty()) {
+    throw SweepError(fmt::format("--threads {}: the system would not start a single worker "
+                                 "thread",
+                                 stats.threads));
+  }
+  stats.threads = static_cast<int>(pool.size());
   auto halt = [&] {
     {
       std::lock_guard lock(mutex);

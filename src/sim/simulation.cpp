@@ -16,6 +16,11 @@
 
 namespace airsusp::sim {
 
+namespace {
+/// The most trace rows a run reserves before it starts (see Runner::run).
+constexpr double kReservedTraceRows = 262144.0;
+}  // namespace
+
 using physics::ActiveState;
 using physics::kBodyPosition;
 using physics::kBodyVelocity;
@@ -433,8 +438,12 @@ class Runner {
   RunResult run() {
     const double duration = setup_.duration_s;
     const double rate = setup_.sample_rate_Hz;
+    // The trace's rows up front, but not beyond kReservedTraceRows: a long run at a high
+    // rate grows its trace as it goes instead of asking for terabytes before its first step
+    // (1e6 s at 1 MHz was 10^12 rows reserved, an abort).
     const auto samples = static_cast<long>(std::floor(duration * rate + 1e-9)) + 1;
-    result_.trace.reserve(static_cast<std::size_t>(samples) + 1);
+    const double rows = std::floor(duration * rate + 1e-9) + 2.0;
+    result_.trace.reserve(static_cast<std::size_t>(std::min(rows, kReservedTraceRows)));
     const std::vector<double> breakpoints = input_breakpoints(setup_);
 
     std::vector<double> y(static_cast<std::size_t>(system_->size()), 0.0);

@@ -4,15 +4,18 @@
 
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
 
 #include "../support/cli_runner.hpp"
+#include "airsusp/io/provenance.hpp"
 
 namespace {
 
@@ -172,6 +175,40 @@ TEST_F(SweepCli, HelpShowsTheSyntaxAndExamples) {
     EXPECT_NE(o.output.find(part), std::string::npos) << part;
   }
   EXPECT_EQ(cli("sweep-merge --help", dir_).status, 0);
+}
+
+// `--threads` beyond what the system lets the command start ended in std::terminate: the
+// sweep now runs on the threads it could start and writes the same table. The limit is a
+// process limit (ulimit -u) of an unprivileged user, which root does not have.
+TEST_F(SweepCli, MoreThreadsThanTheSystemStartsRunOnFewerAndWriteTheSameTable) {
+  if (::geteuid() != 0 || !fs::exists("/usr/bin/setpriv")) {
+    GTEST_SKIP() << "needs root and setpriv to run the sweep as a user with a process limit";
+  }
+  const std::string sweep = "sweep '" + std::string(AIRSUSP_SOURCE_DIR) +
+                            "/scenarios/test2_bump_5cm.yaml' --set systems=active "
+                            "--set duration_s=0.2 --vary vehicle.damping_N_s_m=400:2800:300 "
+                            "--no-figures -q";
+  const std::string as_nobody = "setpriv --reuid=nobody --regid=nogroup --clear-groups ";
+  const std::string reach = as_nobody + "test -x '" + std::string(AIRSUSP_CLI) + "' -a -r '" +
+                            std::string(AIRSUSP_SOURCE_DIR) + "/scenarios/test2_bump_5cm.yaml'";
+  if (std::system(reach.c_str()) != 0) GTEST_SKIP() << "nobody cannot reach the build";
+  ASSERT_EQ(cli(sweep + " --threads 2 --out two", dir_).status, 0);
+  fs::permissions(dir_, fs::perms::all);
+  const std::string limited = "cd '" + dir_.string() + "' && ulimit -u 12 && '" +
+                              std::string(AIRSUSP_CLI) + "' " + sweep +
+                              " --threads 200 --out many 2>&1";
+  const std::string command = as_nobody + "bash -c " + airsusp::io::shell_quoted(limited);
+  FILE* pipe = ::popen(command.c_str(), "r");
+  ASSERT_NE(pipe, nullptr);
+  std::string output;
+  char buffer[4096];
+  for (std::size_t n = 0; (n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0;) {
+    output.append(buffer, n);
+  }
+  const int status = ::pclose(pipe);
+  ASSERT_TRUE(WIFEXITED(status)) << "killed by a signal: " << output;
+  ASSERT_EQ(WEXITSTATUS(status), 0) << output;
+  EXPECT_EQ(slurp(dir_ / "many" / "sweep.csv"), slurp(dir_ / "two" / "sweep.csv"));
 }
 
 }  // namespace

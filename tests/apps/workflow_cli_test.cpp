@@ -208,4 +208,21 @@ TEST_F(Workflow, AnOutputFolderThatCannotBeOneIsRefusedBeforeAnythingRuns) {
   EXPECT_FALSE(fs::exists(dir_ / "runs"));
 }
 
+// 1e6 s at 1 MHz reserved 10^12 trace rows before the first step (an abort, std::bad_alloc):
+// the trace now grows as the run goes, and the run ends at its wall-time budget with a reason.
+TEST_F(Workflow, AHugeTraceIsGrownNotReservedUpFront) {
+  const Outcome o = cli(std::string("run '") + AIRSUSP_SOURCE_DIR +
+                            "/scenarios/test2_bump_5cm.yaml' --set duration_s=1e6 "
+                            "--set output.sample_rate_Hz=1e6 --set solver.max_wall_time_s=0.3 "
+                            "--set systems=passive --out big --no-figures -q",
+                        dir_);
+  EXPECT_EQ(o.status, 1) << o.output;  // a run that did not end as expected, not a crash
+  const auto run = summary("big")["test2_bump_5cm/passive"];
+  EXPECT_EQ(run["status"], "solver_failure");
+  EXPECT_NE(run["reason"].get<std::string>().find("wall-time budget of 0.3 s exhausted"),
+            std::string::npos)
+      << run["reason"];
+  EXPECT_GT(run["t_end_s"].get<double>(), 0.0);
+}
+
 }  // namespace
