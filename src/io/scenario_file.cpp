@@ -3,10 +3,15 @@
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <functional>
 #include <iterator>
@@ -1869,6 +1874,61 @@ Scenario read_scenario(YAML::Node root, YAML::Node design_root, const std::strin
 
 }  // namespace
 
+namespace {
+
+/// The largest scenario file read [bytes].
+constexpr std::size_t kMaxScenarioBytes = std::size_t{16} << 20;
+
+/// The bytes of a scenario file: a regular file, or a pipe or FIFO (`<(airsusp defaults)`),
+/// never a folder or a device, and at most kMaxScenarioBytes. A FIFO without a writer reads
+/// as empty rather than waiting for one.
+std::string read_scenario_bytes(const std::filesystem::path& path) {
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (!std::filesystem::exists(status)) {
+    throw ScenarioError(fmt::format("{}: cannot read the scenario file: no such file",
+                                    path.string()));
+  }
+  if (std::filesystem::is_directory(status)) {
+    throw ScenarioError(fmt::format("{}: is a folder, not a scenario file", path.string()));
+  }
+  if (!std::filesystem::is_regular_file(status) && !std::filesystem::is_fifo(status)) {
+    throw ScenarioError(fmt::format("{}: is not a regular file (a device or socket), not a "
+                                    "scenario file",
+                                    path.string()));
+  }
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) {
+    throw ScenarioError(fmt::format("{}: cannot read the scenario file: {}", path.string(),
+                                    std::strerror(errno)));
+  }
+  // Blocking reads from here on: a pipe's writer is waited for, a FIFO without one is EOF.
+  ::fcntl(fd, F_SETFL, ::fcntl(fd, F_GETFL) & ~O_NONBLOCK);
+  std::string text;
+  char buffer[65536];
+  for (;;) {
+    const ssize_t n = ::read(fd, buffer, sizeof buffer);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) {
+      const int error = errno;
+      ::close(fd);
+      throw ScenarioError(fmt::format("{}: cannot read the scenario file: {}", path.string(),
+                                      std::strerror(error)));
+    }
+    if (n == 0) break;
+    text.append(buffer, static_cast<std::size_t>(n));
+    if (text.size() > kMaxScenarioBytes) {
+      ::close(fd);
+      throw ScenarioError(fmt::format("{}: more than {} MiB; a scenario file is a page of keys",
+                                      path.string(), kMaxScenarioBytes >> 20));
+    }
+  }
+  ::close(fd);
+  return text;
+}
+
+}  // namespace
+
 Override parse_override(const std::string& text) {
   const auto eq = text.find('=');
   if (eq == std::string::npos || eq == 0) {
@@ -1903,15 +1963,20 @@ sim::Scenario load_scenario_text(const std::string& yaml, const std::string& ori
 
 sim::Scenario load_scenario_file(const std::filesystem::path& path,
                                  const std::vector<Override>& overrides) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    throw ScenarioError(
-        fmt::format("{}: cannot read the scenario file: {}", path.string(),
-                    std::filesystem::exists(path) ? "permission denied" : "no such file"));
+  const std::string text = read_scenario_bytes(path);
+  // Only blanks and comments: nothing a scenario could start from.
+  bool blank = true;
+  std::istringstream lines(text);
+  for (std::string line; blank && std::getline(lines, line);) {
+    const auto first = line.find_first_not_of(" \t\r");
+    blank = first == std::string::npos || line[first] == '#';
   }
-  std::stringstream text;
-  text << in.rdbuf();
-  return load_scenario_text(text.str(), path.string(), path.parent_path(), overrides);
+  if (blank) {
+    throw ScenarioError(fmt::format(
+        "{}: the scenario file is empty; start from `airsusp defaults > {}`", path.string(),
+        path.filename().string()));
+  }
+  return load_scenario_text(text, path.string(), path.parent_path(), overrides);
 }
 
 std::string default_scenario_yaml(const std::string& preset) {

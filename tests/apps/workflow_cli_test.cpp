@@ -3,6 +3,7 @@
 // and `make install`'s rule.
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <algorithm>
 #include <filesystem>
@@ -12,6 +13,7 @@
 #include <string>
 
 #include "../support/cli_runner.hpp"
+#include "airsusp/io/provenance.hpp"
 
 namespace {
 
@@ -38,6 +40,21 @@ class Workflow : public ::testing::Test {
   }
   nlohmann::json summary(const std::string& folder) const {
     return nlohmann::json::parse(slurp(dir_ / folder / "summary.json"));
+  }
+  /// A bash script run in the test's folder: its exit status and output.
+  Outcome bash(const std::string& script) const {
+    const std::string command = "cd '" + dir_.string() + "' && bash -c " +
+                                airsusp::io::shell_quoted(script + " 2>&1");
+    Outcome o;
+    FILE* pipe = ::popen(command.c_str(), "r");
+    if (pipe == nullptr) return o;
+    char buffer[4096];
+    for (std::size_t n = 0; (n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0;) {
+      o.output.append(buffer, n);
+    }
+    const int raw = ::pclose(pipe);
+    o.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+    return o;
   }
   /// A CSV without its comment lines (which name the command that wrote it).
   static std::string data_rows(const fs::path& file) {
@@ -223,6 +240,42 @@ TEST_F(Workflow, AHugeTraceIsGrownNotReservedUpFront) {
             std::string::npos)
       << run["reason"];
   EXPECT_GT(run["t_end_s"].get<double>(), 0.0);
+}
+
+// A folder as the scenario ran the defaults; /dev/zero read without bound; a FIFO without a
+// writer hung; an empty file ran the defaults with exit 0. Each is now refused, saying what
+// the file is; a pipe (`<(airsusp defaults)`) still works.
+TEST_F(Workflow, FilesThatAreNotScenarioFilesAreRefusedSayingWhatTheyAre) {
+  fs::create_directories(dir_ / "folder.yaml");
+  std::ofstream(dir_ / "empty.yaml") << "";
+  std::ofstream(dir_ / "comments.yaml") << "# nothing yet\n\n";
+  ASSERT_EQ(::mkfifo((dir_ / "fifo.yaml").c_str(), 0600), 0);
+  {
+    std::ofstream big(dir_ / "big.yaml");
+    big << "name: big\n" << std::string(std::size_t{17} << 20, '#') << "\n";
+  }
+  const std::pair<const char*, const char*> cases[] = {
+      {"folder.yaml", "folder.yaml: is a folder, not a scenario file"},
+      {"empty.yaml", "empty.yaml: the scenario file is empty; start from `airsusp defaults > "
+                     "empty.yaml`"},
+      {"comments.yaml", "comments.yaml: the scenario file is empty"},
+      {"/dev/zero", "/dev/zero: is not a regular file (a device or socket), not a scenario file"},
+      {"fifo.yaml", "fifo.yaml: the scenario file is empty"},
+      {"big.yaml", "big.yaml: more than 16 MiB; a scenario file is a page of keys"},
+  };
+  for (const auto& [file, message] : cases) {
+    for (const std::string command : {"check", "run --out out"}) {
+      const Outcome o = bash("timeout 20 '" + std::string(AIRSUSP_CLI) + "' " + command + " " +
+                             file);
+      EXPECT_EQ(o.status, 2) << command << " " << file << ": " << o.output;
+      EXPECT_NE(o.output.find("airsusp: error: " + std::string(message)), std::string::npos)
+          << o.output;
+    }
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "out"));
+  const std::string program = airsusp::io::shell_quoted(AIRSUSP_CLI);
+  const Outcome piped = bash(program + " check <(" + program + " defaults)");
+  EXPECT_EQ(piped.status, 0) << piped.output;
 }
 
 }  // namespace
