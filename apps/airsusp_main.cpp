@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <exception>
@@ -246,7 +247,8 @@ int main(int argc, char** argv) {
   std::string sizing_controllers = "limited_backstepping,skyhook,lqr";
   int sizing_points = 9;
   double sizing_max = 16.0;
-  sizing->add_option("--out", out_dir, "Output folder")->default_str("valve_sizing");
+  std::string sizing_out = "valve_sizing";
+  sizing->add_option("--out", sizing_out, "Output folder")->capture_default_str();
   sizing->add_option("--controllers", sizing_controllers, "Comma-separated list")
       ->capture_default_str();
   sizing->add_option("--points", sizing_points, "Valve sizes on the grid")->capture_default_str();
@@ -460,7 +462,7 @@ int main(int argc, char** argv) {
     // An output folder that cannot be one is refused before anything runs.
     const std::pair<CLI::App*, const std::string*> outs[] = {
         {reproduce, &out_dir},   {run, &run_out},         {compare, &compare_out},
-        {sizing, &out_dir},      {sweep, &sweep_out},     {merge, &merge_out},
+        {sizing, &sizing_out},   {sweep, &sweep_out},     {merge, &merge_out},
         {robustness, &robustness_out}, {frequency, &frequency_out}};
     for (const auto& [command, folder] : outs) {
       if (command->parsed() && command->count("--out") > 0) check_out_folder(*folder);
@@ -732,7 +734,15 @@ int main(int argc, char** argv) {
     }
     if (sizing->parsed()) {
       airsusp::experiments::SizingOptions options;
-      options.out_dir = out_dir == "results" ? "valve_sizing" : out_dir;
+      if (sizing_points < 2 || sizing_points > 200) {
+        throw airsusp::io::ScenarioError(fmt::format(
+            "--points: value {} is out of range; accepted [2, 200] valve sizes", sizing_points));
+      }
+      if (!(sizing_max > 1.0) || !std::isfinite(sizing_max)) {
+        throw airsusp::io::ScenarioError(fmt::format(
+            "--max-factor: value {} is out of range; accepted (1, inf) times Amax", sizing_max));
+      }
+      options.out_dir = sizing_out;
       options.controllers = split(sizing_controllers);
       options.points = sizing_points;
       options.max_factor = sizing_max;

@@ -1754,6 +1754,38 @@ std::string design_differences_yaml(const Scenario& plant, const Scenario& desig
   return fmt::format("\n{:<44} # the model the controller is designed from\n", "design:") + out;
 }
 
+/// What is wrong with the key path of a `--set`, if anything: an empty part
+/// ("vehicle..sprung_mass_kg", "."), or an index that is not a whole number
+/// ("body_force[abc]", "body_force[-1]").
+std::optional<std::string> key_path_problem(const std::string& path) {
+  const std::string example = "; write section.key, e.g. vehicle.sprung_mass_kg";
+  std::stringstream parts(path);
+  std::string part;
+  std::size_t count = 0;
+  while (std::getline(parts, part, '.')) {
+    ++count;
+    if (part.empty()) return fmt::format("key path '{}' has an empty part{}", path, example);
+    const auto open = part.find('[');
+    if (open == std::string::npos) {
+      if (part.find(']') != std::string::npos) {
+        return fmt::format("key path '{}': ']' without '['", path);
+      }
+      continue;
+    }
+    const std::string index = part.substr(open + 1, part.size() - open - 2);
+    if (open == 0 || part.back() != ']' || index.empty() ||
+        index.find_first_not_of("0123456789") != std::string::npos || index.size() > 9) {
+      return fmt::format("key path '{}': '{}' is not list[index] with a whole index from 0, "
+                         "e.g. body_force[0]",
+                         path, part);
+    }
+  }
+  if (count == 0 || path.back() == '.') {
+    return fmt::format("key path '{}' has an empty part{}", path, example);
+  }
+  return std::nullopt;
+}
+
 /// Reads the scenario: the plant from the file and every override, the controller's design
 /// model from the file's plant sections with its `design:` section on top and only the
 /// overrides of the design (`design.*`) and of what both share (preset, controller). `root`
@@ -1768,6 +1800,9 @@ Scenario read_scenario(YAML::Node root, YAML::Node design_root, const std::strin
   std::vector<TreeOverride> design_overrides;
   for (const Override& o : overrides) {
     const std::string text = o.path + "=" + o.value;
+    if (const auto problem = key_path_problem(o.path)) {
+      throw ScenarioError(fmt::format("--set {}: {}", text, *problem));
+    }
     const std::string head = o.path.substr(0, o.path.find_first_of(".["));
     if (head != "design") {
       plant_overrides.push_back({o, text});

@@ -278,4 +278,25 @@ TEST_F(Workflow, FilesThatAreNotScenarioFilesAreRefusedSayingWhatTheyAre) {
   EXPECT_EQ(piped.status, 0) << piped.output;
 }
 
+// `valve-sizing --points 0` became 2, and `--out results` wrote to valve_sizing/.
+TEST_F(Workflow, ValveSizingTakesItsOptionsAsGiven) {
+  for (const char* points : {"0", "1", "201"}) {
+    const Outcome o = cli(std::string("valve-sizing --points ") + points, dir_);
+    EXPECT_EQ(o.status, 2) << o.output;
+    EXPECT_EQ(o.output, std::string("airsusp: error: --points: value ") + points +
+                            " is out of range; accepted [2, 200] valve sizes\n");
+  }
+  const Outcome bad = cli("valve-sizing --max-factor 0.5", dir_);
+  EXPECT_EQ(bad.output,
+            "airsusp: error: --max-factor: value 0.5 is out of range; accepted (1, inf) times "
+            "Amax\n");
+  const Outcome o =
+      cli("valve-sizing --points 2 --max-factor 2 --controllers lqr --no-figures -q --out mine",
+          dir_);
+  ASSERT_EQ(o.status, 0) << o.output;
+  EXPECT_TRUE(fs::exists(dir_ / "mine" / "sizing.md"));
+  EXPECT_FALSE(fs::exists(dir_ / "valve_sizing"));
+  EXPECT_FALSE(fs::exists(dir_ / "runs"));
+}
+
 }  // namespace

@@ -200,6 +200,27 @@ TEST(ScenarioFile, ResolvedScenarioHeaderAndDescriptionStayFaithful) {
             "in m/s or in km/h");
 }
 
+// `--set vehicle..sprung_mass_kg=1` and `--set .=1` were blamed on the scenario file;
+// `body_force[abc]` edited element 0; `body_force[-1]` named element 18446744073709551615.
+TEST(ScenarioFile, MalformedKeyPathsOfASetAreBlamedOnTheSet) {
+  const std::string forces = "body_force:\n  - {type: pulse}\n";
+  EXPECT_EQ(error_of("name: x\n", {{"vehicle..sprung_mass_kg", "1"}}),
+            "--set vehicle..sprung_mass_kg=1: key path 'vehicle..sprung_mass_kg' has an empty "
+            "part; write section.key, e.g. vehicle.sprung_mass_kg");
+  EXPECT_EQ(error_of("name: x\n", {{".", "1"}}),
+            "--set .=1: key path '.' has an empty part; write section.key, e.g. "
+            "vehicle.sprung_mass_kg");
+  EXPECT_EQ(error_of(forces, {{"body_force[abc].force_N", "1"}}),
+            "--set body_force[abc].force_N=1: key path 'body_force[abc].force_N': "
+            "'body_force[abc]' is not list[index] with a whole index from 0, e.g. body_force[0]");
+  EXPECT_EQ(error_of(forces, {{"body_force[-1].force_N", "1"}}),
+            "--set body_force[-1].force_N=1: key path 'body_force[-1].force_N': "
+            "'body_force[-1]' is not list[index] with a whole index from 0, e.g. body_force[0]");
+  // A good index still edits its element.
+  const auto s = io::load_scenario_text(forces, "x.yaml", ".", {{"body_force[0].force_N", "-5"}});
+  EXPECT_EQ(s.setup.body_force.force_N(2.0), -5.0);
+}
+
 TEST(ScenarioFile, BarAtTheBoundarySiInside) {
   const auto s = io::load_scenario_text("valve: {supply_pressure_bar: 12}\n", "x.yaml");
   EXPECT_DOUBLE_EQ(s.setup.active.valve.supply_pressure_Pa, 12e5);
