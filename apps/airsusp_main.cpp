@@ -650,6 +650,17 @@ int main(int argc, char** argv) {
     }
     if (merge->parsed()) {
       std::vector<std::filesystem::path> inputs(tables.begin(), tables.end());
+      // A sweep's folder stands for its table.
+      for (auto& input : inputs) {
+        std::error_code ec;
+        if (!std::filesystem::is_directory(input, ec)) continue;
+        if (!std::filesystem::is_regular_file(input / "sweep.csv", ec)) {
+          throw airsusp::io::ScenarioError(fmt::format(
+              "{}: is a folder without a sweep.csv; give the sweep's table or its folder",
+              input.string()));
+        }
+        input /= "sweep.csv";
+      }
       const CreatedFolder folder(merge_out);
       try {
         airsusp::experiments::merge_sweep_csv(inputs, folder.path / "sweep.csv");

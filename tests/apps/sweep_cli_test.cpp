@@ -211,4 +211,20 @@ TEST_F(SweepCli, MoreThreadsThanTheSystemStartsRunOnFewerAndWriteTheSameTable) {
   EXPECT_EQ(slurp(dir_ / "many" / "sweep.csv"), slurp(dir_ / "two" / "sweep.csv"));
 }
 
+// `sweep-merge DIR` said "not an airsusp sweep table" of a sweep's folder: the folder now
+// stands for its sweep.csv, and a folder without one is named as such.
+TEST_F(SweepCli, MergeTakesASweepsFolderForItsTable) {
+  ASSERT_EQ(cli(kSweep + " --no-figures --quiet --out whole", dir_).status, 0);
+  const Outcome o = cli("sweep-merge whole --out merged --no-figures -q", dir_);
+  ASSERT_EQ(o.status, 0) << o.output;
+  EXPECT_EQ(slurp(dir_ / "merged" / "sweep.csv"), slurp(dir_ / "whole" / "sweep.csv"));
+  fs::create_directories(dir_ / "nothing");
+  const Outcome bad = cli("sweep-merge nothing --out merged2", dir_);
+  EXPECT_EQ(bad.status, 2) << bad.output;
+  EXPECT_EQ(bad.output,
+            "airsusp: error: nothing: is a folder without a sweep.csv; give the sweep's table or "
+            "its folder\n");
+  EXPECT_FALSE(fs::exists(dir_ / "merged2"));
+}
+
 }  // namespace
