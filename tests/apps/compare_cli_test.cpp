@@ -86,18 +86,6 @@ std::size_t count_of(const std::string& text, const std::string& what) {
   return n;
 }
 
-/// What a shell command prints on its standard output.
-std::string shell_output(const std::string& command) {
-  std::string out;
-  FILE* pipe = ::popen(command.c_str(), "r");
-  if (pipe == nullptr) return out;
-  char buffer[4096];
-  std::size_t n = 0;
-  while ((n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0) out.append(buffer, n);
-  ::pclose(pipe);
-  return out;
-}
-
 TEST(CompareCli, ImprovementsAreRecomputedFromSummaryJsonAndPassiveRunsOncePerFile) {
   const fs::path dir = fresh_folder("heavy");
   write(dir / "my.yaml", kHeavyCar);
@@ -116,7 +104,7 @@ TEST(CompareCli, ImprovementsAreRecomputedFromSummaryJsonAndPassiveRunsOncePerFi
   }
   EXPECT_EQ(runs_of_system["passive"], 1);
   EXPECT_EQ(runs_of_system["active"], 4);  // backstepping, limited_backstepping, skyhook, lqr
-  EXPECT_EQ(summary.size(), 5u + 1u);  // and the provenance
+  EXPECT_EQ(summary.size(), 5u + 1u);      // and the provenance
 
   // compare.csv: each improvement is 100 (passive − lqr) / passive of summary.json's figures.
   const auto rows = read_csv(out / "compare.csv");
@@ -177,11 +165,16 @@ TEST(CompareCli, ImprovementsAreRecomputedFromSummaryJsonAndPassiveRunsOncePerFi
       for (const auto& e : fs::directory_iterator(out / "figures")) {
         svgs += e.path().extension() == ".svg";
       }
-      const std::string dom = shell_output(
-          "cd '" + dir.string() + "' && timeout 90 /usr/bin/chromium --headless --no-sandbox --disable-gpu --disable-quic "
-          "--no-first-run --disable-background-networking --disable-component-update "
-          "--disable-sync --user-data-dir=profile --virtual-time-budget=5000 --dump-dom "
-          "file://" + (alone / "index.html").string() + " 2>/dev/null");
+      const std::string dom =
+          airsusp::test::shell(
+              "cd '" + dir.string() +
+              "' && timeout 90 /usr/bin/chromium --headless --no-sandbox --disable-gpu "
+              "--disable-quic "
+              "--no-first-run --disable-background-networking --disable-component-update "
+              "--disable-sync --user-data-dir=profile --virtual-time-budget=5000 --dump-dom "
+              "file://" +
+              (alone / "index.html").string() + " 2>/dev/null")
+              .output;
       const std::string drawn = fmt::format("data-figures-loaded=\"{}/{}\"", svgs, svgs);
       EXPECT_GE(svgs, 5u);
       EXPECT_NE(dom.find(drawn), std::string::npos) << drawn;

@@ -198,16 +198,8 @@ TEST_F(SweepCli, MoreThreadsThanTheSystemStartsRunOnFewerAndWriteTheSameTable) {
                               std::string(AIRSUSP_CLI) + "' " + sweep +
                               " --threads 200 --out many 2>&1";
   const std::string command = as_nobody + "bash -c " + airsusp::io::shell_quoted(limited);
-  FILE* pipe = ::popen(command.c_str(), "r");
-  ASSERT_NE(pipe, nullptr);
-  std::string output;
-  char buffer[4096];
-  for (std::size_t n = 0; (n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0;) {
-    output.append(buffer, n);
-  }
-  const int status = ::pclose(pipe);
-  ASSERT_TRUE(WIFEXITED(status)) << "killed by a signal: " << output;
-  ASSERT_EQ(WEXITSTATUS(status), 0) << output;
+  const Outcome o = airsusp::test::shell(command);
+  ASSERT_EQ(o.status, 0) << "exit status (-1: killed by a signal): " << o.output;
   EXPECT_EQ(slurp(dir_ / "many" / "sweep.csv"), slurp(dir_ / "two" / "sweep.csv"));
 }
 

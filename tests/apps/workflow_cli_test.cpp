@@ -43,18 +43,8 @@ class Workflow : public ::testing::Test {
   }
   /// A bash script run in the test's folder: its exit status and output.
   Outcome bash(const std::string& script) const {
-    const std::string command = "cd '" + dir_.string() + "' && bash -c " +
-                                airsusp::io::shell_quoted(script + " 2>&1");
-    Outcome o;
-    FILE* pipe = ::popen(command.c_str(), "r");
-    if (pipe == nullptr) return o;
-    char buffer[4096];
-    for (std::size_t n = 0; (n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0;) {
-      o.output.append(buffer, n);
-    }
-    const int raw = ::pclose(pipe);
-    o.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-    return o;
+    return airsusp::test::shell("cd '" + dir_.string() + "' && bash -c " +
+                                airsusp::io::shell_quoted(script + " 2>&1"));
   }
   /// A CSV without its comment lines (which name the command that wrote it).
   static std::string data_rows(const fs::path& file) {
@@ -211,11 +201,13 @@ TEST_F(Workflow, CompareAndFrequencyRerunsLeaveNothingOfTheFirstAndSayWhatRan) {
 // exit 1; `--out ""` wrote to the default folder.
 TEST_F(Workflow, AnOutputFolderThatCannotBeOneIsRefusedBeforeAnythingRuns) {
   std::ofstream(dir_ / "afile") << "mine";
-  const std::string test2 = std::string("'") + AIRSUSP_SOURCE_DIR + "/scenarios/test2_bump_5cm.yaml'";
-  for (const std::string& command : std::vector<std::string>{
-           "run " + test2 + " --out afile", "run " + test2 + " --out afile/sub", "run " + test2 +
-        " --out ''", "reproduce --out afile", "compare " + test2 + " --out afile",
-        "sweep " + test2 + " --vary duration_s=0.5,0.6 --out afile"}) {
+  const std::string test2 =
+      std::string("'") + AIRSUSP_SOURCE_DIR + "/scenarios/test2_bump_5cm.yaml'";
+  for (const std::string& command :
+       std::vector<std::string>{"run " + test2 + " --out afile",
+                                "run " + test2 + " --out afile/sub", "run " + test2 + " --out ''",
+                                "reproduce --out afile", "compare " + test2 + " --out afile",
+                                "sweep " + test2 + " --vary duration_s=0.5,0.6 --out afile"}) {
     const Outcome o = cli(command, dir_);
     EXPECT_EQ(o.status, 2) << command << ": " << o.output;
     EXPECT_EQ(o.output.rfind("airsusp: error: --out", 0), 0u) << o.output;
@@ -256,8 +248,9 @@ TEST_F(Workflow, FilesThatAreNotScenarioFilesAreRefusedSayingWhatTheyAre) {
   }
   const std::pair<const char*, const char*> cases[] = {
       {"folder.yaml", "folder.yaml: is a folder, not a scenario file"},
-      {"empty.yaml", "empty.yaml: the scenario file is empty; start from `airsusp defaults > "
-                     "empty.yaml`"},
+      {"empty.yaml",
+       "empty.yaml: the scenario file is empty; start from `airsusp defaults > "
+       "empty.yaml`"},
       {"comments.yaml", "comments.yaml: the scenario file is empty"},
       {"/dev/zero", "/dev/zero: is not a regular file (a device or socket), not a scenario file"},
       {"fifo.yaml", "fifo.yaml: the scenario file is empty"},
@@ -265,8 +258,8 @@ TEST_F(Workflow, FilesThatAreNotScenarioFilesAreRefusedSayingWhatTheyAre) {
   };
   for (const auto& [file, message] : cases) {
     for (const std::string command : {"check", "run --out out"}) {
-      const Outcome o = bash("timeout 20 '" + std::string(AIRSUSP_CLI) + "' " + command + " " +
-                             file);
+      const Outcome o =
+          bash("timeout 20 '" + std::string(AIRSUSP_CLI) + "' " + command + " " + file);
       EXPECT_EQ(o.status, 2) << command << " " << file << ": " << o.output;
       EXPECT_NE(o.output.find("airsusp: error: " + std::string(message)), std::string::npos)
           << o.output;
@@ -290,9 +283,8 @@ TEST_F(Workflow, ValveSizingTakesItsOptionsAsGiven) {
   EXPECT_EQ(bad.output,
             "airsusp: error: --max-factor: value 0.5 is out of range; accepted (1, inf) times "
             "Amax\n");
-  const Outcome o =
-      cli("valve-sizing --points 2 --max-factor 2 --controllers lqr --no-figures -q --out mine",
-          dir_);
+  const Outcome o = cli(
+      "valve-sizing --points 2 --max-factor 2 --controllers lqr --no-figures -q --out mine", dir_);
   ASSERT_EQ(o.status, 0) << o.output;
   EXPECT_TRUE(fs::exists(dir_ / "mine" / "sizing.md"));
   EXPECT_FALSE(fs::exists(dir_ / "valve_sizing"));

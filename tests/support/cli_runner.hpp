@@ -17,11 +17,9 @@ struct Outcome {
   std::string output;  // stdout and stderr together
 };
 
-/// Runs the CLI with `arguments` (already shell-quoted where needed) in `cwd`.
-inline Outcome cli(const std::string& arguments,
-                   const std::filesystem::path& cwd = std::filesystem::temp_directory_path()) {
-  const std::string command =
-      "cd '" + cwd.string() + "' && '" + std::string(AIRSUSP_CLI) + "' " + arguments + " 2>&1";
+/// Runs a shell command line (/bin/sh): its exit status (-1 if killed by a signal) and its
+/// standard output.
+inline Outcome shell(const std::string& command) {
   Outcome o;
   FILE* pipe = popen(command.c_str(), "r");
   if (pipe == nullptr) return o;
@@ -31,6 +29,13 @@ inline Outcome cli(const std::string& arguments,
   const int raw = pclose(pipe);
   o.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
   return o;
+}
+
+/// Runs the CLI with `arguments` (already shell-quoted where needed) in `cwd`.
+inline Outcome cli(const std::string& arguments,
+                   const std::filesystem::path& cwd = std::filesystem::temp_directory_path()) {
+  return shell("cd '" + cwd.string() + "' && '" + std::string(AIRSUSP_CLI) + "' " + arguments +
+               " 2>&1");
 }
 
 /// A whole file's bytes.
