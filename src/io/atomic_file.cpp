@@ -1,14 +1,53 @@
 #include "airsusp/io/atomic_file.hpp"
 
+#include <fcntl.h>
+#include <fmt/format.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
-#include <cstdio>
 #include <cstring>
+#include <mutex>
+#include <set>
 #include <stdexcept>
 #include <string>
+#include <system_error>
+
+extern char** environ;
 
 namespace airsusp::io {
+
+namespace {
+
+/// The temporaries and children of this process. Never destroyed: an interrupt may come
+/// while the program exits.
+struct Registry {
+  std::mutex mutex;
+  std::set<std::string> files;
+  std::set<pid_t> children;
+};
+
+Registry& registry() {
+  static Registry* r = new Registry();
+  return *r;
+}
+
+void forget(const std::filesystem::path& path) {
+  std::lock_guard lock(registry().mutex);
+  registry().files.erase(path.string());
+}
+
+/// Removes `path` if it is there, then forgets it (in this order: an interrupt between the
+/// two removes it once more, harmlessly).
+void remove_and_forget(const std::filesystem::path& path) {
+  std::error_code ec;
+  std::filesystem::remove(path, ec);
+  forget(path);
+}
+
+}  // namespace
 
 std::filesystem::path temporary_sibling(const std::filesystem::path& path) {
   std::filesystem::path tmp = path;
@@ -16,27 +55,188 @@ std::filesystem::path temporary_sibling(const std::filesystem::path& path) {
   return tmp;
 }
 
-void write_file_atomically(const std::filesystem::path& path, std::string_view contents) {
-  const std::filesystem::path tmp = temporary_sibling(path);
-  std::FILE* file = std::fopen(tmp.c_str(), "wb");
-  if (file == nullptr) {
-    throw std::runtime_error("cannot write " + path.string() + ": " + std::strerror(errno));
+TemporaryFile::TemporaryFile(std::filesystem::path target)
+    : target_(std::move(target)), temporary_(temporary_sibling(target_)) {
+  // Created and recorded under one lock: an interrupt sees either no file or a recorded one.
+  std::lock_guard lock(registry().mutex);
+  handle_ = std::fopen(temporary_.c_str(), "wb");
+  if (handle_ == nullptr) {
+    throw std::runtime_error(
+        fmt::format("cannot write {}: {}", target_.string(), std::strerror(errno)));
   }
-  const bool written = std::fwrite(contents.data(), 1, contents.size(), file) == contents.size();
-  const bool flushed = std::fflush(file) == 0 && ::fsync(::fileno(file)) == 0;
-  const bool closed = std::fclose(file) == 0;
-  if (!written || !flushed || !closed) {
-    const std::string why = std::strerror(errno);
-    std::filesystem::remove(tmp);
-    throw std::runtime_error("cannot write " + path.string() + ": " + why);
+  registry().files.insert(temporary_.string());
+}
+
+TemporaryFile::TemporaryFile(TemporaryFile&& other) noexcept
+    : target_(std::move(other.target_)),
+      temporary_(std::move(other.temporary_)),
+      handle_(other.handle_),
+      done_(other.done_) {
+  other.handle_ = nullptr;
+  other.done_ = true;
+}
+
+TemporaryFile::~TemporaryFile() {
+  if (handle_ != nullptr) std::fclose(handle_);
+  if (!done_) remove_and_forget(temporary_);
+}
+
+void TemporaryFile::fail(const std::string& why) {
+  if (handle_ != nullptr) std::fclose(handle_);
+  handle_ = nullptr;
+  done_ = true;
+  remove_and_forget(temporary_);
+  throw std::runtime_error(fmt::format("cannot write {}: {}", target_.string(), why));
+}
+
+void TemporaryFile::write(std::string_view text) {
+  if (handle_ == nullptr) throw std::logic_error("TemporaryFile: written after it was closed");
+  if (std::fwrite(text.data(), 1, text.size(), handle_) != text.size()) {
+    fail(std::strerror(errno));
   }
+}
+
+void TemporaryFile::close() {
+  if (handle_ == nullptr) throw std::logic_error("TemporaryFile: closed twice");
+  const bool flushed = std::fflush(handle_) == 0 && ::fsync(::fileno(handle_)) == 0;
+  const std::string why = flushed ? std::string() : std::strerror(errno);
+  const bool closed = std::fclose(handle_) == 0;
+  handle_ = nullptr;
+  if (!flushed || !closed) fail(flushed ? std::strerror(errno) : why);
+}
+
+void TemporaryFile::commit() {
+  if (done_) throw std::logic_error("TemporaryFile: committed twice");
+  if (handle_ != nullptr) close();
   std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp);
-    throw std::runtime_error("cannot move " + tmp.string() + " to " + path.string() + ": " +
-                             ec.message());
+  {
+    std::lock_guard lock(registry().mutex);
+    std::filesystem::rename(temporary_, target_, ec);
+    if (!ec) registry().files.erase(temporary_.string());
   }
+  if (ec) {
+    done_ = true;
+    remove_and_forget(temporary_);
+    throw std::runtime_error(fmt::format("cannot move {} to {}: {}", temporary_.string(),
+                                         target_.string(), ec.message()));
+  }
+  done_ = true;
+}
+
+void write_file_atomically(const std::filesystem::path& path, std::string_view contents) {
+  TemporaryFile file(path);
+  file.write(contents);
+  file.commit();
+}
+
+ExpectedTemporary::ExpectedTemporary(std::filesystem::path path) : path_(std::move(path)) {
+  std::lock_guard lock(registry().mutex);
+  registry().files.insert(path_.string());
+}
+
+ExpectedTemporary::ExpectedTemporary(ExpectedTemporary&& other) noexcept
+    : path_(std::move(other.path_)) {
+  other.path_.clear();
+}
+
+ExpectedTemporary::~ExpectedTemporary() {
+  if (!path_.empty()) remove_and_forget(path_);
+}
+
+pid_t spawn_recorded(const std::vector<std::string>& argv, const std::filesystem::path& output,
+                     const std::filesystem::path& errors) {
+  std::vector<char*> args;
+  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawnattr_t attributes;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, output.c_str(),
+                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, errors.c_str(),
+                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawnattr_init(&attributes);
+  // The command line blocks the interrupt signals in every thread (a thread of its own waits
+  // for them); the child starts with none blocked and their default actions.
+  sigset_t none, defaults;
+  sigemptyset(&none);
+  sigemptyset(&defaults);
+  for (int s : {SIGINT, SIGTERM, SIGHUP, SIGPIPE}) sigaddset(&defaults, s);
+  posix_spawnattr_setsigmask(&attributes, &none);
+  posix_spawnattr_setsigdefault(&attributes, &defaults);
+  posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF);
+  pid_t child = -1;
+  int error = 0;
+  {
+    // Started and recorded under one lock: an interrupt stops every child that runs.
+    std::lock_guard lock(registry().mutex);
+    error = posix_spawnp(&child, args[0], &actions, &attributes, args.data(), environ);
+    if (error == 0) registry().children.insert(child);
+  }
+  posix_spawnattr_destroy(&attributes);
+  posix_spawn_file_actions_destroy(&actions);
+  if (error != 0) {
+    errno = error;
+    return -1;
+  }
+  return child;
+}
+
+int wait_recorded(pid_t child) {
+  int status = 0;
+  pid_t got = -1;
+  do {
+    got = ::waitpid(child, &status, 0);
+  } while (got == -1 && errno == EINTR);
+  std::lock_guard lock(registry().mutex);
+  registry().children.erase(child);
+  return got == child ? status : -1;
+}
+
+std::size_t remove_temporaries_for_exit() {
+  Registry& r = registry();
+  r.mutex.lock();  // never unlocked: nothing records or creates a temporary after this
+  for (pid_t child : r.children) ::kill(child, SIGKILL);
+  for (pid_t child : r.children) {
+    int status = 0;
+    while (::waitpid(child, &status, 0) == -1 && errno == EINTR) {
+    }
+  }
+  std::size_t removed = 0;
+  for (const std::string& file : r.files) {
+    if (::unlink(file.c_str()) == 0) ++removed;
+  }
+  return removed;
+}
+
+std::size_t remove_stale_temporaries(const std::filesystem::path& folder) {
+  std::size_t removed = 0;
+  std::error_code ec;
+  auto it = std::filesystem::recursive_directory_iterator(
+      folder, std::filesystem::directory_options::skip_permission_denied, ec);
+  if (ec) return 0;
+  const pid_t self = ::getpid();
+  for (; it != std::filesystem::recursive_directory_iterator(); it.increment(ec)) {
+    if (ec) break;
+    if (it.depth() > 4) it.disable_recursion_pending();
+    const std::filesystem::file_status st = it->symlink_status(ec);
+    if (ec || !std::filesystem::is_regular_file(st)) continue;
+    const std::string name = it->path().filename().string();
+    const std::size_t at = name.rfind(".tmp-");
+    if (at == std::string::npos || at == 0) continue;
+    const std::string digits = name.substr(at + 5);
+    if (digits.empty() || digits.size() > 9 ||
+        digits.find_first_not_of("0123456789") != std::string::npos) {
+      continue;
+    }
+    const auto pid = static_cast<pid_t>(std::stol(digits));
+    if (pid <= 0 || pid == self) continue;
+    // A process of that number still runs: perhaps another airsusp writing here.
+    if (::kill(pid, 0) == 0 || errno != ESRCH) continue;
+    if (std::filesystem::remove(it->path(), ec)) ++removed;
+  }
+  return removed;
 }
 
 }  // namespace airsusp::io

@@ -1,6 +1,7 @@
 #include "airsusp/io/figures.hpp"
 
 #include <fmt/format.h>
+#include <sys/wait.h>
 
 #include <algorithm>
 #include <cctype>
@@ -93,8 +94,8 @@ std::string unit_of(const std::string& label) {
 std::string annotated_svg(std::string svg, const Figure& fig, const Axes& a) {
   const std::string gnuplot_title = "<title>Gnuplot</title>";
   if (const auto at = svg.find(gnuplot_title); at != std::string::npos) {
-    svg.replace(at, gnuplot_title.size(), "<title>" + html_escaped(with_unicode_powers(fig.title)) +
-                                              "</title>");
+    svg.replace(at, gnuplot_title.size(),
+                "<title>" + html_escaped(with_unicode_powers(fig.title)) + "</title>");
   }
   const bool numeric_linear = !fig.log_x && fig.x_tick_labels.empty();
   const std::string attributes = fmt::format(
@@ -103,7 +104,8 @@ std::string annotated_svg(std::string svg, const Figure& fig, const Axes& a) {
       " data-x-label=\"{}\" data-y-label=\"{}\" data-x-unit=\"{}\" data-y-unit=\"{}\"",
       a.x_min, a.x_max, a.y_min, a.y_max, a.left, a.top, a.right, a.bottom,
       fig.log_x ? " data-x-log=\"1\"" : "", numeric_linear ? " data-x-zoom=\"1\"" : "",
-      html_escaped(with_unicode_powers(fig.x_label)), html_escaped(with_unicode_powers(fig.y_label)),
+      html_escaped(with_unicode_powers(fig.x_label)),
+      html_escaped(with_unicode_powers(fig.y_label)),
       html_escaped(with_unicode_powers(unit_of(fig.x_label))),
       html_escaped(with_unicode_powers(unit_of(fig.y_label))));
   if (const auto at = svg.find("<svg"); at != std::string::npos) svg.insert(at + 4, attributes);
@@ -128,8 +130,9 @@ std::string slurp(const std::filesystem::path& file) {
 std::string with_unicode_powers(const std::string& text) {
   std::string out;
   for (std::size_t i = 0; i < text.size(); ++i) {
-    const bool power = text[i] == '^' && i + 1 < text.size() &&
-                       (i + 2 >= text.size() || !std::isdigit(static_cast<unsigned char>(text[i + 2])));
+    const bool power =
+        text[i] == '^' && i + 1 < text.size() &&
+        (i + 2 >= text.size() || !std::isdigit(static_cast<unsigned char>(text[i + 2])));
     if (power && text[i + 1] == '2') {
       out += "²";
     } else if (power && text[i + 1] == '3') {
@@ -226,70 +229,64 @@ std::string gnuplot_script(const std::vector<Figure>& figures,
 
 void render_figures(const std::vector<Figure>& figures, const std::filesystem::path& folder) {
   std::filesystem::create_directories(folder);
-  std::vector<std::filesystem::path> temporaries;
+  // Every file gnuplot writes is recorded as a temporary (removed when this returns, or by
+  // an interrupt), and so is every gnuplot process.
+  std::vector<ExpectedTemporary> temporaries;
   for (const Figure& fig : figures)
-    temporaries.push_back(temporary_sibling(folder / fig.file_name));
+    temporaries.emplace_back(temporary_sibling(folder / fig.file_name));
   // Two gnuplot processes, each drawing every other figure: the figures do not depend on
   // each other, so the bytes are the same whichever finishes first.
   const std::size_t processes = std::min<std::size_t>(2, figures.size());
-  std::vector<std::filesystem::path> scripts, errors, axes_files;
+  std::vector<TemporaryFile> scripts;
+  std::vector<ExpectedTemporary> outputs, errors, axes_files;
   for (std::size_t p = 0; p < processes; ++p) {
-    scripts.push_back(temporary_sibling(folder / fmt::format("figures{}.gp", p)));
-    errors.push_back(temporary_sibling(folder / fmt::format("gnuplot{}.err", p)));
-    axes_files.push_back(temporary_sibling(folder / fmt::format("axes{}.txt", p)));
+    outputs.emplace_back(temporary_sibling(folder / fmt::format("gnuplot{}.out", p)));
+    errors.emplace_back(temporary_sibling(folder / fmt::format("gnuplot{}.err", p)));
+    axes_files.emplace_back(temporary_sibling(folder / fmt::format("axes{}.txt", p)));
   }
-  auto clean = [&] {
-    std::error_code ec;
-    for (const auto& t : temporaries) std::filesystem::remove(t, ec);
-    for (const auto& t : scripts) std::filesystem::remove(t, ec);
-    for (const auto& t : errors) std::filesystem::remove(t, ec);
-    for (const auto& t : axes_files) std::filesystem::remove(t, ec);
-  };
-  std::vector<FILE*> running;
+  std::vector<pid_t> running;
   for (std::size_t p = 0; p < processes; ++p) {
     std::vector<Figure> share;
-    std::vector<std::filesystem::path> outputs;
+    std::vector<std::filesystem::path> drawn;
     for (std::size_t f = p; f < figures.size(); f += processes) {
       share.push_back(figures[f]);
-      outputs.push_back(temporaries[f]);
+      drawn.push_back(temporaries[f].path());
     }
-    {
-      std::ofstream script(scripts[p]);
-      script << gnuplot_script(share, outputs, axes_files[p]);
-    }
-    const std::string command =
-        "gnuplot " + shell_quoted(scripts[p].string()) + " 2>" + shell_quoted(errors[p].string());
-    running.push_back(::popen(command.c_str(), "r"));
+    scripts.emplace_back(folder / fmt::format("figures{}.gp", p));
+    scripts.back().write(gnuplot_script(share, drawn, axes_files[p].path()));
+    scripts.back().close();
+    running.push_back(spawn_recorded({"gnuplot", scripts.back().path().string()}, outputs[p].path(),
+                                     errors[p].path()));
   }
   std::string failure;
   for (std::size_t p = 0; p < running.size(); ++p) {
-    const int status = running[p] == nullptr ? -1 : ::pclose(running[p]);
-    if (status != 0 && failure.empty()) {
-      std::ifstream e(errors[p]);
-      std::stringstream message;
-      message << e.rdbuf();
-      failure =
-          message.str().empty() ? std::string(" (is gnuplot installed?)") : ": " + message.str();
+    if (running[p] < 0) {
+      if (failure.empty()) failure = " (is gnuplot installed?)";
+      continue;
+    }
+    const int status = wait_recorded(running[p]);
+    const bool ok = status != -1 && WIFEXITED(status) && WEXITSTATUS(status) == 0;
+    if (!ok && failure.empty()) {
+      const std::string message = slurp(errors[p].path());
+      failure = message.empty() ? std::string(" (is gnuplot installed?)") : ": " + message;
     }
   }
   if (!failure.empty()) {
-    clean();
     throw std::runtime_error("gnuplot failed drawing the figures in " + folder.string() + failure);
   }
   // Figure f was the (f / processes)-th of process f % processes.
   std::vector<std::vector<Axes>> axes;
-  for (const auto& file : axes_files) axes.push_back(read_axes(file));
+  for (const auto& file : axes_files) axes.push_back(read_axes(file.path()));
   for (std::size_t f = 0; f < figures.size(); ++f) {
     const std::vector<Axes>& printed = axes[f % processes];
     if (f / processes >= printed.size()) {
-      clean();
       throw std::runtime_error("gnuplot did not report the axes of " +
                                (folder / figures[f].file_name).string());
     }
-    write_file_atomically(folder / figures[f].file_name,
-                          annotated_svg(slurp(temporaries[f]), figures[f], printed[f / processes]));
+    write_file_atomically(
+        folder / figures[f].file_name,
+        annotated_svg(slurp(temporaries[f].path()), figures[f], printed[f / processes]));
   }
-  clean();
 }
 
 }  // namespace airsusp::io

@@ -47,6 +47,7 @@ std::vector<std::string> manifest_paths(const std::string& text) {
 
 OutputFolder::OutputFolder(std::filesystem::path folder) : folder_(std::move(folder)) {
   std::filesystem::create_directories(folder_);
+  remove_stale_temporaries(folder_);
   std::ifstream in(folder_ / kOutputManifest, std::ios::binary);
   if (in) {
     std::ostringstream text;

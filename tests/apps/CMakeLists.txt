@@ -23,3 +23,7 @@ airsusp_add_test(apps_provenance_test provenance_cli_test.cpp)
 target_compile_definitions(apps_provenance_test PRIVATE AIRSUSP_CLI="$<TARGET_FILE:airsusp>")
 target_link_libraries(apps_provenance_test PRIVATE nlohmann_json::nlohmann_json)
 add_dependencies(apps_provenance_test airsusp)
+
+airsusp_add_test(apps_hardening_test hardening_cli_test.cpp)
+target_compile_definitions(apps_hardening_test PRIVATE AIRSUSP_CLI="$<TARGET_FILE:airsusp>")
+add_dependencies(apps_hardening_test airsusp)

@@ -1,0 +1,161 @@
+// The command line under an adversary: interrupts, what a killed run left, text that is not
+// UTF-8 and values that do not fit together. Each refusal exits 2 before anything runs;
+// each interrupt removes its temporaries and keeps what was finished.
+
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "../support/cli_runner.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using airsusp::test::cli;
+using airsusp::test::slurp;
+
+class Hardening : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("airsusp_hardening_" +
+            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    ASSERT_EQ(cli("defaults > my.yaml", dir_).status, 0);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  /// Starts the CLI with `args` in the test's folder, its output into `log`.
+  pid_t start(const std::vector<std::string>& args, const std::string& log) const {
+    const pid_t pid = fork();
+    if (pid == 0) {
+      if (chdir(dir_.c_str()) != 0) _exit(126);
+      const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      dup2(fd, 1);
+      dup2(fd, 2);
+      std::vector<char*> argv{const_cast<char*>(AIRSUSP_CLI)};
+      for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+      argv.push_back(nullptr);
+      execv(AIRSUSP_CLI, argv.data());
+      _exit(127);
+    }
+    return pid;
+  }
+  /// Waits up to two minutes for `ready`; false if it never was.
+  template <class F>
+  static bool wait_for(F ready) {
+    for (int i = 0; i < 12000; ++i) {
+      if (ready()) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    return false;
+  }
+  static int exit_status(pid_t pid) {
+    int status = 0;
+    if (waitpid(pid, &status, 0) != pid) return -2;
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  }
+  /// Every file under `folder` whose name holds ".tmp-".
+  static std::vector<std::string> temporaries(const fs::path& folder) {
+    std::vector<std::string> found;
+    for (const auto& e : fs::recursive_directory_iterator(folder)) {
+      if (e.path().filename().string().find(".tmp-") != std::string::npos) {
+        found.push_back(e.path().string());
+      }
+    }
+    return found;
+  }
+  static std::size_t lines_of(const fs::path& file) {
+    const std::string text = slurp(file);
+    return static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n'));
+  }
+  fs::path dir_;
+};
+
+TEST_F(Hardening, AnInterruptedSweepExits130KeepingTheFinishedTableAndNoTemporary) {
+  const fs::path out = dir_ / "sweep";
+  // A finished sweep first: its table must survive the interrupted one.
+  ASSERT_EQ(cli("sweep my.yaml --vary vehicle.sprung_mass_kg=280:300:2 --threads 1 --no-figures "
+                "-q --out sweep",
+                dir_)
+                .status,
+            0);
+  const std::string finished = slurp(out / "sweep.csv");
+  const pid_t pid = start({"sweep", "my.yaml", "--vary", "vehicle.sprung_mass_kg=250:350:400",
+                           "--threads", "1", "--no-figures", "-q", "--out", "sweep"},
+                          (dir_ / "log").string());
+  const fs::path partial = out / ("sweep.csv.tmp-" + std::to_string(pid));
+  // Interrupted with rows already in its temporary table.
+  ASSERT_TRUE(wait_for([&] { return fs::exists(partial) && lines_of(partial) >= 4; }))
+      << slurp(dir_ / "log");
+  kill(pid, SIGINT);
+  EXPECT_EQ(exit_status(pid), 130) << slurp(dir_ / "log");
+  EXPECT_NE(slurp(dir_ / "log").find("interrupted by SIGINT"), std::string::npos)
+      << slurp(dir_ / "log");
+  EXPECT_TRUE(temporaries(out).empty()) << temporaries(out).front();
+  EXPECT_EQ(slurp(out / "sweep.csv"), finished);
+}
+
+TEST_F(Hardening, ATerminatedRunExits143LeavingNoTemporary) {
+  // Many runs with figures: SIGTERM comes while some files are being written.
+  std::ofstream(dir_ / "long.yaml") << "name: long\nduration_s: 20\nroad: {type: iso8608}\n";
+  const pid_t pid =
+      start({"run", "long.yaml", "my.yaml", "--out", "runs"}, (dir_ / "log").string());
+  ASSERT_TRUE(wait_for([&] {
+    return fs::exists(dir_ / "runs") && !temporaries(dir_ / "runs").empty();
+  })) << slurp(dir_ / "log");
+  kill(pid, SIGTERM);
+  EXPECT_EQ(exit_status(pid), 143) << slurp(dir_ / "log");
+  EXPECT_TRUE(temporaries(dir_ / "runs").empty()) << temporaries(dir_ / "runs").front();
+}
+
+TEST_F(Hardening, WhatAKilledRunLeftIsRemovedByTheNextRunIntoTheFolder) {
+  ASSERT_EQ(cli("run my.yaml --no-figures -q --out runs", dir_).status, 0);
+  // A run killed outright (SIGKILL: nothing could clean up) by a process that has ended.
+  const pid_t gone = fork();
+  if (gone == 0) _exit(0);
+  waitpid(gone, nullptr, 0);
+  const fs::path stale = dir_ / "runs" / ("summary.json.tmp-" + std::to_string(gone));
+  std::ofstream(stale) << "{ \"half";
+  ASSERT_EQ(cli("run my.yaml --no-figures -q --out runs", dir_).status, 0);
+  EXPECT_FALSE(fs::exists(stale));
+}
+
+TEST_F(Hardening, TextThatIsNotUtf8IsRefusedByCheckAndRunBeforeAnythingIsWritten) {
+  std::ofstream(dir_ / "bad.yaml") << "name: bad\ndescription: \"caf\xff\"\n";
+  const auto checked = cli("check bad.yaml", dir_);
+  EXPECT_EQ(checked.status, 2) << checked.output;
+  EXPECT_NE(checked.output.find("bad.yaml:2:18"), std::string::npos) << checked.output;
+  const auto ran = cli("run bad.yaml --out runs", dir_);
+  EXPECT_EQ(ran.status, 2) << ran.output;
+  EXPECT_FALSE(fs::exists(dir_ / "runs"));
+}
+
+TEST_F(Hardening, AnOutFolderNamedInBytesThatAreNotUtf8StillGetsAWholeOutputSet) {
+  // Names of files are bytes: the summary's command line carries them replaced, not as an
+  // error after the CSV was written.
+  const auto ran = cli("run my.yaml --no-figures -q --out \"$(printf 'r\\377')\"", dir_);
+  EXPECT_EQ(ran.status, 0) << ran.output;
+  EXPECT_TRUE(fs::exists(dir_ / "r\xff" / "summary.json"));
+}
+
+TEST_F(Hardening, AHeavyCarIsRefusedByRunWithItsKeysBeforeAnythingRuns) {
+  const auto ran = cli("run my.yaml --set vehicle.sprung_mass_kg=5000 --out runs", dir_);
+  EXPECT_EQ(ran.status, 2) << ran.output;
+  EXPECT_NE(ran.output.find("--set vehicle.sprung_mass_kg=5000"), std::string::npos) << ran.output;
+  EXPECT_NE(ran.output.find("air_spring.max_pressure_bar"), std::string::npos) << ran.output;
+  EXPECT_FALSE(fs::exists(dir_ / "runs"));
+}
+
+}  // namespace
