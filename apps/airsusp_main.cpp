@@ -22,6 +22,7 @@
 #include "airsusp/io/car_report.hpp"
 #include "airsusp/io/margins_report.hpp"
 #include "airsusp/io/scenario_file.hpp"
+#include "interrupts.hpp"
 #include "progress_bar.hpp"
 
 namespace {
@@ -104,6 +105,8 @@ void check_out_folder(const std::string& folder) {
     }
     if (p == p.parent_path()) break;
   }
+  // What an earlier command killed outright (SIGKILL, a power cut) left half-written.
+  if (std::filesystem::is_directory(folder, ec)) airsusp::io::remove_stale_temporaries(folder);
 }
 
 /// Loads every file; all must be valid before anything runs.
@@ -146,6 +149,7 @@ void print_sweep_end(const airsusp::experiments::SweepReport& report, const std:
 }  // namespace
 
 int main(int argc, char** argv) {
+  airsusp::cli::start_interrupt_handling();
   CLI::App app{"airsusp - simulation and control of active pneumatic (air-spring) suspensions"};
   app.set_version_flag("--version", std::string("airsusp ") + AIRSUSP_VERSION);
   app.require_subcommand(1);
@@ -292,6 +296,11 @@ int main(int argc, char** argv) {
       ->allow_extra_args(false);
   sweep->add_option("--samples", samples, "Random samples per grid point")->capture_default_str();
   sweep->add_option("--seed", seed, "Seed of the samples")->capture_default_str();
+  std::uint64_t max_runs = airsusp::experiments::kDefaultMaxRuns;
+  sweep
+      ->add_option("--max-runs", max_runs,
+                   "The most runs the plan may have; a larger one is refused before anything runs")
+      ->capture_default_str();
   sweep->add_option("--set", sets, "Override a key of every run: key.path=value (repeatable)")
       ->allow_extra_args(false);
   sweep->add_option("--threads", threads, "Worker threads; 0 = every core")
@@ -422,8 +431,9 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   frequency->add_option("--method", frequency_method, "linear, simulation or both")
       ->capture_default_str();
-  frequency->add_option("--amplitude-m", frequency_text.amplitude_m,
-                        "Road amplitude of the stepped sines [m]")
+  frequency
+      ->add_option("--amplitude-m", frequency_text.amplitude_m,
+                   "Road amplitude of the stepped sines [m]")
       ->capture_default_str();
   frequency->add_option("--threads", frequency_text.threads, "Worker threads; 0 = every core")
       ->capture_default_str();
@@ -461,8 +471,9 @@ int main(int argc, char** argv) {
   try {
     // An output folder that cannot be one is refused before anything runs.
     const std::pair<CLI::App*, const std::string*> outs[] = {
-        {reproduce, &out_dir},   {run, &run_out},         {compare, &compare_out},
-        {sizing, &sizing_out},   {sweep, &sweep_out},     {merge, &merge_out},
+        {reproduce, &out_dir},         {run, &run_out},
+        {compare, &compare_out},       {sizing, &sizing_out},
+        {sweep, &sweep_out},           {merge, &merge_out},
         {robustness, &robustness_out}, {frequency, &frequency_out}};
     for (const auto& [command, folder] : outs) {
       if (command->parsed() && command->count("--out") > 0) check_out_folder(*folder);
@@ -527,19 +538,17 @@ int main(int argc, char** argv) {
       }
       airsusp::app::ProgressBar bar(!quiet);
       const auto study = airsusp::experiments::run_frequency_study(
-          systems.front().setup.name, systems, options.spec,
-          [&](int done, int total) {
+          systems.front().setup.name, systems, options.spec, [&](int done, int total) {
             bar.update_count(static_cast<std::uint64_t>(done), static_cast<std::uint64_t>(total));
           });
       bar.finish();
-      const auto outputs =
-          airsusp::experiments::write_frequency_outputs(study, options.out_dir, options.figures,
-                                                        provenance);
+      const auto outputs = airsusp::experiments::write_frequency_outputs(
+          study, options.out_dir, options.figures, provenance);
       write_resolved(options.out_dir, frequency_file, sets, provenance);
       if (!quiet) {
         std::fputs(outputs.markdown.c_str(), stdout);
-        fmt::print("{} runs in {:.2f} s on {} thread{}; written to {}\n", study.runs,
-                   study.seconds, study.threads, study.threads == 1 ? "" : "s", frequency_out);
+        fmt::print("{} runs in {:.2f} s on {} thread{}; written to {}\n", study.runs, study.seconds,
+                   study.threads, study.threads == 1 ? "" : "s", frequency_out);
       }
       return 0;
     }
@@ -554,7 +563,11 @@ int main(int argc, char** argv) {
         return kExitBadInput;
       }
       if (margins_json) {
-        std::fputs((airsusp::io::margins_json(scenario, report).dump(2) + "\n").c_str(), stdout);
+        std::fputs((airsusp::io::margins_json(scenario, report)
+                        .dump(2, ' ', false, nlohmann::json::error_handler_t::replace) +
+                    "\n")
+                       .c_str(),
+                   stdout);
       } else {
         std::fputs(airsusp::io::margins_text(scenario, report).c_str(), stdout);
       }
@@ -568,7 +581,11 @@ int main(int argc, char** argv) {
           const auto s = airsusp::io::load_scenario_file(file, overrides);
           const auto car = airsusp::analysis::describe_car(s);
           if (check_json) {
-            std::fputs((airsusp::io::car_json(car).dump() + "\n").c_str(), stdout);
+            std::fputs((airsusp::io::car_json(car).dump(-1, ' ', false,
+                                                        nlohmann::json::error_handler_t::replace) +
+                        "\n")
+                           .c_str(),
+                       stdout);
             continue;
           }
           fmt::print("{}: ok ({}, {} system{}, {} s)\n", file, s.name, s.systems.size(),
@@ -590,6 +607,7 @@ int main(int argc, char** argv) {
       spec.cases = cases;
       spec.samples = samples;
       spec.seed = seed;
+      spec.max_runs = max_runs;
       const auto plan = airsusp::experiments::make_sweep_plan(spec);
       airsusp::experiments::RunRange range{0, plan.run_count};
       std::string shard_text;

@@ -518,6 +518,7 @@ def sweep(
     threads: int = 0,
     executor: Any = None,
     shards: Optional[int] = None,
+    max_runs: int = 1_000_000,
 ) -> SweepResult:
     """Runs a scenario over a grid of key values and random samples, as ``airsusp sweep``.
 
@@ -541,6 +542,8 @@ def sweep(
             over a cluster); None runs here on the engine's own thread pool.
         shards: how many shards to send to the executor (default: 4 per worker where the
             executor says how many it has, else 8; never more than the runs).
+        max_runs: the most runs the plan may have, as ``--max-runs``; a larger plan raises
+            ValueError with the number of runs it would have, before anything runs.
 
     Returns:
         A SweepResult, identical for any thread count, executor and number of shards.
@@ -555,6 +558,7 @@ def sweep(
     spec["cases"] = _case_list(cases)
     spec["samples"] = int(samples)
     spec["seed"] = int(seed)
+    spec["max_runs"] = int(max_runs)
     plan = _core._sweep_plan(spec)
     runs = plan["run_count"]
     if executor is None:

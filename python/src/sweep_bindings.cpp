@@ -35,6 +35,7 @@ experiments::SweepSpec spec_from(const py::dict& d) {
   if (d.contains("cases")) spec.cases = d["cases"].cast<std::vector<std::string>>();
   spec.samples = d["samples"].cast<std::uint64_t>();
   spec.seed = d["seed"].cast<std::uint64_t>();
+  if (d.contains("max_runs")) spec.max_runs = d["max_runs"].cast<std::uint64_t>();
   return spec;
 }
 

@@ -389,6 +389,16 @@ io::ReportTable margins_table(const ComparePlan& plan, std::string& csv) {
 
 std::vector<CompareRoad> builtin_roads(const std::string& preset, double iso_duration_s,
                                        const std::vector<io::Override>& overrides) {
+  // The options themselves, before they reach a scenario of the built-in roads (whose text
+  // the user never wrote).
+  if (preset != "thesis" && preset != "realistic") {
+    throw io::ScenarioError(
+        fmt::format("--preset: value '{}' is not one of thesis, realistic", preset));
+  }
+  if (!(iso_duration_s > 0.0 && iso_duration_s <= 1e6)) {
+    throw io::ScenarioError(fmt::format(
+        "--iso-duration: value {} is out of range; accepted (0, 1e6] s", iso_duration_s));
+  }
   std::vector<std::pair<std::string, std::string>> texts = {
       {"test2_bump_5cm", thesis_text("test2_bump_5cm.yaml")},
       {"test3a_bump_10cm", thesis_text("test3a_bump_10cm.yaml")}};
@@ -560,9 +570,9 @@ CompareReport run_compare(const ComparePlan& plan, const ProgressFn& progress) {
 
 /// compare's own outputs beside the runs': its tables, the scatter's data, the figures and
 /// its page, each through `folder` (its manifest).
-void write_compare_outputs(io::OutputFolder& folder, CompareReport& report,
-                           const ComparePlan& plan, const std::filesystem::path& out_dir,
-                           bool figures, const io::Provenance& provenance) {
+void write_compare_outputs(io::OutputFolder& folder, CompareReport& report, const ComparePlan& plan,
+                           const std::filesystem::path& out_dir, bool figures,
+                           const io::Provenance& provenance) {
   io::write_file_atomically(folder.file("compare.md"), report.table_markdown);
   io::write_file_atomically(folder.file("compare.csv"), report.csv);
   io::write_file_atomically(folder.file("compare_margins.csv"), report.margins_csv);

@@ -123,9 +123,10 @@ void write_outputs(RunReport& report, const std::vector<sim::Scenario>& scenario
     io::write_trace_csv(folder.file(run_csv_name(run.scenario, run.result.system)),
                         run.result.trace, comment);
   }
-  io::write_file_atomically(
-      folder.file("summary.json"),
-      io::summary_document(report.summary, options.provenance).dump(2) + "\n");
+  io::write_file_atomically(folder.file("summary.json"),
+                            io::summary_document(report.summary, options.provenance)
+                                    .dump(2, ' ', false, nlohmann::json::error_handler_t::replace) +
+                                "\n");
   io::write_file_atomically(folder.file("summary.md"),
                             io::summary_markdown(report.summary, &options.provenance));
   // Every scenario as it ran, every key: scenario.resolved.yaml, or one per scenario.

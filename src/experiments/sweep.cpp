@@ -1,5 +1,4 @@
 #include "airsusp/experiments/sweep.hpp"
-#include "airsusp/experiments/worker_threads.hpp"
 
 #include <fmt/format.h>
 #include <unistd.h>
@@ -24,6 +23,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "airsusp/experiments/worker_threads.hpp"
 #include "airsusp/io/atomic_file.hpp"
 #include "airsusp/io/figures.hpp"
 #include "airsusp/io/fingerprint.hpp"
@@ -41,9 +41,9 @@ constexpr const char* kDistributionForms =
     "expected key.path=normal(mu,sigma) or key.path=uniform(a,b), e.g. "
     "vehicle.sprung_mass_kg=normal(290,15)";
 constexpr const char* kCommentStart = "# airsusp sweep ";
+constexpr const char* kCheckColumn = "check";  ///< the last column: each row's check
 /// Run indices stay exact as numbers (2^53) and an axis is not absurdly long.
 constexpr std::uint64_t kMaxRuns = std::uint64_t{1} << 53;
-constexpr std::uint64_t kMaxAxisPoints = 10'000'000;
 
 std::string trim(const std::string& s) {
   const auto first = s.find_first_not_of(" \t");
@@ -601,17 +601,30 @@ SweepPlan make_sweep_plan(const SweepSpec& spec) {
   }
   plan.samples = spec.samples;
   plan.seed = spec.seed;
-  plan.grid_points = 1;
+  // The size of the plan, before any run is checked or started: refused past --max-runs.
+  if (spec.max_runs < 1 || spec.max_runs > kMaxRuns) {
+    throw SweepError(
+        fmt::format("--max-runs {}: out of range; accepted [1, {}] runs", spec.max_runs, kMaxRuns));
+  }
+  double runs = static_cast<double>(plan.samples);  // exact up to 2^53, a size beyond
+  std::string factors;
   for (const auto& a : plan.axes) {
-    if (plan.grid_points > kMaxRuns / a.values.size()) {
-      throw SweepError(fmt::format("--vary: the grid has more than {} points", kMaxRuns));
-    }
-    plan.grid_points *= a.values.size();
+    runs *= static_cast<double>(a.values.size());
+    factors += fmt::format("{}{} values of {}", factors.empty() ? "" : " x ", a.values.size(),
+                           a.cases.empty() ? "--vary " + a.argument : std::string("--case"));
   }
-  if (plan.grid_points > kMaxRuns / plan.samples) {
-    throw SweepError(fmt::format("--samples {}: the sweep would have more than {} runs",
-                                 plan.samples, kMaxRuns));
+  if (plan.samples > 1 || factors.empty()) {
+    factors += fmt::format("{}--samples {}", factors.empty() ? "" : " x ", plan.samples);
   }
+  if (runs > static_cast<double>(spec.max_runs)) {
+    throw SweepError(fmt::format(
+        "the plan has {:.6g} runs ({}), more than --max-runs {}; accepted: at most --max-runs "
+        "runs (fewer values or samples, or a larger --max-runs up to {} when that many are "
+        "meant; --shard I/N splits them between machines)",
+        runs, factors, spec.max_runs, kMaxRuns));
+  }
+  plan.grid_points = 1;
+  for (const auto& a : plan.axes) plan.grid_points *= a.values.size();
   plan.run_count = plan.grid_points * plan.samples;
   plan.fingerprint = fingerprint_of(plan);
 
@@ -623,7 +636,15 @@ SweepPlan make_sweep_plan(const SweepSpec& spec) {
     // The run with axis i at value j and every other axis at its first: its grid index.
     std::uint64_t stride = plan.samples;
     for (std::size_t k = i + 1; k < plan.axes.size(); ++k) stride *= plan.axes[k].values.size();
-    for (std::size_t j = 1; j < plan.axes[i].values.size(); ++j) {
+    // A range's values are checked at its ends and at up to kCheckedPoints between (the
+    // loader's limits are intervals), a list's values every one.
+    const std::size_t n = plan.axes[i].values.size();
+    const bool range = plan.axes[i].cases.empty() &&
+                       plan.axes[i].argument.find(':') != std::string::npos &&
+                       plan.axes[i].argument.find(',') == std::string::npos;
+    constexpr std::size_t kCheckedPoints = 200;
+    const std::size_t step = range && n > kCheckedPoints ? (n - 1) / kCheckedPoints : 1;
+    for (std::size_t j = 1; j < n; j = (j + step < n - 1 || j == n - 1) ? j + step : n - 1) {
       const auto l = labelled_overrides(plan, j * stride);
       const SweepAxis& axis = plan.axes[i];
       const std::string label = axis.cases.empty() ? axis_label(axis, value_text(axis.values[j]))
@@ -930,9 +951,10 @@ SweepStats run_sweep(const SweepPlan& plan, RunRange range, const SweepOptions& 
 
   std::vector<std::thread> pool = start_worker_threads(stats.threads, worker);
   if (pool.empty()) {
-    throw SweepError(fmt::format("--threads {}: the system would not start a single worker "
-                                 "thread",
-                                 stats.threads));
+    throw SweepError(
+        fmt::format("--threads {}: the system would not start a single worker "
+                    "thread",
+                    stats.threads));
   }
   stats.threads = static_cast<int>(pool.size());
   auto halt = [&] {
@@ -1101,7 +1123,33 @@ CsvHead read_head(std::istream& in, const std::string& name) {
   if (head.columns.size() < 3 || head.columns[0] != "run" || head.columns[1] != "system") {
     throw SweepError(fmt::format("{}:2: the header does not start with run,system", name));
   }
+  if (head.columns.back() != kCheckColumn) {
+    throw SweepError(fmt::format(
+        "{}:2: the header does not end with the row check column '{}' (a table of an older "
+        "airsusp, or edited); run the sweep or shard again",
+        name, kCheckColumn));
+  }
+  head.columns.pop_back();
   return head;
+}
+
+/// A row's cells, once its check (the last field) matches them; else a SweepError naming
+/// the file, line and run.
+std::string_view checked_cells(const std::string& line, const std::string& name,
+                               std::size_t number) {
+  const std::size_t comma = line.rfind(',');
+  const std::string_view cells =
+      comma == std::string::npos ? std::string_view() : std::string_view(line).substr(0, comma);
+  const std::string_view check = comma == std::string::npos
+                                     ? std::string_view(line)
+                                     : std::string_view(line).substr(comma + 1);
+  if (comma == std::string::npos || check != sweep_row_check(cells)) {
+    throw SweepError(fmt::format(
+        "{}:{}: run {}'s row does not match its check: a value was edited or the row was "
+        "damaged; run that shard again instead of editing its table",
+        name, number, line.substr(0, line.find(','))));
+  }
+  return cells;
 }
 
 std::string runs_text(std::uint64_t begin, std::uint64_t end) {
@@ -1165,21 +1213,46 @@ std::vector<std::size_t> check_tiling(const std::vector<CsvHead>& heads,
 class RunSequence {
  public:
   RunSequence(std::string name, RunRange range) : name_(std::move(name)), range_(range) {}
-  void next(std::uint64_t run, std::size_t line) {
+  void next(std::uint64_t run, const std::string& system, std::size_t line) {
     const std::uint64_t expected_new = started_ ? last_ + 1 : range_.begin;
-    if ((started_ && run == last_) || run == expected_new) {
+    if (started_ && run == last_) {
+      // A run's rows: one per system, each once.
+      if (std::find(systems_.begin(), systems_.end(), system) != systems_.end()) {
+        throw SweepError(
+            fmt::format("{}:{}: run {} has a second row of system {}; each run "
+                        "has one row per system (a row duplicated?)",
+                        name_, line, run, system));
+      }
+      systems_.push_back(system);
+      return;
+    }
+    if (run == expected_new) {
       if (run >= range_.end) {
         throw SweepError(fmt::format("{}:{}: run {} is outside the table's {}", name_, line, run,
                                      runs_text(range_.begin, range_.end)));
       }
+      if (started_) end_run(line);
       started_ = true;
       last_ = run;
+      systems_.assign(1, system);
       return;
     }
     throw SweepError(
         fmt::format("{}:{}: run {} where run {} was expected", name_, line, run, expected_new));
   }
-  void finish() const {
+  /// Every run has as many rows as the first (one per system of the sweep).
+  void end_run(std::size_t line) {
+    if (systems_per_run_ == 0) {
+      systems_per_run_ = systems_.size();
+    } else if (systems_.size() != systems_per_run_) {
+      const std::string where = line == 0 ? name_ : fmt::format("{}:{}", name_, line);
+      throw SweepError(fmt::format("{}: run {} has {} row{} where the runs before it have {}",
+                                   where, last_, systems_.size(), systems_.size() == 1 ? "" : "s",
+                                   systems_per_run_));
+    }
+  }
+  void finish() {
+    if (started_) end_run(0);
     const std::uint64_t held = started_ ? last_ + 1 : range_.begin;
     if (held != range_.end) {
       throw SweepError(fmt::format("{}: {} missing from the table (a table cut short?)", name_,
@@ -1192,6 +1265,8 @@ class RunSequence {
   RunRange range_;
   bool started_ = false;
   std::uint64_t last_ = 0;
+  std::vector<std::string> systems_;  ///< of the run `last_`, in order
+  std::size_t systems_per_run_ = 0;   ///< of the first run; 0 until the second run starts
 };
 
 std::uint64_t row_run(const std::string& line, const std::string& name, std::size_t number) {
@@ -1213,7 +1288,14 @@ std::string sweep_csv_comment(const std::string& fingerprint, std::uint64_t run_
 std::string sweep_csv_header(const std::vector<std::string>& columns) {
   std::string out;
   for (const auto& c : columns) out += (out.empty() ? "" : ",") + c;
-  return out;
+  return out + "," + kCheckColumn;
+}
+
+std::string sweep_row_check(std::string_view cells) {
+  io::Fnv1a h;
+  h.field("airsusp sweep row v1");
+  h.add(cells);
+  return fmt::format("{:016x}", h.value());
 }
 
 std::string sweep_csv_line(const SweepRow& row) {
@@ -1228,7 +1310,10 @@ std::string sweep_csv_line(const SweepRow& row) {
 std::string sweep_table_csv(const SweepTable& table) {
   std::string out = sweep_csv_comment(table.fingerprint, table.run_count, table.range) + "\n" +
                     sweep_csv_header(table.columns) + "\n";
-  for (const auto& row : table.rows) out += sweep_csv_line(row) + "\n";
+  for (const auto& row : table.rows) {
+    const std::string cells = sweep_csv_line(row);
+    out += cells + "," + sweep_row_check(cells) + "\n";
+  }
   return out;
 }
 
@@ -1244,14 +1329,15 @@ SweepTable read_sweep_csv(const std::filesystem::path& path) {
   RunSequence sequence(path.string(), head.range);
   std::string line;
   for (std::size_t number = 3; std::getline(in, line); ++number) {
-    const auto fields = split_csv(line);
+    const auto fields =
+        split_csv(std::string(checked_cells(line, path.string(), number)));
     if (!fields || fields->size() != table.columns.size()) {
       throw SweepError(fmt::format("{}:{}: the row does not have the {} columns of the header",
-                                   path.string(), number, table.columns.size()));
+                                   path.string(), number, table.columns.size() + 1));
     }
     SweepRow row;
     row.run = row_run(line, path.string(), number);
-    sequence.next(row.run, number);
+    sequence.next(row.run, (*fields)[1], number);
     for (const auto& f : *fields) row.values.push_back(parse_cell(f));
     table.rows.push_back(std::move(row));
   }
@@ -1260,69 +1346,42 @@ SweepTable read_sweep_csv(const std::filesystem::path& path) {
 }
 
 struct SweepCsvWriter::File {
-  std::filesystem::path target;
-  std::filesystem::path temporary;
-  std::FILE* handle = nullptr;
-  void fail() {
-    const std::string why = std::strerror(errno);
-    if (handle != nullptr) std::fclose(handle);
-    handle = nullptr;
-    std::error_code ec;
-    std::filesystem::remove(temporary, ec);
-    throw std::runtime_error("cannot write " + target.string() + ": " + why);
-  }
+  File(const std::filesystem::path& path, std::string fp)
+      : file(path), fingerprint(std::move(fp)) {}
+  io::TemporaryFile file;
+  std::string fingerprint;
+  bool committed = false;
   void line(const std::string& text) {
-    if (std::fputs(text.c_str(), handle) < 0 || std::fputc('\n', handle) == EOF) fail();
+    file.write(text);
+    file.write("\n");
   }
 };
 
 SweepCsvWriter::SweepCsvWriter(const std::filesystem::path& path, const std::string& fingerprint,
                                std::uint64_t run_count, RunRange range,
                                const std::vector<std::string>& columns)
-    : file_(std::make_unique<File>()) {
-  file_->target = path;
-  file_->temporary = io::temporary_sibling(path);
-  file_->handle = std::fopen(file_->temporary.c_str(), "wb");
-  if (file_->handle == nullptr) {
-    throw std::runtime_error("cannot write " + path.string() + ": " + std::strerror(errno));
-  }
+    : file_(std::make_unique<File>(path, fingerprint)) {
   file_->line(sweep_csv_comment(fingerprint, run_count, range));
   file_->line(sweep_csv_header(columns));
 }
 
-SweepCsvWriter::~SweepCsvWriter() {
-  if (file_ && file_->handle != nullptr) {
-    std::fclose(file_->handle);
-    std::error_code ec;
-    std::filesystem::remove(file_->temporary, ec);
-  }
+// The temporary is removed by io::TemporaryFile when the table was not committed.
+SweepCsvWriter::~SweepCsvWriter() = default;
+
+void SweepCsvWriter::write(const SweepRow& row) {
+  const std::string cells = sweep_csv_line(row);
+  write_line(cells + "," + sweep_row_check(cells));
 }
 
-void SweepCsvWriter::write(const SweepRow& row) { write_line(sweep_csv_line(row)); }
-
 void SweepCsvWriter::write_line(const std::string& csv_line) {
-  if (file_->handle == nullptr) throw std::logic_error("SweepCsvWriter: written after commit");
+  if (file_->committed) throw std::logic_error("SweepCsvWriter: written after commit");
   file_->line(csv_line);
 }
 
 void SweepCsvWriter::commit() {
-  if (file_->handle == nullptr) throw std::logic_error("SweepCsvWriter: committed twice");
-  if (std::fflush(file_->handle) != 0 || ::fsync(::fileno(file_->handle)) != 0) file_->fail();
-  const int closed = std::fclose(file_->handle);
-  file_->handle = nullptr;
-  if (closed != 0) {
-    std::error_code ec;
-    std::filesystem::remove(file_->temporary, ec);
-    throw std::runtime_error("cannot write " + file_->target.string() + ": " +
-                             std::strerror(errno));
-  }
-  std::error_code ec;
-  std::filesystem::rename(file_->temporary, file_->target, ec);
-  if (ec) {
-    std::filesystem::remove(file_->temporary, ec);
-    throw std::runtime_error("cannot move " + file_->temporary.string() + " to " +
-                             file_->target.string() + ": " + ec.message());
-  }
+  if (file_->committed) throw std::logic_error("SweepCsvWriter: committed twice");
+  file_->committed = true;
+  file_->file.commit();
 }
 
 SweepTable merge_sweep_tables(const std::vector<SweepTable>& shards) {
@@ -1349,7 +1408,9 @@ SweepTable merge_sweep_tables(const std::vector<SweepTable>& shards) {
     RunSequence sequence(names[i], shards[i].range);
     std::size_t number = 0;
     for (const SweepRow& row : shards[i].rows) {
-      sequence.next(row.run, ++number);
+      const auto* system =
+          row.values.size() > 1 ? std::get_if<std::string>(&row.values[1]) : nullptr;
+      sequence.next(row.run, system != nullptr ? *system : std::string(), ++number);
       merged.rows.push_back(row);
     }
     sequence.finish();
@@ -1376,12 +1437,13 @@ void merge_sweep_csv(const std::vector<std::filesystem::path>& inputs,
     RunSequence sequence(names[i], heads[i].range);
     std::string line;
     for (std::size_t number = 3; std::getline(in, line); ++number) {
-      const auto fields = split_csv(line);
+      const auto fields =
+          split_csv(std::string(checked_cells(line, names[i], number)));
       if (!fields || fields->size() != heads[i].columns.size()) {
         throw SweepError(fmt::format("{}:{}: the row does not have the {} columns of the header",
-                                     names[i], number, heads[i].columns.size()));
+                                     names[i], number, heads[i].columns.size() + 1));
       }
-      sequence.next(row_run(line, names[i], number), number);
+      sequence.next(row_run(line, names[i], number), (*fields)[1], number);
       out.write_line(line);
     }
     sequence.finish();
@@ -1435,7 +1497,7 @@ std::string safe_name(const std::string& key) {
 /// A CSV data file for gnuplot, written whole or not at all.
 class DataFile {
  public:
-  DataFile(std::filesystem::path path, const std::string& header) : path_(std::move(path)) {
+  DataFile(std::filesystem::path path, const std::string& header) : file_(std::move(path)) {
     text_ = header + "\n";
   }
   void line(const std::string& s) {
@@ -1446,36 +1508,16 @@ class DataFile {
   }
   void commit() {
     flush();
-    if (handle_ == nullptr) return;
-    const bool ok = std::fflush(handle_) == 0 && std::fclose(handle_) == 0;
-    handle_ = nullptr;
-    if (!ok) throw std::runtime_error("cannot write " + path_.string());
-    std::filesystem::rename(io::temporary_sibling(path_), path_);
+    file_.commit();
   }
-  ~DataFile() {
-    if (handle_ != nullptr) {
-      std::fclose(handle_);
-      std::error_code ec;
-      std::filesystem::remove(io::temporary_sibling(path_), ec);
-    }
-  }
-  DataFile(const DataFile&) = delete;
-  DataFile& operator=(const DataFile&) = delete;
 
  private:
   void flush() {
-    if (handle_ == nullptr) {
-      handle_ = std::fopen(io::temporary_sibling(path_).c_str(), "wb");
-      if (handle_ == nullptr) throw std::runtime_error("cannot write " + path_.string());
-    }
-    if (std::fwrite(text_.data(), 1, text_.size(), handle_) != text_.size()) {
-      throw std::runtime_error("cannot write " + path_.string());
-    }
+    file_.write(text_);
     text_.clear();
   }
-  std::filesystem::path path_;
+  io::TemporaryFile file_;
   std::string text_;
-  std::FILE* handle_ = nullptr;
 };
 
 /// A key as a gnuplot axis label: enhanced text reads '_' as a subscript unless escaped.
@@ -1533,10 +1575,11 @@ SweepReport write_sweep_report(const std::filesystem::path& out_dir, bool figure
 
   std::string line;
   for (std::size_t number = 3; std::getline(in, line); ++number) {
-    const auto fields = split_csv(line);
+    const auto fields =
+        split_csv(std::string(checked_cells(line, csv.string(), number)));
     if (!fields || fields->size() != head.columns.size()) {
       throw SweepError(fmt::format("{}:{}: the row does not have the {} columns of the header",
-                                   csv.string(), number, head.columns.size()));
+                                   csv.string(), number, head.columns.size() + 1));
     }
     const auto& f = *fields;
     ++report.rows;

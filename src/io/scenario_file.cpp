@@ -1,10 +1,9 @@
 #include "airsusp/io/scenario_file.hpp"
 
-#include <fmt/format.h>
-#include <yaml-cpp/yaml.h>
-
 #include <fcntl.h>
+#include <fmt/format.h>
 #include <unistd.h>
+#include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <cctype>
@@ -20,6 +19,7 @@
 #include <memory>
 #include <optional>
 #include <sstream>
+#include <string_view>
 #include <type_traits>
 
 #include "airsusp/io/atomic_file.hpp"
@@ -468,7 +468,11 @@ Section<Scenario> scenario_schema() {
                 positive(), [](S& s) -> double& { return s.stroke_compression_m; }),
   };
 
-  Section<S> spring{"air_spring", "the air spring: constant effective area (thesis 3.3) or a characteristic over travel", {}, {}};
+  Section<S> spring{
+      "air_spring",
+      "the air spring: constant effective area (thesis 3.3) or a characteristic over travel",
+      {},
+      {}};
   spring.fields = {
       number<S>("effective_area_m2", "m^2", "A_eff", positive(),
                 [](S& s) -> double& { return s.setup.active.spring.effective_area_m2; }),
@@ -765,6 +769,10 @@ Section<Scenario> scenario_schema() {
                 [](S& s) -> double& { return s.setup.sample_rate_Hz; }),
       flag<S>("figures", "draw the run's figures (SVG, gnuplot)",
               [](S& s) -> bool& { return s.figures; }),
+      number<S>("max_trace_MiB", "MiB",
+                "largest memory the run's traces may take; duration_s x sample_rate_Hz beyond "
+                "it is refused at load",
+                positive(), [](S& s) -> double& { return s.max_trace_MiB; }),
   };
 
   root.children = {expected,   vehicle,    spring, stops,   supply, gas,   valve,
@@ -1055,8 +1063,8 @@ std::string said_of(const RoadSpec& r, const std::vector<ForceSpec>& forces) {
                        r.logarithmic ? "logarithmic" : "linear", cm_text(r.amplitude_m),
                        r.f_start_Hz, r.f_end_Hz, r.duration_s);
   } else if (r.type == "iso8608") {
-    text = fmt::format("ISO 8608 class {} road at {:g} m/s ({:.4g} km/h), seed {:g}",
-                       r.road_class, r.speed_m_s, 3.6 * r.speed_m_s, r.seed);
+    text = fmt::format("ISO 8608 class {} road at {:g} m/s ({:.4g} km/h), seed {:g}", r.road_class,
+                       r.speed_m_s, 3.6 * r.speed_m_s, r.seed);
   } else if (r.type == "profile") {
     text = "measured road profile " + std::filesystem::path(r.file).filename().string();
   } else {
@@ -1318,8 +1326,7 @@ void collect_paths(std::vector<std::string>& out, const Section<T>& s, const std
 bool is_type_key(const std::string& path) {
   if (path == "road.type") return true;
   return path.rfind("body_force[", 0) == 0 && path.size() > 5 &&
-         path.compare(path.size() - 5, 5, ".type") == 0 &&
-         path.find('.') == path.size() - 5;
+         path.compare(path.size() - 5, 5, ".type") == 0 && path.find('.') == path.size() - 5;
 }
 
 /// A file name as a resolved scenario writes it: absolute.
@@ -1354,11 +1361,165 @@ struct TreeOverride {
   std::string text;  ///< as the user gave it: "design.vehicle.sprung_mass_kg=450"
 };
 
+// ---------------------------------------------------------------------------------------
+// Checks of values each valid alone that do not fit together: refused at load, naming every
+// key involved with its value.
+
+/// "key = value unit" of a key in messages, with the reader's prefix ("design.").
+std::string given(const Reader& reader, const std::string& key, double value,
+                  const std::string& unit) {
+  return fmt::format("{}{} = {} {}", reader.prefix(), key, number_text(value), unit);
+}
+
+/// A quantity derived from the keys, to four digits.
+std::string derived(double v) { return fmt::format("{:.4g}", v); }
+
+/// The first of `keys` that the file or a --set gave (the one to blame), else the first.
+std::string blamed(const Reader& reader, std::initializer_list<const char*> keys) {
+  for (const char* k : keys) {
+    if (reader.was_set(k)) return k;
+  }
+  return *keys.begin();
+}
+
+/// A key of a check of several keys, with its value.
+struct Involved {
+  std::string key;
+  double value;
+  std::string unit;
+};
+
+/// "value V unit with k1 = v1 u1, k2 = v2 u2 and …": the blamed key's value, then every
+/// other key involved.
+std::string involving(const Reader& reader, const std::string& blamed_key,
+                      const std::vector<Involved>& keys) {
+  std::string value, others;
+  std::size_t n = 0, count = 0;
+  for (const Involved& k : keys) count += k.key != blamed_key;
+  for (const Involved& k : keys) {
+    if (k.key == blamed_key) {
+      value = fmt::format("value {} {}", number_text(k.value), k.unit);
+      continue;
+    }
+    ++n;
+    others += n == 1 ? " with " : (n == count ? " and " : ", ");
+    others += given(reader, k.key, k.value, k.unit);
+  }
+  return value + others;
+}
+
+/// The static equilibrium the run starts from: the air spring carries the body at its
+/// static height, P0 = Patm + Mb g / A(0), within the spring's working range and below the
+/// supply that fills it (when the active system runs); the static wheel load is finite.
+void check_static_equilibrium(const Reader& reader, const sim::Scenario& s, bool active_runs) {
+  const auto& a = s.setup.active;
+  const auto& car = a.car;
+  const double patm = a.gas.atmospheric_pressure_Pa;
+  const double area = physics::static_area_m2(a);
+  const double p0 = physics::static_pressure_Pa(a);
+  const double p_min = a.spring.min_pressure_Pa;
+  const double p_max = a.spring.max_pressure_Pa;
+  const bool table = s.spring_characteristic == "table";
+  const char* area_key = table ? "air_spring.table_file" : "air_spring.effective_area_m2";
+  const std::vector<Involved> weight_keys = {
+      {"vehicle.sprung_mass_kg", car.sprung_mass_kg, "kg"},
+      {"vehicle.gravity_m_s2", car.gravity_m_s2, "m/s^2"},
+      {area_key, area, table ? "m^2 (its A at the static height)" : "m^2"},
+      {"gas.atmospheric_pressure_bar", patm / 1e5, "bar"}};
+
+  const double load = physics::static_wheel_load_N(car);
+  if (!std::isfinite(load)) {
+    const std::string key = blamed(reader, {"vehicle.sprung_mass_kg", "vehicle.unsprung_mass_kg",
+                                            "vehicle.gravity_m_s2"});
+    reader.fail_at(key, fmt::format("{} gives a static wheel load (Mb + Mus) g that is not "
+                                    "finite; accepted masses and gravity whose product is a "
+                                    "finite force [N]",
+                                    involving(reader, key,
+                                              {{"vehicle.sprung_mass_kg", car.sprung_mass_kg, "kg"},
+                                               {"vehicle.unsprung_mass_kg", car.unsprung_mass_kg, "kg"},
+                                               {"vehicle.gravity_m_s2", car.gravity_m_s2, "m/s^2"}})));
+  }
+  if (!active_runs) return;
+  // Mb g / A(0) [Pa] the range asks of the body: (p_min - Patm, p_max - Patm).
+  const double weight = car.sprung_mass_kg * car.gravity_m_s2;
+  const double mb_low = (p_min - patm) * area / car.gravity_m_s2;
+  const double mb_high = (p_max - patm) * area / car.gravity_m_s2;
+  if (!std::isfinite(p0) || !(p0 > p_min) || !(p0 < p_max)) {
+    const bool high = !(p0 < p_max);
+    std::vector<Involved> keys = weight_keys;
+    keys.push_back({high ? "air_spring.max_pressure_bar" : "air_spring.min_pressure_bar",
+                    (high ? p_max : p_min) / 1e5, "bar"});
+    const std::string key =
+        blamed(reader, high ? std::initializer_list<const char*>{"vehicle.sprung_mass_kg", area_key,
+                                                                 "air_spring.max_pressure_bar",
+                                                                 "vehicle.gravity_m_s2"}
+                            : std::initializer_list<const char*>{area_key, "vehicle.sprung_mass_kg",
+                                                                 "air_spring.min_pressure_bar",
+                                                                 "gas.atmospheric_pressure_bar"});
+    const std::string accepted =
+        mb_high > 0.0
+            ? fmt::format("with the other values as they are, {}vehicle.sprung_mass_kg in ({}, {}) "
+                          "kg or {}{} in ({}, {}) m^2",
+                          reader.prefix(), derived(std::max(0.0, mb_low)), derived(mb_high),
+                          reader.prefix(), area_key, derived(weight / (p_max - patm)),
+                          p_min > patm ? derived(weight / (p_min - patm)) : "inf")
+            : "a working range above the atmosphere";
+    reader.fail_at(
+        key, fmt::format("{} gives the static pressure that carries the body P0 = Patm + Mb g / "
+                         "A(0) = {} bar, {} the spring's working range [{}, {}] bar; accepted: P0 "
+                         "inside that range, i.e. {}",
+                         involving(reader, key, keys), derived(p0 / 1e5),
+                         high ? "above" : "not above", number_text(p_min / 1e5),
+                         number_text(p_max / 1e5), accepted));
+  }
+  // The supply must be able to fill the spring at its static height.
+  const bool reservoir = s.reservoir_enabled;
+  const char* supply_key = reservoir ? "supply.cut_out_bar" : "valve.supply_pressure_bar";
+  const double supply = reservoir ? s.reservoir.cut_out_Pa : a.valve.supply_pressure_Pa;
+  if (!(supply > p0)) {
+    std::vector<Involved> keys = {{supply_key, supply / 1e5, "bar"}};
+    keys.insert(keys.end(), weight_keys.begin(), weight_keys.end());
+    const std::string key = blamed(reader, {supply_key, "vehicle.sprung_mass_kg", area_key});
+    reader.fail_at(
+        key, fmt::format("{} puts the supply at or below the static pressure P0 = Patm + Mb g / "
+                         "A(0) = {} bar: {}; accepted {}{} > {} bar",
+                         involving(reader, key, keys), derived(p0 / 1e5),
+                         reservoir ? "the compressor would stop before the reservoir could fill "
+                                     "the spring"
+                                   : "the valve could not fill the spring at its static height",
+                         reader.prefix(), supply_key, derived(p0 / 1e5)));
+  }
+}
+
+/// The traces a run holds: duration x output rate rows of every system, 8 bytes a value.
+void check_trace_memory(const Reader& reader, const sim::Scenario& s) {
+  constexpr double kColumns = 23.0;  // the widest row (active, with a reservoir)
+  const double rows = s.setup.duration_s * s.setup.sample_rate_Hz + 1.0;
+  const double mib = rows * kColumns * 8.0 * static_cast<double>(s.systems.size()) / 1048576.0;
+  if (mib > s.max_trace_MiB) {
+    const std::string key =
+        blamed(reader, {"duration_s", "output.sample_rate_Hz", "output.max_trace_MiB"});
+    reader.fail_at(
+        key, fmt::format("{} makes {:.4g} trace rows per system, {:.4g} MiB for {} system{}; "
+                         "accepted: duration_s x sample_rate_Hz up to {:.4g} rows, or a larger "
+                         "output.max_trace_MiB if the machine has the memory",
+                         involving(reader, key,
+                                   {{"duration_s", s.setup.duration_s, "s"},
+                                    {"output.sample_rate_Hz", s.setup.sample_rate_Hz, "Hz"},
+                                    {"output.max_trace_MiB", s.max_trace_MiB, "MiB"}}),
+                         rows, mib, s.systems.size(), s.systems.size() == 1 ? "" : "s",
+                         s.max_trace_MiB * 1048576.0 /
+                             (kColumns * 8.0 * static_cast<double>(s.systems.size()))));
+  }
+}
+
 /// Reads one tree (the plant's, or the design model's) with its overrides; `prefix` goes
-/// before every key path in messages.
+/// before every key path in messages. `active_runs`: whether the active system runs (for the design model: in the plant),
+/// which is when the air spring must carry the body.
 Scenario read_tree(YAML::Node root, const std::string& origin,
                    const std::filesystem::path& base_dir,
-                   const std::vector<TreeOverride>& overrides, const std::string& prefix) {
+                   const std::vector<TreeOverride>& overrides, const std::string& prefix,
+                   bool active_runs = true) {
   std::map<std::string, std::string> overridden;
   if (!root || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
   // A typed section (the road, a body force) switched to another type starts from that
@@ -1373,9 +1534,10 @@ Scenario read_tree(YAML::Node root, const std::string& origin,
     if (given.set.path == "road.speed_km_h") speed_km_h = &given;
   }
   if (speed_m_s != nullptr && speed_km_h != nullptr) {
-    throw ScenarioError(fmt::format("--set {} and --set {}: give the road's speed once, in m/s "
-                                    "or in km/h",
-                                    speed_km_h->text, speed_m_s->text));
+    throw ScenarioError(
+        fmt::format("--set {} and --set {}: give the road's speed once, in m/s "
+                    "or in km/h",
+                    speed_km_h->text, speed_m_s->text));
   }
   for (const TreeOverride& given : overrides) {
     if (!is_type_key(given.set.path)) ordered.push_back(given);
@@ -1488,11 +1650,11 @@ Scenario read_tree(YAML::Node root, const std::string& origin,
                     a.valve.supply_pressure_Pa / 1e5, prefix, a.gas.atmospheric_pressure_Pa / 1e5));
   }
   if (a.spring.min_pressure_Pa >= a.spring.max_pressure_Pa) {
-    reader.fail_at("air_spring.max_pressure_bar",
-                   fmt::format("value {} is not above {}air_spring.min_pressure_bar = {}; accepted "
-                               "(min_pressure_bar, inf) bar",
-                               a.spring.max_pressure_Pa / 1e5, prefix,
-                               a.spring.min_pressure_Pa / 1e5));
+    reader.fail_at(
+        "air_spring.max_pressure_bar",
+        fmt::format("value {} is not above {}air_spring.min_pressure_bar = {}; accepted "
+                    "(min_pressure_bar, inf) bar",
+                    a.spring.max_pressure_Pa / 1e5, prefix, a.spring.min_pressure_Pa / 1e5));
   }
 
   if (scenario.setup.controller.type != control::ControllerType::kBackstepping &&
@@ -1576,6 +1738,13 @@ Scenario read_tree(YAML::Node root, const std::string& origin,
   }
   // The valve driver saturates at the valve's full-opening command.
   scenario.setup.valve_drive.max_command_V = a.valve.max_command_V;
+
+  const bool active =
+      prefix.empty() ? std::find(scenario.systems.begin(), scenario.systems.end(),
+                                 SuspensionSystem::kActive) != scenario.systems.end()
+                     : active_runs;
+  check_static_equilibrium(reader, scenario, active);
+  if (prefix.empty()) check_trace_memory(reader, scenario);
 
   // The passive reference shares the vehicle.
   scenario.setup.passive.car = a.car;
@@ -1745,8 +1914,8 @@ std::string design_differences_yaml(const Scenario& plant, const Scenario& desig
         ours = absolute_file(plant.base_dir, plant.spring_table_file);
       }
       if (theirs == ours) continue;
-      lines += fmt::format("{:<44} # {}\n", fmt::format("    {}: {}", f.key, theirs),
-                           field_comment(f));
+      lines +=
+          fmt::format("{:<44} # {}\n", fmt::format("    {}: {}", f.key, theirs), field_comment(f));
     }
     if (!lines.empty()) out += "  " + name + ":\n" + lines;
   }
@@ -1775,9 +1944,10 @@ std::optional<std::string> key_path_problem(const std::string& path) {
     const std::string index = part.substr(open + 1, part.size() - open - 2);
     if (open == 0 || part.back() != ']' || index.empty() ||
         index.find_first_not_of("0123456789") != std::string::npos || index.size() > 9) {
-      return fmt::format("key path '{}': '{}' is not list[index] with a whole index from 0, "
-                         "e.g. body_force[0]",
-                         path, part);
+      return fmt::format(
+          "key path '{}': '{}' is not list[index] with a whole index from 0, "
+          "e.g. body_force[0]",
+          path, part);
     }
   }
   if (count == 0 || path.back() == '.') {
@@ -1879,7 +2049,10 @@ Scenario read_scenario(YAML::Node root, YAML::Node design_root, const std::strin
       }
     }
   }
-  const Scenario design = read_tree(tree, origin, base_dir, design_overrides, "design.");
+  const bool active_runs = std::find(scenario.systems.begin(), scenario.systems.end(),
+                                     SuspensionSystem::kActive) != scenario.systems.end();
+  const Scenario design =
+      read_tree(tree, origin, base_dir, design_overrides, "design.", active_runs);
 
   control::DesignModel model;
   model.plant = design.setup.active;
@@ -1921,21 +2094,22 @@ std::string read_scenario_bytes(const std::filesystem::path& path) {
   std::error_code ec;
   const auto status = std::filesystem::status(path, ec);
   if (!std::filesystem::exists(status)) {
-    throw ScenarioError(fmt::format("{}: cannot read the scenario file: no such file",
-                                    path.string()));
+    throw ScenarioError(
+        fmt::format("{}: cannot read the scenario file: no such file", path.string()));
   }
   if (std::filesystem::is_directory(status)) {
     throw ScenarioError(fmt::format("{}: is a folder, not a scenario file", path.string()));
   }
   if (!std::filesystem::is_regular_file(status) && !std::filesystem::is_fifo(status)) {
-    throw ScenarioError(fmt::format("{}: is not a regular file (a device or socket), not a "
-                                    "scenario file",
-                                    path.string()));
+    throw ScenarioError(
+        fmt::format("{}: is not a regular file (a device or socket), not a "
+                    "scenario file",
+                    path.string()));
   }
   const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
   if (fd < 0) {
-    throw ScenarioError(fmt::format("{}: cannot read the scenario file: {}", path.string(),
-                                    std::strerror(errno)));
+    throw ScenarioError(
+        fmt::format("{}: cannot read the scenario file: {}", path.string(), std::strerror(errno)));
   }
   // Blocking reads from here on: a pipe's writer is waited for, a FIFO without one is EOF.
   ::fcntl(fd, F_SETFL, ::fcntl(fd, F_GETFL) & ~O_NONBLOCK);
@@ -1962,6 +2136,64 @@ std::string read_scenario_bytes(const std::filesystem::path& path) {
   return text;
 }
 
+/// Offset of the first byte of `text` that is not part of well-formed UTF-8 (RFC 3629: no
+/// overlong forms, no surrogates, nothing above U+10FFFF), or npos.
+std::size_t first_invalid_utf8(std::string_view text) {
+  const auto* b = reinterpret_cast<const unsigned char*>(text.data());
+  const std::size_t n = text.size();
+  for (std::size_t i = 0; i < n;) {
+    const unsigned c = b[i];
+    std::size_t len = 0;
+    unsigned lo = 0x80, hi = 0xBF;  // the second byte's range
+    if (c < 0x80) {
+      ++i;
+      continue;
+    } else if (c >= 0xC2 && c <= 0xDF) {
+      len = 2;
+    } else if (c >= 0xE0 && c <= 0xEF) {
+      len = 3;
+      if (c == 0xE0) lo = 0xA0;
+      if (c == 0xED) hi = 0x9F;
+    } else if (c >= 0xF0 && c <= 0xF4) {
+      len = 4;
+      if (c == 0xF0) lo = 0x90;
+      if (c == 0xF4) hi = 0x8F;
+    } else {
+      return i;
+    }
+    if (i + len > n) return i;
+    if (b[i + 1] < lo || b[i + 1] > hi) return i;
+    for (std::size_t k = 2; k < len; ++k) {
+      if (b[i + k] < 0x80 || b[i + k] > 0xBF) return i;
+    }
+    i += len;
+  }
+  return std::string_view::npos;
+}
+
+/// Refuses text that is not UTF-8 (YAML's encoding, and that of every output): `where` and
+/// the line and column of the first bad byte.
+void require_utf8(std::string_view text, const std::string& where, bool lines) {
+  const std::size_t at = first_invalid_utf8(text);
+  if (at == std::string_view::npos) return;
+  std::size_t line = 1, column = 1;
+  for (std::size_t i = 0; i < at; ++i) {
+    if (text[i] == '\n') {
+      ++line;
+      column = 1;
+    } else {
+      ++column;
+    }
+  }
+  // Never the bad bytes themselves in the message: what comes before them.
+  const std::string position =
+      lines ? fmt::format("{}:{}:{}", where, line, column)
+            : fmt::format("{} {}... (byte {})", where, text.substr(0, at), at + 1);
+  throw ScenarioError(fmt::format(
+      "{}: byte 0x{:02X} is not UTF-8; accepted: text in UTF-8 (re-save the file as UTF-8)",
+      position, static_cast<unsigned>(static_cast<unsigned char>(text[at]))));
+}
+
 }  // namespace
 
 Override parse_override(const std::string& text) {
@@ -1978,6 +2210,8 @@ Override parse_override(const std::string& text) {
 sim::Scenario load_scenario_text(const std::string& yaml, const std::string& origin,
                                  const std::filesystem::path& base_dir,
                                  const std::vector<Override>& overrides) {
+  require_utf8(yaml, origin, true);
+  for (const Override& o : overrides) require_utf8(o.path + "=" + o.value, "--set", false);
   YAML::Node root;
   try {
     root = YAML::Load(yaml);
@@ -2007,16 +2241,17 @@ sim::Scenario load_scenario_file(const std::filesystem::path& path,
     blank = first == std::string::npos || line[first] == '#';
   }
   if (blank) {
-    throw ScenarioError(fmt::format(
-        "{}: the scenario file is empty; start from `airsusp defaults > {}`", path.string(),
-        path.filename().string()));
+    throw ScenarioError(
+        fmt::format("{}: the scenario file is empty; start from `airsusp defaults > {}`",
+                    path.string(), path.filename().string()));
   }
   return load_scenario_text(text, path.string(), path.parent_path(), overrides);
 }
 
 std::string default_scenario_yaml(const std::string& preset) {
   if (preset != "thesis" && preset != "realistic") {
-    throw ScenarioError(fmt::format("--preset: value '{}' is not one of thesis, realistic", preset));
+    throw ScenarioError(
+        fmt::format("--preset: value '{}' is not one of thesis, realistic", preset));
   }
   Scenario s = default_scenario();
   apply_preset(s, preset);

@@ -414,7 +414,8 @@ class Runner {
         started_(std::chrono::steady_clock::now()) {
     result_.name = setup.name;
     result_.system = setup.system;
-    if (setup.system == SuspensionSystem::kActive) result_.design_fingerprint = setup.design_fingerprint;
+    if (setup.system == SuspensionSystem::kActive)
+      result_.design_fingerprint = setup.design_fingerprint;
     const bool reservoir = setup.system == SuspensionSystem::kActive && setup.reservoir;
     result_.trace = Trace(trace_columns(setup.system, reservoir));
     if (setup.system == SuspensionSystem::kActive) {
@@ -661,6 +662,14 @@ class Runner {
                                                       : setup_.active.valve.supply_pressure_Pa;
     const double other_bar =
         charging ? supply_Pa / 1e5 : setup_.active.gas.atmospheric_pressure_Pa / 1e5;
+    if (!std::isfinite(law.mass_flow_demand_kg_s)) {
+      // NaN is neither charging nor venting: say what the law could not compute.
+      return fmt::format(
+          "valve inversion singular at t = {:.6f} s: the control law's mass-flow demand is not "
+          "finite (it divides by a vanishing term) with the spring at {:.4f} bar and travel "
+          "{:.4f} m",
+          t, p_bar, x[kBodyPosition] - x[kWheelPosition]);
+    }
     return fmt::format(
         "valve inversion singular at t = {:.6f} s: {} needs {:.4g} g/s but the spring is at "
         "{:.4f} bar against {} {:.4g} bar, so |u| reached the limit of {:.4g} V",

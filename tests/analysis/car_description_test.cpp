@@ -334,8 +334,9 @@ TEST(CarDescription, UndampedRealisticLqrLoopIsUnstableNotRinging) {
 TEST(CarDescription, SupplyBelowStaticPressureDescribesTheVentingSide) {
   // A 4 bar supply under the realistic car's 4.79 bar abs: the valve can only vent, so the
   // modes are the venting side's poles.
-  const sim::Scenario s =
-      thesis_car({{"preset", "realistic"}, {"valve.supply_pressure_bar", "4"}});
+  // (The loader refuses such a scenario; a program that builds one gets it described.)
+  sim::Scenario s = thesis_car({{"preset", "realistic"}});
+  s.setup.active.valve.supply_pressure_Pa = 4e5;
   const CarDescription d = describe_car(s);
   ASSERT_TRUE(d.active && d.active->linearised) << (d.active ? d.active->reason : "");
   EXPECT_EQ(d.active->side, ValveSide::kVenting);

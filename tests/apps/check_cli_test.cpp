@@ -233,40 +233,26 @@ TEST(CheckCli, UndampedRealisticLqrIsSaidUnstableAndZeroDampingIsNotNegative) {
   EXPECT_EQ(text.find("-0.063, below 0.1: it rings"), std::string::npos) << text;
 }
 
-TEST(CheckCli, PressuresPastALimitAreSaidAboveItNotNegativelyBelow) {
-  // A 0.001 m^2 spring under 290 kg: P0 = 1 + 290 · 9.81 / 0.001 / 1e5 = 29.45 bar abs,
-  // 21.45 bar over the spring's 8 bar and 19.45 bar over the valve's 10 bar supply.
-  const double p0 = 1.0 + 290.0 * 9.81 / 0.001 / 1e5;
-  const std::string tiny = run_ok("check '" + kTest2 +
-                                  "' --set preset=realistic --set air_spring.effective_area_m2=0.001");
-  EXPECT_EQ(tiny.find("bar below"), std::string::npos) << tiny;
-  EXPECT_TRUE(has_line(tiny, fmt::format("  pressure range         {:.2f} bar above the spring's "
-                                         "upper limit (8 bar), {:.2f} bar above its lower (1 bar)",
-                                         p0 - 8.0, p0 - 1.0)))
-      << tiny;
-  EXPECT_TRUE(has_line(tiny, fmt::format("  supply                 {:.2f} bar above the valve's "
-                                         "supply (10 bar)",
-                                         p0 - 10.0)))
-      << tiny;
-  // A 4 bar supply under the realistic car's 1 + 290 · 9.81 / 0.0075 / 1e5 = 4.79 bar abs:
-  // 0.79 bar above it, and the loop is described on the only side the valve can act on.
-  const double p1 = 1.0 + 290.0 * 9.81 / 0.0075 / 1e5;
-  const std::string low =
-      run_ok("check '" + kTest2 + "' --set preset=realistic --set valve.supply_pressure_bar=4");
-  EXPECT_TRUE(has_line(low, fmt::format("  supply                 {:.2f} bar above the valve's "
-                                        "supply (4 bar)",
-                                        p1 - 4.0)))
-      << low;
-  EXPECT_NE(low.find("lqr at 1000 Hz, venting side of the valve (the charging side cannot fill "
-                     "the spring: the supply 4.00 bar abs is at or below the static pressure "
-                     "4.79 bar abs)"),
+TEST(CheckCli, AStaticPressurePastTheSpringOrTheSupplyIsRefusedNamingTheKeys) {
+  // A 0.001 m^2 spring under 290 kg: P0 = 1 + 290 · 9.81 / 0.001 / 1e5 = 29.45 bar abs, past
+  // the spring's 8 bar. Refused at load (it was once described as "21.45 bar above").
+  const Outcome tiny = cli("check '" + kTest2 +
+                           "' --set preset=realistic --set air_spring.effective_area_m2=0.001");
+  EXPECT_EQ(tiny.status, 2) << tiny.output;
+  EXPECT_NE(tiny.output.find("--set air_spring.effective_area_m2=0.001: "
+                             "air_spring.effective_area_m2: value 0.001 m^2 with "
+                             "vehicle.sprung_mass_kg = 290 kg"),
             std::string::npos)
-      << low;
-  EXPECT_EQ(low.find("charging side of the valve"), std::string::npos) << low;
-  const auto j = nlohmann::json::parse(run_ok(
-      "check '" + kTest2 + "' --set preset=realistic --set valve.supply_pressure_bar=4 --json"));
-  EXPECT_EQ(j.at("active").at("valve_side"), "venting");
-  EXPECT_NEAR(j.at("static").at("below_supply_bar").get<double>(), 4.0 - p1, 1e-12);
+      << tiny.output;
+  EXPECT_NE(tiny.output.find("= 29.45 bar, above the spring's working range [1, 8] bar"),
+            std::string::npos)
+      << tiny.output;
+  // A 4 bar supply under the realistic car's 1 + 290 · 9.81 / 0.0075 / 1e5 = 4.79 bar abs.
+  const Outcome low =
+      cli("check '" + kTest2 + "' --set preset=realistic --set valve.supply_pressure_bar=4");
+  EXPECT_EQ(low.status, 2) << low.output;
+  EXPECT_NE(low.output.find("accepted valve.supply_pressure_bar > 4.793 bar"), std::string::npos)
+      << low.output;
 }
 
 }  // namespace

@@ -259,6 +259,19 @@ TEST(CompareCli, BadInputExits2AndWritesNothing) {
       {"compare my.yaml --set vehicle.sprung_mass_kg=-1",
        "airsusp: error: --set vehicle.sprung_mass_kg=-1: vehicle.sprung_mass_kg: value -1 is "
        "out of range"},
+      // The options of the built-in roads are blamed on the options, not on the internal
+      // scenario text they are written into.
+      {"compare --preset foo",
+       "airsusp: error: --preset: value 'foo' is not one of thesis, realistic\n"},
+      {"compare --iso-duration nan",
+       "airsusp: error: --iso-duration: value nan is out of range; accepted (0, 1e6] s\n"},
+      {"compare --iso-duration 0",
+       "airsusp: error: --iso-duration: value 0 is out of range; accepted (0, 1e6] s\n"},
+      {"compare --controllers ''",
+       "airsusp: error: --controllers: an empty list; give at least one of"},
+      {"compare --set vehicle.sprung_mass_kg=5000",
+       "airsusp: error: compare:test2_bump_5cm with --controllers backstepping: --set "
+       "vehicle.sprung_mass_kg=5000: vehicle.sprung_mass_kg: value 5000 kg with"},
   };
   for (const auto& [arguments, message] : cases) {
     SCOPED_TRACE(arguments);

@@ -11,8 +11,10 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "../support/cli_runner.hpp"
 #include "airsusp/io/provenance.hpp"
@@ -141,11 +143,13 @@ TEST_F(SweepCli, BadArgumentsAreRefusedWithOneMessage) {
                  {"--set vehicle.sprung_mas_kg=300", "did you mean 'sprung_mass_kg'?"});
   expect_refused("sweep missing.yaml --vary vehicle.damping_N_s_m=800,1000",
                  {"missing.yaml: cannot read the scenario file: no such file"});
-  // A combination no single value shows: 5 bar minimum against a 4 bar maximum.
+  // A combination no single value shows: 500 kg on 0.005 m² needs 10.8 bar, beyond 8 bar;
+  // 500 kg alone (7.5 bar) and 0.005 m² alone (6.7 bar) fit.
   expect_refused(scenario +
-                     " --vary air_spring.min_pressure_bar=1,5 "
-                     "--vary air_spring.max_pressure_bar=8,4",
-                 {"run 3 (air_spring.min_pressure_bar=5, air_spring.max_pressure_bar=4)"});
+                     " --vary vehicle.sprung_mass_kg=290,500 "
+                     "--vary air_spring.effective_area_m2=0.0075,0.005",
+                 {"run 3 (vehicle.sprung_mass_kg=500, air_spring.effective_area_m2=0.005)",
+                  "static pressure"});
 }
 
 TEST_F(SweepCli, MergeRefusesAMissingADuplicateAndAForeignShard) {
@@ -217,6 +221,83 @@ TEST_F(SweepCli, MergeTakesASweepsFolderForItsTable) {
             "airsusp: error: nothing: is a folder without a sweep.csv; give the sweep's table or "
             "its folder\n");
   EXPECT_FALSE(fs::exists(dir_ / "merged2"));
+}
+
+/// `file` with line `number` (1-based) changed by `edit`.
+void edit_line(const fs::path& file, std::size_t number,
+               const std::function<std::string(const std::string&)>& edit) {
+  std::istringstream in(slurp(file));
+  std::string out;
+  std::size_t n = 0;
+  for (std::string line; std::getline(in, line);) out += (++n == number ? edit(line) : line) + "\n";
+  std::ofstream(file, std::ios::binary) << out;
+}
+
+TEST_F(SweepCli, MergeRefusesATamperedValueAndADuplicatedRow) {
+  for (int i = 0; i < 2; ++i) {
+    const std::string n = std::to_string(i);
+    ASSERT_EQ(cli(kSweep + " --shard " + n + "/2 --no-figures --quiet --out s" + n, dir_).status,
+              0);
+  }
+  ASSERT_EQ(cli("sweep-merge s0 s1 --no-figures -q --out whole", dir_).status, 0);
+  fs::remove_all(dir_ / "whole");
+  // A metric edited by hand: the peak body acceleration of run 1 (line 4) made 999.0.
+  fs::copy_file(dir_ / "s0" / "sweep.csv", dir_ / "edited.csv");
+  edit_line(dir_ / "edited.csv", 4, [](const std::string& line) {
+    std::vector<std::string> cells;
+    std::stringstream in(line);
+    for (std::string c; std::getline(in, c, ',');) cells.push_back(c);
+    cells[6] = "999.0";  // run, system, two keys, status, t_end_s, then the peak
+    std::string out;
+    for (const auto& c : cells) out += (out.empty() ? "" : ",") + c;
+    return out;
+  });
+  expect_refused("sweep-merge edited.csv s1/sweep.csv",
+                 {"edited.csv:4: run 1's row does not match its check"});
+  // A row given twice, its check intact.
+  fs::copy_file(dir_ / "s0" / "sweep.csv", dir_ / "twice.csv");
+  const std::string row = [&] {
+    std::istringstream in(slurp(dir_ / "twice.csv"));
+    std::string line;
+    for (int i = 0; i < 4; ++i) std::getline(in, line);
+    return line;
+  }();
+  edit_line(dir_ / "twice.csv", 4, [&](const std::string& line) { return line + "\n" + row; });
+  expect_refused("sweep-merge twice.csv s1/sweep.csv",
+                 {"twice.csv:5: run 1 has a second row of system active"});
+  // A table of an older airsusp, without the check column.
+  fs::copy_file(dir_ / "s0" / "sweep.csv", dir_ / "old.csv");
+  edit_line(dir_ / "old.csv", 2,
+            [](const std::string& line) { return line.substr(0, line.rfind(',')); });
+  expect_refused("sweep-merge old.csv s1/sweep.csv",
+                 {"old.csv:2: the header does not end with the row check column 'check'"});
+}
+
+TEST_F(SweepCli, AHugePlanIsRefusedAtOnceWithTheRunsItWouldHave) {
+  const std::string scenario =
+      "sweep '" + std::string(AIRSUSP_SOURCE_DIR) + "/scenarios/test2_bump_5cm.yaml'";
+  // One axis beyond the points a range may have.
+  expect_refused(scenario + " --vary vehicle.sprung_mass_kg=200:300:10000000 --check",
+                 {"N '10000000' is not a whole number of points in [1, 1000000]"});
+  // Two axes of a million: 10^12 runs, refused before a single value is checked.
+  expect_refused(scenario +
+                     " --vary vehicle.sprung_mass_kg=200:300:1000000"
+                     " --vary vehicle.damping_N_s_m=500:1500:1000000 --check",
+                 {"the plan has 1e+12 runs (1000000 values of --vary vehicle.sprung_mass_kg="
+                  "200:300:1000000 x 1000000 values of --vary vehicle.damping_N_s_m="
+                  "500:1500:1000000), more than --max-runs 1000000"});
+  expect_refused(scenario +
+                     " --distribution 'vehicle.sprung_mass_kg=normal(290,10)'"
+                     " --samples 1000000000000 --check",
+                 {"the plan has 1e+12 runs (--samples 1000000000000), more than --max-runs"});
+  expect_refused(scenario + " --vary vehicle.damping_N_s_m=800,1000 --max-runs 1 --check",
+                 {"the plan has 2 runs", "more than --max-runs 1"});
+  // Within the limit, a range of many points is checked at its ends and between.
+  const Outcome ok = cli(scenario + " --vary vehicle.damping_N_s_m=500:1500:2000 --check", dir_);
+  EXPECT_EQ(ok.status, 0) << ok.output;
+  EXPECT_NE(ok.output.find("2000"), std::string::npos) << ok.output;
+  expect_refused(scenario + " --vary vehicle.sprung_mass_kg=200:900:100000 --check",
+                 {"--vary vehicle.sprung_mass_kg=200:900:100000 (value ", "static pressure"});
 }
 
 }  // namespace

@@ -220,11 +220,21 @@ TEST_F(Workflow, AnOutputFolderThatCannotBeOneIsRefusedBeforeAnythingRuns) {
 // 1e6 s at 1 MHz reserved 10^12 trace rows before the first step (an abort, std::bad_alloc):
 // the trace now grows as the run goes, and the run ends at its wall-time budget with a reason.
 TEST_F(Workflow, AHugeTraceIsGrownNotReservedUpFront) {
-  const Outcome o = cli(std::string("run '") + AIRSUSP_SOURCE_DIR +
-                            "/scenarios/test2_bump_5cm.yaml' --set duration_s=1e6 "
-                            "--set output.sample_rate_Hz=1e6 --set solver.max_wall_time_s=0.3 "
-                            "--set systems=passive --out big --no-figures -q",
-                        dir_);
+  // Past output.max_trace_MiB the run is refused at load with the size it would need ...
+  const std::string scenario =
+      std::string("run '") + AIRSUSP_SOURCE_DIR +
+      "/scenarios/test2_bump_5cm.yaml' --set duration_s=1e6 --set output.sample_rate_Hz=1e6 "
+      "--set solver.max_wall_time_s=0.3 --set systems=passive --no-figures -q";
+  const Outcome refused = cli(scenario + " --out refused", dir_);
+  EXPECT_EQ(refused.status, 2) << refused.output;
+  EXPECT_NE(refused.output.find("--set duration_s=1e6: duration_s: value 1000000 s with "
+                                "output.sample_rate_Hz = 1000000 Hz and output.max_trace_MiB = "
+                                "2048 MiB makes 1e+12 trace rows per system"),
+            std::string::npos)
+      << refused.output;
+  EXPECT_FALSE(fs::exists(dir_ / "refused"));
+  // ... and with the limit raised, the trace grows as the run goes instead of being reserved.
+  const Outcome o = cli(scenario + " --set output.max_trace_MiB=1e12 --out big", dir_);
   EXPECT_EQ(o.status, 1) << o.output;  // a run that did not end as expected, not a crash
   const auto run = summary("big")["test2_bump_5cm/passive"];
   EXPECT_EQ(run["status"], "solver_failure");

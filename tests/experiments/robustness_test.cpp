@@ -111,7 +111,10 @@ TEST(Robustness, TheDefaultCasesFollowTheScenariosOwnCar) {
   EXPECT_EQ(value_of("body_450kg", "vehicle.sprung_mass_kg"), "450");
   EXPECT_NEAR(std::stod(value_of("valve_x0.7", "valve.max_area_m2")), 2.1e-5, 1e-18);
   // A car with a larger valve and body gets cases relative to its own.
-  options.overrides = {"preset=realistic", "valve.max_area_m2=6e-5", "vehicle.sprung_mass_kg=580"};
+  // (A spring of 0.015 m^2 and 2.5 l carries 580 kg, and the 900 kg of its heavy case,
+  // within 8 bar.)
+  options.overrides = {"preset=realistic", "valve.max_area_m2=6e-5", "vehicle.sprung_mass_kg=580",
+                       "air_spring.effective_area_m2=0.015", "air_spring.static_volume_m3=0.0025"};
   const SweepPlan own = robustness_plan(options);
   const SweepAxis& own_cases = own.axes.front();
   bool light = false;

@@ -272,18 +272,19 @@ TEST(SweepPlanTest, TheExtremesADistributionDrawsAreChecked) {
 
 TEST(SweepPlanTest, ACombinationNoSingleValueShowsIsFoundBeforeAnythingRuns) {
   SweepSpec spec = small_spec();
-  // Each value is valid with the other axis at its first value (1 bar, 8 bar); 5 bar against
-  // 4 bar is not.
-  spec.vary = {"air_spring.min_pressure_bar=1,5", "air_spring.max_pressure_bar=8,4"};
+  // Each value is valid with the other axis at its first value: 500 kg on 0.0075 m^2 needs
+  // 7.5 bar, 290 kg on 0.005 m^2 6.7 bar; 500 kg on 0.005 m^2 needs 10.8 bar, past 8 bar.
+  spec.vary = {"vehicle.sprung_mass_kg=290,500", "air_spring.effective_area_m2=0.0075,0.005"};
   const SweepPlan plan = make_sweep_plan(spec);
   const std::string message = error_of([&] { validate_sweep_runs(plan, {0, plan.run_count}, 2); });
   EXPECT_EQ(
-      message.rfind("run 3 (air_spring.min_pressure_bar=5, air_spring.max_pressure_bar=4): ", 0),
+      message.rfind("run 3 (vehicle.sprung_mass_kg=500, air_spring.effective_area_m2=0.005): ", 0),
       0u)
       << message;
-  EXPECT_NE(message.find("air_spring.max_pressure_bar: value 4 is not above "
-                         "air_spring.min_pressure_bar = 5"),
-            std::string::npos);
+  EXPECT_NE(message.find("gives the static pressure that carries the body P0 = Patm + Mb g / "
+                         "A(0) = 10.81 bar, above the spring's working range [1, 8] bar"),
+            std::string::npos)
+      << message;
   EXPECT_EQ(error_of([&] { validate_sweep_runs(plan, {0, 3}, 2); }), "");
 }
 

@@ -140,14 +140,15 @@ TEST(DesignSection, BadDesignKeysAreRefusedNamingThem) {
 }
 
 TEST(DesignSection, AControllerThatCannotBeDesignedIsRefusedAtLoad) {
-  // 2000 kg on the 0.0075 m^2 spring: a static pressure of 27 bar, outside the skyhook's
-  // reference range.
+  // 2000 kg on the 0.0075 m^2 spring: a static pressure of 27 bar, outside the spring's
+  // working range, so the design model is refused under its own keys.
   const std::string message = error_of(std::string(kRealistic) + "controller: {type: skyhook}\n",
                                        {{"design.vehicle.sprung_mass_kg", "2000"}});
-  EXPECT_NE(message.find("controller.type: the skyhook controller cannot be designed for its "
-                         "design model"),
+  EXPECT_NE(message.find("--set design.vehicle.sprung_mass_kg=2000: design.vehicle.sprung_mass_kg: "
+                         "value 2000 kg with"),
             std::string::npos)
       << message;
+  EXPECT_NE(message.find("P0 = Patm + Mb g / A(0) = 27.16 bar"), std::string::npos) << message;
   // The same car as the plant alone is a perturbation the loader accepts.
   EXPECT_NO_THROW(load(std::string(kRealistic) + "controller: {type: skyhook}\n",
                        {{"vehicle.sprung_mass_kg", "450"}}));

@@ -64,8 +64,7 @@ def test_undamped_realistic_lqr_grows_and_a_low_supply_is_vented():
     assert wheel["grows"] is True and d["active"]["stable"] is False
     assert wheel["doubling_time_s"] == pytest.approx(math.log(2) / wheel["eigenvalue_real_1_s"])
     assert any("is unstable: a wheel-like pole" in w for w in d["warnings"])
-    low = airsusp.describe(
+    # A supply under the static pressure is refused when the scenario loads, naming both.
+    with pytest.raises(ValueError, match=r"valve.supply_pressure_bar: value 4 bar with .* "
+                       r"puts the supply at or below the static pressure P0 .* = 4.793 bar"):
         airsusp.load_scenario(str(TEST2), {"preset": "realistic", "valve.supply_pressure_bar": 4})
-    )
-    assert low["active"]["valve_side"] == "venting"
-    assert "cannot fill the spring" in low["active"]["valve_side_note"]

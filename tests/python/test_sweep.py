@@ -149,6 +149,10 @@ def test_robustness_takes_one_controller_as_a_string_and_refuses_odd_cases():
         airsusp.robustness(TEST2, "lqr", cases={"x": 5}, overrides=sets)
     with pytest.raises(ValueError, match="controllers: lqr is given twice"):
         airsusp.robustness(TEST2, ["lqr", "lqr"], cases={"nominal": {}}, overrides=sets)
-    # The default cases follow the scenario's car: 200/290 of a 580 kg body is 400 kg.
-    heavy = airsusp.robustness(TEST2, "lqr", overrides={**sets, "vehicle.sprung_mass_kg": 580.0})
+    # The default cases follow the scenario's car: 200/290 of a 580 kg body is 400 kg (on a
+    # spring of 0.015 m^2 and 2.5 l, which carries it and its 900 kg case within 8 bar).
+    big = {"air_spring.effective_area_m2": 0.015, "air_spring.static_volume_m3": 0.0025}
+    heavy = airsusp.robustness(
+        TEST2, "lqr", overrides={**sets, **big, "vehicle.sprung_mass_kg": 580.0}
+    )
     assert "body_400kg" in list(heavy["case"])

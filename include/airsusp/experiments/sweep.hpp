@@ -20,6 +20,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <variant>
 #include <vector>
 
@@ -35,6 +36,11 @@ class SweepError : public io::ScenarioError {
 };
 
 /// What a caller asks for, in the command line's own syntax.
+/// The default of SweepSpec::max_runs: a million runs, hours on a workstation.
+inline constexpr std::uint64_t kDefaultMaxRuns = 1'000'000;
+/// The most values one `--vary` range (START:STOP:N) may have.
+inline constexpr std::uint64_t kMaxAxisPoints = 1'000'000;
+
 struct SweepSpec {
   /// The scenario as a file, or (when `scenario_file` is empty) as YAML text.
   std::filesystem::path scenario_file;
@@ -49,6 +55,9 @@ struct SweepSpec {
   std::vector<std::string> cases;
   std::uint64_t samples = 1;  ///< random samples per grid point, ≥ 1
   std::uint64_t seed = 1;     ///< of the samples
+  /// The most runs the plan may have (`--max-runs`): a larger plan is refused before
+  /// anything is expanded or run, with the number it would have.
+  std::uint64_t max_runs = kDefaultMaxRuns;
 };
 
 /// One grid axis: a key and its values. A value is a number (written in its shortest
@@ -220,11 +229,17 @@ SweepTable run_sweep_table(const SweepPlan& plan, RunRange range, const SweepOpt
 /// The first line of a table's CSV (without the newline).
 std::string sweep_csv_comment(const std::string& fingerprint, std::uint64_t run_count,
                               RunRange range);
-/// The header line of column names (without the newline).
+/// The header line of column names (without the newline), the row check `check` last.
 std::string sweep_csv_header(const std::vector<std::string>& columns);
-/// One row as a CSV line (without the newline): numbers shortest round-trip, null empty,
-/// text quoted when it holds a comma or a quote (line breaks in a reason become spaces).
+/// One row's cells as CSV (without the newline and the check): numbers shortest
+/// round-trip, null empty, text quoted when it holds a comma or a quote (line breaks in a
+/// reason become spaces).
 std::string sweep_csv_line(const SweepRow& row);
+/// The check a row's line ends with: 16 hex digits of FNV-1a over the row's cells as
+/// sweep_csv_line writes them (the run index among them). A cell edited or garbled no longer
+/// matches; sweep-merge and read_sweep_csv refuse it. (Rows of another sweep are told apart
+/// by the table's fingerprint in its first line.)
+std::string sweep_row_check(std::string_view cells);
 /// The whole CSV text of a table.
 std::string sweep_table_csv(const SweepTable& table);
 /// Reads a table written by this module (a shard's or a whole sweep's). Throws SweepError

@@ -23,6 +23,9 @@ struct Scenario {
   double stroke_extension_m = 0.1;    ///< available stroke in extension, for metrics
   double stroke_compression_m = 0.1;  ///< available stroke in compression, for metrics
   bool figures = true;                ///< draw per-run figures
+  /// Largest memory the traces of one scenario may take (every system's, 8 bytes a value)
+  /// [MiB]; a longer or denser run is refused at load with the size it would need.
+  double max_trace_MiB = 2048.0;
   // What the file said of the air spring's characteristic and the bump stops; the plant's
   // parameters in `setup` are built from these.
   std::string spring_characteristic = "constant";
