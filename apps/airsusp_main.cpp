@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -89,24 +90,74 @@ void write_resolved(const std::filesystem::path& folder, const std::string& file
                                        airsusp::io::resolved_header(provenance));
 }
 
-/// `--out FOLDER`: refused (exit 2) when it is empty, or it or a folder above it is a file.
-void check_out_folder(const std::string& folder) {
+/// The output folders this command creates (the topmost folder of each that did not exist):
+/// when the command fails afterwards (a full disk), the files it wrote there and the folders
+/// are removed again, so that a failure leaves no half output set behind.
+std::vector<std::filesystem::path>& new_out_folders() {
+  static std::vector<std::filesystem::path> folders;
+  return folders;
+}
+
+void remove_new_out_folders() {
+  std::error_code ec;
+  for (const auto& top : new_out_folders()) {
+    const auto root = std::filesystem::weakly_canonical(top, ec);
+    for (const auto& file : airsusp::io::committed_files()) {
+      const auto f = std::filesystem::weakly_canonical(file, ec);
+      const auto rel = f.lexically_relative(root);
+      if (!rel.empty() && *rel.begin() != "..") std::filesystem::remove(f, ec);
+    }
+    // The folders left empty, deepest first; a folder holding anything else stays.
+    std::vector<std::filesystem::path> dirs;
+    for (auto it = std::filesystem::recursive_directory_iterator(top, ec);
+         !ec && it != std::filesystem::recursive_directory_iterator(); it.increment(ec)) {
+      if (it->is_directory(ec) && !it->is_symlink(ec)) dirs.push_back(it->path());
+    }
+    std::sort(dirs.begin(), dirs.end(),
+              [](const auto& a, const auto& b) { return a.string().size() > b.string().size(); });
+    for (const auto& d : dirs) std::filesystem::remove(d, ec);  // only if empty
+    std::filesystem::remove(top, ec);
+  }
+}
+
+/// An output folder: refused (exit 2) when it is empty, or it or a folder above it is a
+/// file, or it cannot be created (a read-only place, /proc), before anything runs.
+void check_out_folder(const std::string& folder, const std::string& option = "--out") {
   if (folder.empty()) {
-    throw airsusp::io::ScenarioError("--out: an empty folder name; give the folder to write to");
+    throw airsusp::io::ScenarioError(
+        fmt::format("{}: an empty folder name; give the folder to write to", option));
   }
   std::error_code ec;
+  std::filesystem::path missing;  // the topmost folder that does not exist yet
   for (std::filesystem::path p = folder; !p.empty(); p = p.parent_path()) {
     const auto status = std::filesystem::status(p, ec);
     if (std::filesystem::exists(status) && !std::filesystem::is_directory(status)) {
       throw airsusp::io::ScenarioError(
           p == std::filesystem::path(folder)
-              ? fmt::format("--out {}: is a file, not a folder", folder)
-              : fmt::format("--out {}: {} is a file, not a folder", folder, p.string()));
+              ? fmt::format("{} {}: is a file, not a folder", option, folder)
+              : fmt::format("{} {}: {} is a file, not a folder", option, folder, p.string()));
     }
+    if (!std::filesystem::exists(status)) missing = p;
     if (p == p.parent_path()) break;
   }
-  // What an earlier command killed outright (SIGKILL, a power cut) left half-written.
-  if (std::filesystem::is_directory(folder, ec)) airsusp::io::remove_stale_temporaries(folder);
+  if (missing.empty()) {
+    // What an earlier command killed outright (SIGKILL, a power cut) left half-written.
+    airsusp::io::remove_stale_temporaries(folder);
+    return;
+  }
+  // Created now to know that it can be, and removed again until the outputs are written.
+  std::filesystem::create_directories(folder, ec);
+  if (ec) {
+    const std::string why = ec.message();
+    std::filesystem::remove_all(missing, ec);
+    throw airsusp::io::ScenarioError(
+        fmt::format("{} {}: cannot create the folder: {}", option, folder, why));
+  }
+  for (std::filesystem::path p = folder;; p = p.parent_path()) {
+    std::filesystem::remove(p, ec);
+    if (p == missing || p.empty()) break;
+  }
+  new_out_folders().push_back(missing);
 }
 
 /// Loads every file; all must be valid before anything runs.
@@ -476,7 +527,13 @@ int main(int argc, char** argv) {
         {sweep, &sweep_out},           {merge, &merge_out},
         {robustness, &robustness_out}, {frequency, &frequency_out}};
     for (const auto& [command, folder] : outs) {
-      if (command->parsed() && command->count("--out") > 0) check_out_folder(*folder);
+      // run's default is a folder per file, checked below.
+      if (command->parsed() && (command->count("--out") > 0 || !folder->empty())) {
+        check_out_folder(*folder);
+      }
+    }
+    if (run->parsed() && run_out.empty()) {
+      check_out_folder(airsusp::experiments::default_run_folder(files).string(), "runs folder");
     }
     if (defaults->parsed()) {
       std::fputs(airsusp::io::default_scenario_yaml(defaults_preset).c_str(), stdout);
@@ -796,9 +853,11 @@ int main(int argc, char** argv) {
       return report.all_as_expected ? 0 : kExitUnexpected;
     }
   } catch (const airsusp::io::ScenarioError& e) {
+    remove_new_out_folders();
     fmt::print(stderr, "airsusp: error: {}\n", e.what());
     return kExitBadInput;
   } catch (const std::exception& e) {
+    remove_new_out_folders();
     fmt::print(stderr, "airsusp: error: {}\n", e.what());
     return kExitUnexpected;
   }

@@ -1329,8 +1329,7 @@ SweepTable read_sweep_csv(const std::filesystem::path& path) {
   RunSequence sequence(path.string(), head.range);
   std::string line;
   for (std::size_t number = 3; std::getline(in, line); ++number) {
-    const auto fields =
-        split_csv(std::string(checked_cells(line, path.string(), number)));
+    const auto fields = split_csv(std::string(checked_cells(line, path.string(), number)));
     if (!fields || fields->size() != table.columns.size()) {
       throw SweepError(fmt::format("{}:{}: the row does not have the {} columns of the header",
                                    path.string(), number, table.columns.size() + 1));
@@ -1437,8 +1436,7 @@ void merge_sweep_csv(const std::vector<std::filesystem::path>& inputs,
     RunSequence sequence(names[i], heads[i].range);
     std::string line;
     for (std::size_t number = 3; std::getline(in, line); ++number) {
-      const auto fields =
-          split_csv(std::string(checked_cells(line, names[i], number)));
+      const auto fields = split_csv(std::string(checked_cells(line, names[i], number)));
       if (!fields || fields->size() != heads[i].columns.size()) {
         throw SweepError(fmt::format("{}:{}: the row does not have the {} columns of the header",
                                      names[i], number, heads[i].columns.size() + 1));
@@ -1575,8 +1573,7 @@ SweepReport write_sweep_report(const std::filesystem::path& out_dir, bool figure
 
   std::string line;
   for (std::size_t number = 3; std::getline(in, line); ++number) {
-    const auto fields =
-        split_csv(std::string(checked_cells(line, csv.string(), number)));
+    const auto fields = split_csv(std::string(checked_cells(line, csv.string(), number)));
     if (!fields || fields->size() != head.columns.size()) {
       throw SweepError(fmt::format("{}:{}: the row does not have the {} columns of the header",
                                    csv.string(), number, head.columns.size() + 1));

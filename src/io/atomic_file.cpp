@@ -27,6 +27,7 @@ struct Registry {
   std::mutex mutex;
   std::set<std::string> files;
   std::set<pid_t> children;
+  std::vector<std::filesystem::path> committed;
 };
 
 Registry& registry() {
@@ -112,7 +113,10 @@ void TemporaryFile::commit() {
   {
     std::lock_guard lock(registry().mutex);
     std::filesystem::rename(temporary_, target_, ec);
-    if (!ec) registry().files.erase(temporary_.string());
+    if (!ec) {
+      registry().files.erase(temporary_.string());
+      registry().committed.push_back(target_);
+    }
   }
   if (ec) {
     done_ = true;
@@ -192,6 +196,11 @@ int wait_recorded(pid_t child) {
   std::lock_guard lock(registry().mutex);
   registry().children.erase(child);
   return got == child ? status : -1;
+}
+
+std::vector<std::filesystem::path> committed_files() {
+  std::lock_guard lock(registry().mutex);
+  return registry().committed;
 }
 
 std::size_t remove_temporaries_for_exit() {

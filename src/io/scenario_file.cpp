@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <fmt/format.h>
 #include <unistd.h>
+#include <yaml-cpp/depthguard.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -1429,15 +1430,16 @@ void check_static_equilibrium(const Reader& reader, const sim::Scenario& s, bool
 
   const double load = physics::static_wheel_load_N(car);
   if (!std::isfinite(load)) {
-    const std::string key = blamed(reader, {"vehicle.sprung_mass_kg", "vehicle.unsprung_mass_kg",
-                                            "vehicle.gravity_m_s2"});
-    reader.fail_at(key, fmt::format("{} gives a static wheel load (Mb + Mus) g that is not "
-                                    "finite; accepted masses and gravity whose product is a "
-                                    "finite force [N]",
-                                    involving(reader, key,
-                                              {{"vehicle.sprung_mass_kg", car.sprung_mass_kg, "kg"},
-                                               {"vehicle.unsprung_mass_kg", car.unsprung_mass_kg, "kg"},
-                                               {"vehicle.gravity_m_s2", car.gravity_m_s2, "m/s^2"}})));
+    const std::string key = blamed(
+        reader, {"vehicle.sprung_mass_kg", "vehicle.unsprung_mass_kg", "vehicle.gravity_m_s2"});
+    reader.fail_at(key,
+                   fmt::format("{} gives a static wheel load (Mb + Mus) g that is not "
+                               "finite; accepted masses and gravity whose product is a "
+                               "finite force [N]",
+                               involving(reader, key,
+                                         {{"vehicle.sprung_mass_kg", car.sprung_mass_kg, "kg"},
+                                          {"vehicle.unsprung_mass_kg", car.unsprung_mass_kg, "kg"},
+                                          {"vehicle.gravity_m_s2", car.gravity_m_s2, "m/s^2"}})));
   }
   if (!active_runs) return;
   // Mb g / A(0) [Pa] the range asks of the body: (p_min - Patm, p_max - Patm).
@@ -1458,19 +1460,20 @@ void check_static_equilibrium(const Reader& reader, const sim::Scenario& s, bool
                                                                  "gas.atmospheric_pressure_bar"});
     const std::string accepted =
         mb_high > 0.0
-            ? fmt::format("with the other values as they are, {}vehicle.sprung_mass_kg in ({}, {}) "
-                          "kg or {}{} in ({}, {}) m^2",
-                          reader.prefix(), derived(std::max(0.0, mb_low)), derived(mb_high),
-                          reader.prefix(), area_key, derived(weight / (p_max - patm)),
-                          p_min > patm ? derived(weight / (p_min - patm)) : "inf")
+            ? fmt::format(
+                  "with the other values as they are, {}vehicle.sprung_mass_kg in ({}, {}) "
+                  "kg or {}{} in ({}, {}) m^2",
+                  reader.prefix(), derived(std::max(0.0, mb_low)), derived(mb_high),
+                  reader.prefix(), area_key, derived(weight / (p_max - patm)),
+                  p_min > patm ? derived(weight / (p_min - patm)) : "inf")
             : "a working range above the atmosphere";
     reader.fail_at(
-        key, fmt::format("{} gives the static pressure that carries the body P0 = Patm + Mb g / "
-                         "A(0) = {} bar, {} the spring's working range [{}, {}] bar; accepted: P0 "
-                         "inside that range, i.e. {}",
-                         involving(reader, key, keys), derived(p0 / 1e5),
-                         high ? "above" : "not above", number_text(p_min / 1e5),
-                         number_text(p_max / 1e5), accepted));
+        key,
+        fmt::format("{} gives the static pressure that carries the body P0 = Patm + Mb g / "
+                    "A(0) = {} bar, {} the spring's working range [{}, {}] bar; accepted: P0 "
+                    "inside that range, i.e. {}",
+                    involving(reader, key, keys), derived(p0 / 1e5), high ? "above" : "not above",
+                    number_text(p_min / 1e5), number_text(p_max / 1e5), accepted));
   }
   // The supply must be able to fill the spring at its static height.
   const bool reservoir = s.reservoir_enabled;
@@ -1514,8 +1517,8 @@ void check_trace_memory(const Reader& reader, const sim::Scenario& s) {
 }
 
 /// Reads one tree (the plant's, or the design model's) with its overrides; `prefix` goes
-/// before every key path in messages. `active_runs`: whether the active system runs (for the design model: in the plant),
-/// which is when the air spring must carry the body.
+/// before every key path in messages. `active_runs`: whether the active system runs (for the design
+/// model: in the plant), which is when the air spring must carry the body.
 Scenario read_tree(YAML::Node root, const std::string& origin,
                    const std::filesystem::path& base_dir,
                    const std::vector<TreeOverride>& overrides, const std::string& prefix,
@@ -1549,6 +1552,11 @@ Scenario read_tree(YAML::Node root, const std::string& origin,
     YAML::Node value;
     try {
       value = YAML::Load(o.value);
+    } catch (const YAML::DeepRecursion& e) {
+      throw ScenarioError(
+          fmt::format("--set {}: a value nested {} levels deep is more than the "
+                      "parser takes; give a number, a word or a short list",
+                      text.substr(0, text.find('=') + 1) + "...", e.depth()));
     } catch (const YAML::Exception& e) {
       throw ScenarioError(fmt::format("--set {}: malformed value: {}", text, e.msg));
     }
@@ -1739,10 +1747,10 @@ Scenario read_tree(YAML::Node root, const std::string& origin,
   // The valve driver saturates at the valve's full-opening command.
   scenario.setup.valve_drive.max_command_V = a.valve.max_command_V;
 
-  const bool active =
-      prefix.empty() ? std::find(scenario.systems.begin(), scenario.systems.end(),
-                                 SuspensionSystem::kActive) != scenario.systems.end()
-                     : active_runs;
+  const bool active = prefix.empty()
+                          ? std::find(scenario.systems.begin(), scenario.systems.end(),
+                                      SuspensionSystem::kActive) != scenario.systems.end()
+                          : active_runs;
   check_static_equilibrium(reader, scenario, active);
   if (prefix.empty()) check_trace_memory(reader, scenario);
 
@@ -2215,6 +2223,12 @@ sim::Scenario load_scenario_text(const std::string& yaml, const std::string& ori
   YAML::Node root;
   try {
     root = YAML::Load(yaml);
+  } catch (const YAML::DeepRecursion& e) {
+    // yaml-cpp stops at 2000 levels and says only "bad file".
+    throw ScenarioError(fmt::format(
+        "{}:{}:{}: nesting {} levels deep is more than the parser takes; a scenario nests a "
+        "few levels (section, key), e.g. 'vehicle: {{sprung_mass_kg: 290}}'",
+        origin, e.mark.line + 1, e.mark.column + 1, e.depth()));
   } catch (const YAML::Exception& e) {
     throw ScenarioError(fmt::format("{}:{}:{}: malformed YAML: {}", origin, e.mark.line + 1,
                                     e.mark.column + 1, e.msg));

@@ -202,8 +202,9 @@ TEST(CheckCli, UndampedRealisticLqrIsSaidUnstableAndZeroDampingIsNotNegative) {
       run_ok("check '" + kTest2 + "' --set preset=realistic --set vehicle.damping_N_s_m=0");
   // The passive car without a damper: its modes are marginal, damping ratio 0 (not −0).
   EXPECT_EQ(text.find("-0.000"), std::string::npos) << text;
-  EXPECT_TRUE(has_line(text, "    body mode            1.92 Hz undamped, 1.92 Hz damped, "
-                             "damping ratio 0.000"))
+  EXPECT_TRUE(has_line(text,
+                       "    body mode            1.92 Hz undamped, 1.92 Hz damped, "
+                       "damping ratio 0.000"))
       << text;
   // The loop's wheel-like pole s with Re s > 0: said unstable in its line and a warning,
   // with its doubling time ln 2 / Re s, and never "it rings".
@@ -218,12 +219,12 @@ TEST(CheckCli, UndampedRealisticLqrIsSaidUnstableAndZeroDampingIsNotNegative) {
   EXPECT_EQ(j.at("active").at("stable"), false);
   EXPECT_EQ(j.at("active").at("growing_pole_count"), 1);
   EXPECT_TRUE(j.at("active").at("body").at("doubling_time_s").is_null());
-  EXPECT_TRUE(has_line(text,
-                       fmt::format("    wheel-like mode      {:#.3g} Hz, UNSTABLE: it grows, "
-                                   "doubling in {:.2g} s (damping ratio {:.3f}, s = {:+.4g} + "
-                                   "{:.4g}i 1/s)",
-                                   std::hypot(re, im) / (2.0 * kPi), std::log(2.0) / re,
-                                   -re / std::hypot(re, im), re, im)))
+  EXPECT_TRUE(
+      has_line(text, fmt::format("    wheel-like mode      {:#.3g} Hz, UNSTABLE: it grows, "
+                                 "doubling in {:.2g} s (damping ratio {:.3f}, s = {:+.4g} + "
+                                 "{:.4g}i 1/s)",
+                                 std::hypot(re, im) / (2.0 * kPi), std::log(2.0) / re,
+                                 -re / std::hypot(re, im), re, im)))
       << text;
   EXPECT_TRUE(has_line(text,
                        "  warning                The linearised active loop (lqr, charging "
@@ -236,8 +237,8 @@ TEST(CheckCli, UndampedRealisticLqrIsSaidUnstableAndZeroDampingIsNotNegative) {
 TEST(CheckCli, AStaticPressurePastTheSpringOrTheSupplyIsRefusedNamingTheKeys) {
   // A 0.001 m^2 spring under 290 kg: P0 = 1 + 290 · 9.81 / 0.001 / 1e5 = 29.45 bar abs, past
   // the spring's 8 bar. Refused at load (it was once described as "21.45 bar above").
-  const Outcome tiny = cli("check '" + kTest2 +
-                           "' --set preset=realistic --set air_spring.effective_area_m2=0.001");
+  const Outcome tiny =
+      cli("check '" + kTest2 + "' --set preset=realistic --set air_spring.effective_area_m2=0.001");
   EXPECT_EQ(tiny.status, 2) << tiny.output;
   EXPECT_NE(tiny.output.find("--set air_spring.effective_area_m2=0.001: "
                              "air_spring.effective_area_m2: value 0.001 m^2 with "

@@ -158,4 +158,41 @@ TEST_F(Hardening, AHeavyCarIsRefusedByRunWithItsKeysBeforeAnythingRuns) {
   EXPECT_FALSE(fs::exists(dir_ / "runs"));
 }
 
+TEST_F(Hardening, AnOutFolderThatCannotBeCreatedIsRefusedBeforeAnythingRuns) {
+  for (const std::string folder : {"/proc/airsusp-out", "/sys/airsusp-out"}) {
+    const auto ran = cli("run my.yaml -q --out " + folder, dir_);
+    EXPECT_EQ(ran.status, 2) << ran.output;
+    EXPECT_EQ(
+        ran.output.rfind("airsusp: error: --out " + folder + ": cannot create the folder: ", 0), 0u)
+        << ran.output;
+  }
+  // A default folder is checked as a given one: sweep's `sweep`, run's runs/<stem>.
+  std::ofstream(dir_ / "sweep") << "a file";
+  const auto swept = cli("sweep my.yaml --vary vehicle.damping_N_s_m=800,1000 -q", dir_);
+  EXPECT_EQ(swept.status, 2) << swept.output;
+  EXPECT_NE(swept.output.find("--out sweep: is a file, not a folder"), std::string::npos)
+      << swept.output;
+  std::ofstream(dir_ / "runs") << "a file";
+  const auto ran = cli("run my.yaml -q", dir_);
+  EXPECT_EQ(ran.status, 2) << ran.output;
+  EXPECT_NE(ran.output.find("runs/my: runs is a file, not a folder"), std::string::npos)
+      << ran.output;
+}
+
+TEST_F(Hardening, AFullDiskLeavesNoHalfOutputSetNorAnEmptyFolder) {
+  // A 200 KiB file system: the first trace CSV does not fit. Mounting needs privileges.
+  const fs::path small = dir_ / "small";
+  fs::create_directories(small);
+  if (airsusp::test::shell("mount -t tmpfs -o size=200k tmpfs '" + small.string() + "' 2>&1")
+          .status != 0) {
+    GTEST_SKIP() << "cannot mount a small file system here";
+  }
+  const auto ran = cli("run my.yaml --no-figures -q --out small/out", dir_);
+  const auto files = std::distance(fs::directory_iterator(small), fs::directory_iterator());
+  airsusp::test::shell("umount '" + small.string() + "'");
+  EXPECT_EQ(ran.status, 1) << ran.output;
+  EXPECT_NE(ran.output.find("No space left on device"), std::string::npos) << ran.output;
+  EXPECT_EQ(files, 0) << "the output folder or a file of it was left behind";
+}
+
 }  // namespace

@@ -46,8 +46,9 @@ TEST(ScenarioConsistency, TheRealisticPresetRefusesTheHeavyCarToo) {
 TEST(ScenarioConsistency, ASupplyBelowTheStaticPressureIsRefusedNamingBoth) {
   // The thesis car's P0 = 1 + 290 · 9.81 / 0.0075 Pa = 4.793 bar.
   const std::string e = error_of("name: x\n", {{"valve.supply_pressure_bar", "1.5"}});
-  expect_all(e, {"--set valve.supply_pressure_bar=1.5: valve.supply_pressure_bar: value 1.5 bar",
-                 "4.793", "vehicle.sprung_mass_kg = 290 kg", "accepted valve.supply_pressure_bar > 4.793 bar"});
+  expect_all(
+      e, {"--set valve.supply_pressure_bar=1.5: valve.supply_pressure_bar: value 1.5 bar", "4.793",
+          "vehicle.sprung_mass_kg = 290 kg", "accepted valve.supply_pressure_bar > 4.793 bar"});
 }
 
 TEST(ScenarioConsistency, AReservoirThatStopsBelowTheStaticPressureIsRefused) {
@@ -84,7 +85,8 @@ TEST(ScenarioConsistency, ATraceThatWouldNotFitInMemoryIsRefusedWithItsSize) {
   // 1e6 s at 1 MHz: 1e12 rows per system, far beyond the default 2048 MiB.
   const std::string e = error_of("duration_s: 1e6\noutput: {sample_rate_Hz: 1e6}\n");
   expect_all(e, {"duration_s: value 1000000 s with output.sample_rate_Hz = 1000000 Hz and "
-                 "output.max_trace_MiB = 2048 MiB", "1e+12 trace rows", "accepted"});
+                 "output.max_trace_MiB = 2048 MiB",
+                 "1e+12 trace rows", "accepted"});
   // The limit is a key: raised, the same scenario is allowed as far as the memory goes.
   EXPECT_EQ(error_of("duration_s: 100\noutput: {sample_rate_Hz: 1000}\n"), "");
   EXPECT_NE(error_of("duration_s: 100\noutput: {sample_rate_Hz: 1000, max_trace_MiB: 1}\n"), "");
@@ -103,6 +105,14 @@ TEST(ScenarioConsistency, AnOverrideThatIsNotUtf8IsBlamedOnTheSetWithoutItsBadBy
   const std::string e = error_of("name: x\n", {{"description", "ab\xfe"}});
   expect_all(e, {"--set description=ab...", "0xFE", "UTF-8"});
   EXPECT_EQ(e.find('\xfe'), std::string::npos);
+}
+
+TEST(ScenarioConsistency, NestingDeeperThanTheParserTakesIsSaidSoNotBadFile) {
+  const std::string deep = "vehicle: " + std::string(10000, '[') + std::string(10000, ']') + "\n";
+  const std::string e = error_of(deep);
+  EXPECT_NE(e.find("levels deep is more than the parser takes"), std::string::npos) << e;
+  EXPECT_EQ(e.find("bad file"), std::string::npos) << e;
+  EXPECT_EQ(e.rfind("x.yaml:1:", 0), 0u) << e;
 }
 
 }  // namespace

@@ -82,6 +82,10 @@ pid_t spawn_recorded(const std::vector<std::string>& argv, const std::filesystem
 /// or -1.
 int wait_recorded(pid_t child);
 
+/// The files this process has committed (TemporaryFile::commit, write_file_atomically), in
+/// order: what a command that fails afterwards takes back from a folder it created.
+std::vector<std::filesystem::path> committed_files();
+
 /// For a command being interrupted: stops (SIGKILL) and reaps the recorded children, then
 /// removes every recorded temporary. Every later call of the functions above blocks for
 /// ever, so that nothing creates a temporary after this; call it, then _exit. Returns how
