@@ -608,8 +608,8 @@ class Runner {
     const auto& spring = setup_.active.spring;
     if (info[kRootVolume] != 0) {
       fail(RunStatus::kNonPhysicalState, t,
-           fmt::format("air spring collapsed at t = {:.6f} s: travel {:.4f} m leaves {:.3g} % "
-                       "of V0 = {:.4g} m3 with A = {:.4g} m2 (V = 0 at travel {:.4f} m)",
+           fmt::format("air spring collapsed at t = {:.6f} s: travel {:.4g} m leaves {:.3g} % "
+                       "of V0 = {:.4g} m3 with A = {:.4g} m2 (V = 0 at travel {:.4g} m)",
                        t, travel, 100.0 * setup_.min_volume_fraction, spring.static_volume_m3,
                        spring.effective_area_m2,
                        -spring.static_volume_m3 / spring.effective_area_m2));
@@ -673,7 +673,7 @@ class Runner {
     return fmt::format(
         "valve inversion singular at t = {:.6f} s: {} needs {:.4g} g/s but the spring is at "
         "{:.4f} bar against {} {:.4g} bar, so |u| reached the limit of {:.4g} V",
-        t, charging ? "charging" : "venting", law.mass_flow_demand_kg_s * 1e3, p_bar,
+        t, charging ? "charging" : "venting", std::fabs(law.mass_flow_demand_kg_s) * 1e3, p_bar,
         charging ? "a supply of" : "an atmosphere of", other_bar, setup_.inversion_limit_V);
   }
 
@@ -697,7 +697,14 @@ class Runner {
     const control::ControlDecision decision = controller_->step(measured, ecu_period_s_);
     const double u = decision.command_V;
     const bool limited = setup_.valve_drive.saturate;
-    if (std::isnan(u) || (!limited && !(std::fabs(u) < setup_.inversion_limit_V))) {
+    if (std::isnan(u)) {
+      fail(RunStatus::kActuatorLimit, t,
+           fmt::format("the {} controller's command is not a number at t = {:.6f} s with P = "
+                       "{:.4f} bar (its law divided by a vanishing term)",
+                       controller_->name(), t, truth[kPressure] / 1e5));
+      return false;
+    }
+    if (!limited && !(std::fabs(u) < setup_.inversion_limit_V)) {
       fail(
           RunStatus::kActuatorLimit, t,
           fmt::format("the {} controller asked for u = {:.4g} V at t = {:.6f} s with P = {:.4f} "
@@ -726,6 +733,7 @@ class Runner {
 
   std::string describe_state(const std::vector<double>& y) const {
     const double travel = y[kBodyPosition] - y[kWheelPosition];
+    if (!all_finite(y.data(), static_cast<int>(y.size()))) return "with a state that is not finite";
     if (!active_) return fmt::format("with travel {:.4f} m", travel);
     const auto& spring = setup_.active.spring;
     return fmt::format("with travel {:.4f} m, P = {:.4f} bar, V = {:.3g} % of V0", travel,
