@@ -105,6 +105,15 @@ def test_bad_sweep_raises_the_command_lines_message():
                       samples=2, overrides=SETS)
 
 
+def test_a_huge_plan_is_refused_before_it_is_expanded():
+    with pytest.raises(ValueError, match=r"the plan has 1e\+12 runs .* more than --max-runs 1000000"):
+        airsusp.sweep(TEST2, {"vehicle.sprung_mass_kg": "200:300:1000000",
+                              "vehicle.damping_N_s_m": "500:1500:1000000"}, overrides=SETS)
+    with pytest.raises(ValueError, match="the plan has 3 runs .* more than --max-runs 2"):
+        airsusp.sweep(TEST2, {"vehicle.damping_N_s_m": [800, 900, 1000]}, overrides=SETS,
+                      max_runs=2)
+
+
 def test_cases_are_the_command_lines_case_axis(tmp_path):
     cases = {"nominal": {}, "heavy": {"vehicle.sprung_mass_kg": 400.0}}
     result = airsusp.sweep(TEST2, cases=cases, overrides=SETS, threads=1)
