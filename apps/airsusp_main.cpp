@@ -1,12 +1,14 @@
 // The airsusp command line.
 
 #include <fmt/format.h>
+#include <unistd.h>
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <exception>
 #include <filesystem>
 #include <set>
@@ -130,7 +132,18 @@ void check_out_folder(const std::string& folder, const std::string& option = "--
   std::error_code ec;
   std::filesystem::path missing;  // the topmost folder that does not exist yet
   for (std::filesystem::path p = folder; !p.empty(); p = p.parent_path()) {
-    const auto status = std::filesystem::status(p, ec);
+    const auto link = std::filesystem::symlink_status(p, ec);
+    std::error_code followed;
+    const auto status = std::filesystem::status(p, followed);
+    if (std::filesystem::is_symlink(link) && !std::filesystem::exists(status)) {
+      // A link to nowhere (an unmounted share) or a loop: never removed, never followed.
+      std::error_code read;
+      const std::string target = std::filesystem::read_symlink(p, read).string();
+      throw airsusp::io::ScenarioError(fmt::format(
+          "{} {}: {} is a link to {}, which {}; mount or create it, or give another folder", option,
+          folder, p.string(), target,
+          followed.value() == ELOOP ? "leads round in a loop" : "does not exist"));
+    }
     if (std::filesystem::exists(status) && !std::filesystem::is_directory(status)) {
       throw airsusp::io::ScenarioError(
           p == std::filesystem::path(folder)
@@ -141,21 +154,29 @@ void check_out_folder(const std::string& folder, const std::string& option = "--
     if (p == p.parent_path()) break;
   }
   if (missing.empty()) {
+    // A folder that is there must take new files (a read-only mount, no permission).
+    if (::access(folder.c_str(), W_OK | X_OK) != 0) {
+      throw airsusp::io::ScenarioError(fmt::format("{} {}: cannot write into the folder: {}",
+                                                   option, folder, std::strerror(errno)));
+    }
     // What an earlier command killed outright (SIGKILL, a power cut) left half-written.
     airsusp::io::remove_stale_temporaries(folder);
     return;
   }
-  // Created now to know that it can be, and removed again until the outputs are written.
+  // Created now to know that it can be, and removed again until the outputs are written:
+  // each folder this made, deepest first, and only while empty.
   std::filesystem::create_directories(folder, ec);
-  if (ec) {
-    const std::string why = ec.message();
-    std::filesystem::remove_all(missing, ec);
+  const std::string why = ec ? ec.message() : "";
+  for (std::filesystem::path p = folder;; p = p.parent_path()) {
+    std::error_code ignored;
+    if (std::filesystem::is_directory(std::filesystem::symlink_status(p, ignored))) {
+      std::filesystem::remove(p, ignored);
+    }
+    if (p == missing || p.empty() || p == p.parent_path()) break;
+  }
+  if (!why.empty()) {
     throw airsusp::io::ScenarioError(
         fmt::format("{} {}: cannot create the folder: {}", option, folder, why));
-  }
-  for (std::filesystem::path p = folder;; p = p.parent_path()) {
-    std::filesystem::remove(p, ec);
-    if (p == missing || p.empty()) break;
   }
   new_out_folders().push_back(missing);
 }
@@ -199,8 +220,26 @@ void print_sweep_end(const airsusp::experiments::SweepReport& report, const std:
 
 }  // namespace
 
+namespace {
+int run_command(int argc, char** argv);
+}  // namespace
+
+/// The command, then the standard output flushed: a table or defaults file cut short by a
+/// full disk or a closed pipe is an error, not exit 0.
 int main(int argc, char** argv) {
   airsusp::cli::start_interrupt_handling();
+  const int status = run_command(argc, argv);
+  if (std::fflush(stdout) != 0 || std::ferror(stdout) != 0) {
+    fmt::print(stderr, "airsusp: error: cannot write the standard output: {}\n",
+               std::strerror(errno));
+    return status == 0 ? kExitUnexpected : status;
+  }
+  return status;
+}
+
+namespace {
+
+int run_command(int argc, char** argv) {
   CLI::App app{"airsusp - simulation and control of active pneumatic (air-spring) suspensions"};
   app.set_version_flag("--version", std::string("airsusp ") + AIRSUSP_VERSION);
   app.require_subcommand(1);
@@ -355,7 +394,7 @@ int main(int argc, char** argv) {
   sweep->add_option("--set", sets, "Override a key of every run: key.path=value (repeatable)")
       ->allow_extra_args(false);
   sweep->add_option("--threads", threads, "Worker threads; 0 = every core")
-      ->check(CLI::NonNegativeNumber)
+      ->check(CLI::Range(0, 4096))
       ->capture_default_str();
   sweep->add_option("--shard", shard,
                     "Run only slice I of N (0 <= I < N), e.g. $SLURM_ARRAY_TASK_ID/8; join the "
@@ -443,7 +482,7 @@ int main(int argc, char** argv) {
                    "(repeatable; without --case it replaces the default cases)")
       ->allow_extra_args(false);
   robustness->add_option("--threads", threads, "Worker threads; 0 = every core")
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::Range(0, 4096));
   robustness->add_option("--out", robustness_out, "Output folder")->capture_default_str();
   robustness->add_flag("--no-figures", no_figures, "Skip the gnuplot figures");
   robustness->add_flag("-q,--quiet", quiet, "Print nothing but errors; no progress bar");
@@ -512,11 +551,29 @@ int main(int argc, char** argv) {
       "Examples:\n  airsusp defaults > my.yaml && airsusp run my.yaml\n"
       "  airsusp defaults --preset realistic > my.yaml   # the starting point for your own car");
 
+  // A first word that is no command is named as such (CLI11 would say a command is missing).
+  if (argc > 1 && argv[1][0] != '-') {
+    std::vector<std::string> names;
+    for (const CLI::App* sub : app.get_subcommands({})) names.push_back(sub->get_name());
+    if (std::find(names.begin(), names.end(), argv[1]) == names.end()) {
+      std::string list;
+      for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+      fmt::print(stderr, "airsusp: error: '{}' is not a command; the commands are {}\n", argv[1],
+                 list);
+      return kExitBadInput;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : kExitBadInput;
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
+    // One line in airsusp's own form, naming the command to ask for help.
+    std::string command = "airsusp";
+    for (const CLI::App* sub : app.get_subcommands()) command += " " + sub->get_name();
+    std::string what = e.what();
+    std::replace(what.begin(), what.end(), '\n', ' ');
+    fmt::print(stderr, "airsusp: error: {}; see {} --help\n", what, command);
+    return kExitBadInput;
   }
 
   try {
@@ -736,6 +793,16 @@ int main(int argc, char** argv) {
         }
         input /= "sweep.csv";
       }
+      // The merged table must not replace one of its own inputs.
+      for (const auto& input : inputs) {
+        std::error_code ec;
+        if (std::filesystem::equivalent(input, std::filesystem::path(merge_out) / "sweep.csv",
+                                        ec)) {
+          throw airsusp::io::ScenarioError(
+              fmt::format("--out {}: holds {}, one of the tables merged; give another folder",
+                          merge_out, input.string()));
+        }
+      }
       const CreatedFolder folder(merge_out);
       try {
         airsusp::experiments::merge_sweep_csv(inputs, folder.path / "sweep.csv");
@@ -824,9 +891,9 @@ int main(int argc, char** argv) {
         throw airsusp::io::ScenarioError(fmt::format(
             "--points: value {} is out of range; accepted [2, 200] valve sizes", sizing_points));
       }
-      if (!(sizing_max > 1.0) || !std::isfinite(sizing_max)) {
+      if (!(sizing_max > 1.0) || !(sizing_max <= 100.0)) {
         throw airsusp::io::ScenarioError(fmt::format(
-            "--max-factor: value {} is out of range; accepted (1, inf) times Amax", sizing_max));
+            "--max-factor: value {} is out of range; accepted (1, 100] times Amax", sizing_max));
       }
       options.out_dir = sizing_out;
       options.controllers = split(sizing_controllers);
@@ -856,10 +923,23 @@ int main(int argc, char** argv) {
     remove_new_out_folders();
     fmt::print(stderr, "airsusp: error: {}\n", e.what());
     return kExitBadInput;
-  } catch (const std::exception& e) {
+  } catch (const airsusp::io::WriteError& e) {
+    // A file that could not be written (a full disk): a folder this command made is taken
+    // back whole. Other failures keep what was written (the reasons a run gave).
     remove_new_out_folders();
+    fmt::print(stderr, "airsusp: error: {}\n", e.what());
+    return kExitUnexpected;
+  } catch (const std::bad_alloc&) {
+    remove_new_out_folders();
+    fmt::print(stderr,
+               "airsusp: error: out of memory; a long or dense run holds its trace in memory "
+               "(output.max_trace_MiB limits it), and a sweep one per thread (--threads)\n");
+    return kExitUnexpected;
+  } catch (const std::exception& e) {
     fmt::print(stderr, "airsusp: error: {}\n", e.what());
     return kExitUnexpected;
   }
   return 0;
 }
+
+}  // namespace

@@ -1,5 +1,4 @@
 #include "airsusp/experiments/frequency.hpp"
-#include "airsusp/experiments/worker_threads.hpp"
 
 #include <fmt/format.h>
 
@@ -7,9 +6,9 @@
 #include <atomic>
 #include <cctype>
 #include <charconv>
-#include <cstdlib>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <iterator>
 #include <limits>
 #include <mutex>
@@ -18,9 +17,10 @@
 
 #include "airsusp/analysis/linear_loop.hpp"
 #include "airsusp/control/controller_choice.hpp"
+#include "airsusp/experiments/worker_threads.hpp"
 #include "airsusp/io/atomic_file.hpp"
-#include "airsusp/io/output_folder.hpp"
 #include "airsusp/io/figures.hpp"
+#include "airsusp/io/output_folder.hpp"
 #include "airsusp/io/report_html.hpp"
 #include "airsusp/io/scenario_file.hpp"
 #include "airsusp/io/summary.hpp"
@@ -54,8 +54,8 @@ SinePlan sine_plan(double frequency_Hz) {
   p.samples_per_period = std::max(kMinSamplesPerPeriod,
                                   static_cast<int>(std::ceil(kLeastOutputRate_Hz / frequency_Hz)));
   p.settle_periods = static_cast<long>(std::ceil(kSettle_s * frequency_Hz - 1e-9));
-  p.measured_periods = std::max<long>(kMinMeasuredPeriods,
-                                      static_cast<long>(std::ceil(kMeasure_s * frequency_Hz - 1e-9)));
+  p.measured_periods = std::max<long>(
+      kMinMeasuredPeriods, static_cast<long>(std::ceil(kMeasure_s * frequency_Hz - 1e-9)));
   return p;
 }
 
@@ -78,8 +78,8 @@ SineOutcome stepped_sine(const sim::RunSetup& base, double frequency_Hz, double 
     out.status = fmt::format("{}: {}", sim::to_string(r.status), r.reason);
     return out;
   }
-  const std::size_t first =
-      static_cast<std::size_t>(plan.settle_periods) * static_cast<std::size_t>(plan.samples_per_period);
+  const std::size_t first = static_cast<std::size_t>(plan.settle_periods) *
+                            static_cast<std::size_t>(plan.samples_per_period);
   const std::size_t count = static_cast<std::size_t>(plan.measured_periods) *
                             static_cast<std::size_t>(plan.samples_per_period);
   if (r.trace.rows() < first + count) {
@@ -135,9 +135,8 @@ LinearOutcome linear_curve(const FrequencySystem& system, const std::vector<doub
   }
   const double nyquist = 0.5 * setup.ecu.sample_rate_Hz;
   for (double hz : f) {
-    out.values.push_back(hz < nyquist
-                             ? analysis::loop_transmissibility(loop, setup.active.car, hz)
-                             : nan_transmissibility());
+    out.values.push_back(hz < nyquist ? analysis::loop_transmissibility(loop, setup.active.car, hz)
+                                      : nan_transmissibility());
   }
   return out;
 }
@@ -189,9 +188,19 @@ void validate_frequency_spec(const FrequencySpec& spec) {
                     spec.f_max_Hz, spec.f_min_Hz));
   }
   if (!(spec.f_max_Hz > spec.f_min_Hz)) {
+    throw FrequencyError(
+        fmt::format("--f-max: value {} Hz is not above --f-min = {} Hz; accepted ({}, inf) Hz",
+                    spec.f_max_Hz, spec.f_min_Hz, spec.f_min_Hz));
+  }
+  // A stepped sine lasts several of its periods on the output grid: 0.01 Hz is minutes a
+  // point, 500 Hz a handful of samples a period at the highest output rates.
+  if (spec.f_min_Hz < 0.01 || spec.f_max_Hz > 500.0) {
+    const bool low = spec.f_min_Hz < 0.01;
     throw FrequencyError(fmt::format(
-        "--f-max: value {} Hz is not above --f-min = {} Hz; accepted ({}, inf) Hz", spec.f_max_Hz,
-        spec.f_min_Hz, spec.f_min_Hz));
+        "{}: value {} Hz is {} Hz; accepted [0.01, 500] Hz (a stepped sine runs for several of "
+        "its periods)",
+        low ? "--f-min" : "--f-max", low ? spec.f_min_Hz : spec.f_max_Hz,
+        low ? "below 0.01" : "above 500"));
   }
   if (spec.points < kMinPoints || spec.points > kMaxPoints) {
     throw FrequencyError(fmt::format("--points: value {} is out of range; accepted [{}, {}]",
@@ -205,10 +214,15 @@ void validate_frequency_spec(const FrequencySpec& spec) {
     throw FrequencyError(fmt::format(
         "--amplitude-m: value {} m is not positive; accepted (0, inf) m", spec.amplitude_m));
   }
+  if (spec.amplitude_m > 0.5) {
+    throw FrequencyError(fmt::format(
+        "--amplitude-m: value {} m is above 0.5 m; accepted (0, 0.5] m (a road amplitude; the "
+        "linear response is read off small ones)",
+        spec.amplitude_m));
+  }
   if (spec.threads < 0) {
-    throw FrequencyError(
-        fmt::format("--threads: value {} is negative; accepted [0, inf), 0 = every core",
-                    spec.threads));
+    throw FrequencyError(fmt::format(
+        "--threads: value {} is negative; accepted [0, inf), 0 = every core", spec.threads));
   }
 }
 
@@ -224,8 +238,8 @@ double number_option(const std::string& option, const std::string& text, const c
                        ? 0.0
                        : std::strtod(begin, &end);
   if (end == nullptr || end == begin || *end != '\0') {
-    throw FrequencyError(fmt::format("{}: value '{}' is not a number; accepted {} {}", option, text,
-                                     range, unit));
+    throw FrequencyError(
+        fmt::format("{}: value '{}' is not a number; accepted {} {}", option, text, range, unit));
   }
   return v;
 }
@@ -300,7 +314,9 @@ Resonance band_resonance(const std::vector<double>& f, const std::vector<double>
   r.gain = gain[best];
   r.band_lo_Hz = f[first];
   r.band_hi_Hz = f[last - 1];
-  const auto lower = [&](std::size_t i) { return std::isfinite(score[i]) && score[i] < score[best]; };
+  const auto lower = [&](std::size_t i) {
+    return std::isfinite(score[i]) && score[i] < score[best];
+  };
   if (best == 0) {
     r.edge = ResonanceEdge::kGridLowerEnd;
   } else if (best + 1 == f.size()) {
@@ -323,8 +339,8 @@ CurveResonances resonances_of(const FrequencyStudy& study, const FrequencyCurve&
     body[i] = accel[i] / (omega * omega);
     tyre[i] = std::abs(c.values[i].tyre_load_N_per_m);
   }
-  const auto split = static_cast<std::size_t>(
-      std::lower_bound(f.begin(), f.end(), study.split_Hz) - f.begin());
+  const auto split =
+      static_cast<std::size_t>(std::lower_bound(f.begin(), f.end(), study.split_Hz) - f.begin());
   CurveResonances r;
   if (split > 0) r.body = band_resonance(f, body, accel, 0, split);
   if (split < f.size()) r.wheel_hop = band_resonance(f, tyre, tyre, split, f.size());
@@ -336,9 +352,8 @@ std::vector<double> study_frequencies(const FrequencySpec& spec) {
       analysis::log_spaced_frequencies(spec.f_min_Hz, spec.f_max_Hz, spec.points);
   for (double hz : kTableFrequencies_Hz) {
     if (hz < spec.f_min_Hz || hz > spec.f_max_Hz) continue;
-    const bool present = std::any_of(f.begin(), f.end(), [&](double g) {
-      return std::fabs(g - hz) <= 1e-12 * hz;
-    });
+    const bool present =
+        std::any_of(f.begin(), f.end(), [&](double g) { return std::fabs(g - hz) <= 1e-12 * hz; });
     if (!present) f.push_back(hz);
   }
   std::sort(f.begin(), f.end());
@@ -350,16 +365,15 @@ std::vector<FrequencySystem> frequency_systems(const sim::Scenario& scenario,
   std::vector<FrequencySystem> systems;
   systems.push_back({"passive", scenario.setup_for(sim::SuspensionSystem::kPassive)});
   for (const sim::Scenario& s : controllers) {
-    systems.push_back({control::to_string(s.setup.controller.type),
-                       s.setup_for(sim::SuspensionSystem::kActive)});
+    systems.push_back(
+        {control::to_string(s.setup.controller.type), s.setup_for(sim::SuspensionSystem::kActive)});
   }
   return systems;
 }
 
 FrequencyStudy run_frequency_study(const std::string& title,
                                    const std::vector<FrequencySystem>& systems,
-                                   const FrequencySpec& spec,
-                                   const FrequencyProgressFn& progress) {
+                                   const FrequencySpec& spec, const FrequencyProgressFn& progress) {
   validate_frequency_spec(spec);
   FrequencyStudy study;
   study.title = title;
@@ -567,7 +581,8 @@ std::vector<io::ReportTable> frequency_tables(const FrequencyStudy& study) {
       "Resonances on the grid: the body's, the largest body displacement |H_a|/ω² below "
       "{:.2f} Hz; the wheel hop, the largest dynamic tyre load above it",
       study.split_Hz);
-  peaks.header = {"system", "method", "body [Hz]", "body accel. gain there [(m/s²)/m]",
+  peaks.header = {"system",         "method",
+                  "body [Hz]",      "body accel. gain there [(m/s²)/m]",
                   "wheel hop [Hz]", "tyre load gain there [N/m]"};
   for (const FrequencyCurve& c : study.curves) {
     const CurveResonances r = resonances_of(study, c);
@@ -628,7 +643,8 @@ std::string lead_paragraph(const FrequencyStudy& study) {
 
 std::string unwrap_data(const FrequencyStudy& study, const FrequencyCurve& c) {
   std::string out = "frequency_Hz";
-  for (const Quantity& q : kQuantities) out += fmt::format(",{}_gain_dB,{}_phase_deg", q.key, q.key);
+  for (const Quantity& q : kQuantities)
+    out += fmt::format(",{}_gain_dB,{}_phase_deg", q.key, q.key);
   out += "\n";
   double previous[std::size(kQuantities)];
   bool started[std::size(kQuantities)] = {};
@@ -687,8 +703,8 @@ FrequencyOutputs write_frequency_outputs(const FrequencyStudy& study,
     }
     for (std::size_t c = 0; c < study.curves.size(); ++c) {
       const FrequencyCurve& curve = study.curves[c];
-      const std::filesystem::path data = outputs.file(
-          fmt::format("figures/frequency_{}_{}.csv", curve.system, curve.method));
+      const std::filesystem::path data =
+          outputs.file(fmt::format("figures/frequency_{}_{}.csv", curve.system, curve.method));
       io::write_file_atomically(data, unwrap_data(study, curve));
       for (std::size_t k = 0; k < std::size(kQuantities); ++k) {
         for (int g = 0; g < 2; ++g) {

@@ -145,10 +145,14 @@ void write_outputs(RunReport& report, const std::vector<sim::Scenario>& scenario
       std::vector<io::RunCsv> csvs;
       for (const ScenarioRun& run : report.runs) {
         if (run.scenario != scenario.name) continue;
+        // A run that ended at its first sample has no curve to draw (its CSV and reason
+        // say why it ended).
+        if (run.result.trace.rows() < 2) continue;
         csvs.push_back({sim::to_string(run.result.system), run.result.system,
                         options.out_dir / run_csv_name(run.scenario, run.result.system),
                         sim::to_string(run.result.status), run.result.t_end_s});
       }
+      if (csvs.empty()) continue;
       const auto list =
           io::scenario_figures(scenario.name, csvs, !scenario.setup.body_force.empty());
       figures.insert(figures.end(), list.begin(), list.end());

@@ -62,8 +62,7 @@ TemporaryFile::TemporaryFile(std::filesystem::path target)
   std::lock_guard lock(registry().mutex);
   handle_ = std::fopen(temporary_.c_str(), "wb");
   if (handle_ == nullptr) {
-    throw std::runtime_error(
-        fmt::format("cannot write {}: {}", target_.string(), std::strerror(errno)));
+    throw WriteError(fmt::format("cannot write {}: {}", target_.string(), std::strerror(errno)));
   }
   registry().files.insert(temporary_.string());
 }
@@ -87,7 +86,7 @@ void TemporaryFile::fail(const std::string& why) {
   handle_ = nullptr;
   done_ = true;
   remove_and_forget(temporary_);
-  throw std::runtime_error(fmt::format("cannot write {}: {}", target_.string(), why));
+  throw WriteError(fmt::format("cannot write {}: {}", target_.string(), why));
 }
 
 void TemporaryFile::write(std::string_view text) {
@@ -121,8 +120,8 @@ void TemporaryFile::commit() {
   if (ec) {
     done_ = true;
     remove_and_forget(temporary_);
-    throw std::runtime_error(fmt::format("cannot move {} to {}: {}", temporary_.string(),
-                                         target_.string(), ec.message()));
+    throw WriteError(fmt::format("cannot move {} to {}: {}", temporary_.string(), target_.string(),
+                                 ec.message()));
   }
   done_ = true;
 }
@@ -219,9 +218,48 @@ std::size_t remove_temporaries_for_exit() {
   return removed;
 }
 
+namespace {
+
+/// Whether `name` (a file's name in `folder`, its temporary suffix taken off) is a file
+/// airsusp writes there: listed in the manifest, or one of its own temporaries.
+bool written_by_airsusp(const std::string& relative, const std::set<std::string>& manifest) {
+  if (manifest.count(relative) != 0) return true;
+  const std::string name = std::filesystem::path(relative).filename().string();
+  static const char* const kOwn[] = {".airsusp-outputs", "sweep.csv", "sweep.md"};
+  for (const char* own : kOwn) {
+    if (name == own) return true;
+  }
+  // figures<N>.gp, gnuplot<N>.err, gnuplot<N>.out, axes<N>.txt.
+  for (const auto& [stem, ext] : {std::pair{"figures", ".gp"}, std::pair{"gnuplot", ".err"},
+                                  std::pair{"gnuplot", ".out"}, std::pair{"axes", ".txt"}}) {
+    const std::string s(stem), e(ext);
+    if (name.size() > s.size() + e.size() && name.rfind(s, 0) == 0 &&
+        name.compare(name.size() - e.size(), e.size(), e) == 0 &&
+        name.find_first_not_of("0123456789", s.size()) == name.size() - e.size()) {
+      return true;
+    }
+  }
+  return false;
+}
+
+}  // namespace
+
 std::size_t remove_stale_temporaries(const std::filesystem::path& folder) {
   std::size_t removed = 0;
   std::error_code ec;
+  std::set<std::string> manifest;
+  {
+    std::FILE* in = std::fopen((folder / ".airsusp-outputs").c_str(), "rb");
+    if (in != nullptr) {
+      char line[4096];
+      while (std::fgets(line, sizeof line, in) != nullptr) {
+        std::string text(line);
+        while (!text.empty() && (text.back() == '\n' || text.back() == '\r')) text.pop_back();
+        if (!text.empty() && text.front() != '#') manifest.insert(text);
+      }
+      std::fclose(in);
+    }
+  }
   auto it = std::filesystem::recursive_directory_iterator(
       folder, std::filesystem::directory_options::skip_permission_denied, ec);
   if (ec) return 0;
@@ -241,6 +279,11 @@ std::size_t remove_stale_temporaries(const std::filesystem::path& folder) {
     }
     const auto pid = static_cast<pid_t>(std::stol(digits));
     if (pid <= 0 || pid == self) continue;
+    const std::string relative =
+        it->path().parent_path().lexically_relative(folder).generic_string();
+    const std::string target =
+        (relative.empty() || relative == "." ? "" : relative + "/") + name.substr(0, at);
+    if (!written_by_airsusp(target, manifest)) continue;
     // A process of that number still runs: perhaps another airsusp writing here.
     if (::kill(pid, 0) == 0 || errno != ESRCH) continue;
     if (std::filesystem::remove(it->path(), ec)) ++removed;

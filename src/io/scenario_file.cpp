@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 #include <unistd.h>
 #include <yaml-cpp/depthguard.h>
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -1498,6 +1499,16 @@ void check_static_equilibrium(const Reader& reader, const sim::Scenario& s, bool
 void check_trace_memory(const Reader& reader, const sim::Scenario& s) {
   constexpr double kColumns = 23.0;  // the widest row (active, with a reservoir)
   const double rows = s.setup.duration_s * s.setup.sample_rate_Hz + 1.0;
+  if (s.setup.duration_s * s.setup.sample_rate_Hz < 1.0) {
+    const std::string key = blamed(reader, {"duration_s", "output.sample_rate_Hz"});
+    reader.fail_at(key,
+                   fmt::format("{} gives no output sample after t = 0; accepted duration_s "
+                               ">= 1 / sample_rate_Hz = {} s",
+                               involving(reader, key,
+                                         {{"duration_s", s.setup.duration_s, "s"},
+                                          {"output.sample_rate_Hz", s.setup.sample_rate_Hz, "Hz"}}),
+                               derived(1.0 / s.setup.sample_rate_Hz)));
+  }
   const double mib = rows * kColumns * 8.0 * static_cast<double>(s.systems.size()) / 1048576.0;
   if (mib > s.max_trace_MiB) {
     const std::string key =
@@ -1645,10 +1656,14 @@ Scenario read_tree(YAML::Node root, const std::string& origin,
   auto& a = scenario.setup.active;
   if (scenario.name.empty() ||
       scenario.name.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz"
-                                      "0123456789_.-") != std::string::npos) {
-    reader.fail_at("name", fmt::format("value '{}' is not a plain name; accepted letters, digits "
-                                       "and _ . -",
-                                       scenario.name));
+                                      "0123456789_.-") != std::string::npos ||
+      scenario.name.size() > 100 || scenario.name.front() == '.' || scenario.name.front() == '-') {
+    // It names files (NAME_active.csv): short, visible, not an option.
+    reader.fail_at("name",
+                   fmt::format("value '{}' is not a plain name; accepted 1 to 100 "
+                               "letters, digits and _ . -, not starting with . or -",
+                               scenario.name.size() > 120 ? scenario.name.substr(0, 100) + "..."
+                                                          : scenario.name));
   }
   if (a.valve.supply_pressure_Pa <= a.gas.atmospheric_pressure_Pa) {
     reader.fail_at(
@@ -2182,7 +2197,18 @@ std::size_t first_invalid_utf8(std::string_view text) {
 /// Refuses text that is not UTF-8 (YAML's encoding, and that of every output): `where` and
 /// the line and column of the first bad byte.
 void require_utf8(std::string_view text, const std::string& where, bool lines) {
-  const std::size_t at = first_invalid_utf8(text);
+  std::size_t at = first_invalid_utf8(text);
+  // Control characters other than tab, line feed and carriage return: a NUL cuts messages
+  // short, an escape sequence rewrites the terminal.
+  std::size_t control = std::string_view::npos;
+  for (std::size_t i = 0; i < text.size() && i < at; ++i) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    if ((c < 0x20 && c != '\t' && c != '\n' && c != '\r') || c == 0x7f) {
+      control = i;
+      break;
+    }
+  }
+  if (control != std::string_view::npos) at = control;
   if (at == std::string_view::npos) return;
   std::size_t line = 1, column = 1;
   for (std::size_t i = 0; i < at; ++i) {
@@ -2197,9 +2223,69 @@ void require_utf8(std::string_view text, const std::string& where, bool lines) {
   const std::string position =
       lines ? fmt::format("{}:{}:{}", where, line, column)
             : fmt::format("{} {}... (byte {})", where, text.substr(0, at), at + 1);
+  if (control != std::string_view::npos) {
+    throw ScenarioError(fmt::format(
+        "{}: control character 0x{:02X} is not accepted; accepted: printable text, tabs and "
+        "line breaks",
+        position, static_cast<unsigned>(static_cast<unsigned char>(text[at]))));
+  }
   throw ScenarioError(fmt::format(
       "{}: byte 0x{:02X} is not UTF-8; accepted: text in UTF-8 (re-save the file as UTF-8)",
       position, static_cast<unsigned>(static_cast<unsigned char>(text[at]))));
+}
+
+/// What a scenario's YAML may not hold, found in one pass over its parse events (before any
+/// tree is walked): an alias (`*name`), whose nesting can make a few lines stand for billions
+/// of nodes, and a second document, which would be ignored.
+class ShapeCheck final : public YAML::EventHandler {
+ public:
+  void OnDocumentStart(const YAML::Mark&) override {}
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t) override {
+    if (!alias) alias = mark;
+  }
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+  std::optional<YAML::Mark> alias;
+};
+
+/// Refuses aliases and more than one document in `yaml` (a file's text, or a --set value
+/// when `set` names it). Malformed YAML is left to the loader's own message.
+void check_shape(const std::string& yaml, const std::string& origin, const std::string& set) {
+  std::istringstream in(yaml);
+  ShapeCheck check;
+  int documents = 0;
+  try {
+    YAML::Parser parser(in);
+    while (parser.HandleNextDocument(check)) {
+      if (check.alias) break;
+      if (++documents > 1) break;
+    }
+  } catch (const YAML::Exception&) {
+    return;
+  }
+  if (check.alias) {
+    const std::string where = set.empty() ? fmt::format("{}:{}:{}", origin, check.alias->line + 1,
+                                                        check.alias->column + 1)
+                                          : "--set " + set;
+    throw ScenarioError(fmt::format(
+        "{}: a YAML alias (*name) is not accepted in a scenario; write the value out where it "
+        "is used",
+        where));
+  }
+  if (documents > 1) {
+    throw ScenarioError(fmt::format(
+        "{}: holds more than one YAML document ('---' after the first); a scenario file holds "
+        "one scenario: give each its own file",
+        set.empty() ? origin : "--set " + set));
+  }
 }
 
 }  // namespace
@@ -2220,6 +2306,8 @@ sim::Scenario load_scenario_text(const std::string& yaml, const std::string& ori
                                  const std::vector<Override>& overrides) {
   require_utf8(yaml, origin, true);
   for (const Override& o : overrides) require_utf8(o.path + "=" + o.value, "--set", false);
+  check_shape(yaml, origin, "");
+  for (const Override& o : overrides) check_shape(o.value, origin, o.path + "=...");
   YAML::Node root;
   try {
     root = YAML::Load(yaml);

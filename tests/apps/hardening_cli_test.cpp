@@ -195,4 +195,113 @@ TEST_F(Hardening, AFullDiskLeavesNoHalfOutputSetNorAnEmptyFolder) {
   EXPECT_EQ(files, 0) << "the output folder or a file of it was left behind";
 }
 
+TEST_F(Hardening, ARefusedOutLinkIsLeftAsItWas) {
+  fs::create_symlink("/nonexistent/share", dir_ / "dangling");
+  fs::create_symlink("loop_b", dir_ / "loop_a");
+  fs::create_symlink("loop_a", dir_ / "loop_b");
+  const auto dangling = cli("run my.yaml -q --no-figures --out dangling", dir_);
+  EXPECT_EQ(dangling.status, 2) << dangling.output;
+  EXPECT_NE(dangling.output.find("dangling is a link to /nonexistent/share, which does not exist"),
+            std::string::npos)
+      << dangling.output;
+  const auto loop =
+      cli("sweep my.yaml --vary vehicle.damping_N_s_m=800,1000 -q --out loop_a", dir_);
+  EXPECT_EQ(loop.status, 2) << loop.output;
+  EXPECT_NE(loop.output.find("leads round in a loop"), std::string::npos) << loop.output;
+  EXPECT_TRUE(fs::is_symlink(dir_ / "dangling"));
+  EXPECT_TRUE(fs::is_symlink(dir_ / "loop_a"));
+}
+
+TEST_F(Hardening, AReadOnlyOutFolderIsRefusedBeforeAnythingRuns) {
+  const fs::path ro = dir_ / "ro";
+  fs::create_directories(ro);
+  if (airsusp::test::shell("mount -t tmpfs -o ro,size=16k tmpfs '" + ro.string() + "' 2>&1")
+          .status != 0) {
+    GTEST_SKIP() << "cannot mount a file system here";
+  }
+  const auto ran = cli("run my.yaml -q --out ro", dir_);
+  airsusp::test::shell("umount '" + ro.string() + "'");
+  EXPECT_EQ(ran.status, 2) << ran.output;
+  EXPECT_NE(ran.output.find("--out ro: cannot write into the folder: Read-only file system"),
+            std::string::npos)
+      << ran.output;
+}
+
+TEST_F(Hardening, AStandardOutputThatCannotBeWrittenIsAnErrorNotExit0) {
+  const auto o =
+      airsusp::test::shell(std::string("'") + AIRSUSP_CLI + "' defaults 2>&1 >/dev/full");
+  EXPECT_EQ(o.status, 1) << o.output;
+  EXPECT_NE(o.output.find("cannot write the standard output: No space left on device"),
+            std::string::npos)
+      << o.output;
+}
+
+TEST_F(Hardening, AUserFileNamedLikeATemporaryStays) {
+  ASSERT_EQ(cli("run my.yaml --no-figures -q --out runs", dir_).status, 0);
+  const pid_t gone = fork();
+  if (gone == 0) _exit(0);
+  waitpid(gone, nullptr, 0);
+  const fs::path mine = dir_ / "runs" / ("notes.txt.tmp-" + std::to_string(gone));
+  std::ofstream(mine) << "mine";
+  ASSERT_EQ(cli("run my.yaml --no-figures -q --out runs", dir_).status, 0);
+  EXPECT_TRUE(fs::exists(mine));
+}
+
+TEST_F(Hardening, ARunEndingAtItsFirstSampleKeepsItsResultsAndDrawsNoEmptyFigure) {
+  // A bump of 1e308 Hz starting at t = 0: every signal is not finite at the first sample.
+  const auto ran =
+      cli("run my.yaml --set road.start_s=0 --set road.frequency_Hz=1e308 --out z", dir_);
+  EXPECT_EQ(ran.status, 1) << ran.output;
+  EXPECT_EQ(ran.output.find("gnuplot"), std::string::npos) << ran.output;
+  EXPECT_NE(slurp(dir_ / "z" / "summary.json").find("a signal is not finite at t = 0"),
+            std::string::npos);
+}
+
+TEST_F(Hardening, SweepMergeRefusesAnOutHoldingOneOfItsTables) {
+  for (int i = 0; i < 2; ++i) {
+    ASSERT_EQ(cli("sweep my.yaml --vary vehicle.damping_N_s_m=800,1000 --shard " +
+                      std::to_string(i) + "/2 --no-figures -q --out s" + std::to_string(i),
+                  dir_)
+                  .status,
+              0);
+  }
+  const std::string before = slurp(dir_ / "s0" / "sweep.csv");
+  const auto merged = cli("sweep-merge s0 s1 --no-figures -q --out s0", dir_);
+  EXPECT_EQ(merged.status, 2) << merged.output;
+  EXPECT_NE(merged.output.find("--out s0: holds s0/sweep.csv, one of the tables merged"),
+            std::string::npos)
+      << merged.output;
+  EXPECT_EQ(slurp(dir_ / "s0" / "sweep.csv"), before);
+}
+
+TEST_F(Hardening, CommandLineErrorsAreOneAirsuspLineNamingTheCommand) {
+  const auto bogus = cli("bogus", dir_);
+  EXPECT_EQ(bogus.status, 2);
+  EXPECT_EQ(bogus.output.rfind("airsusp: error: 'bogus' is not a command; the commands are "
+                               "reproduce, run,",
+                               0),
+            0u)
+      << bogus.output;
+  const auto missing = cli("run", dir_);
+  EXPECT_EQ(missing.status, 2);
+  EXPECT_EQ(missing.output, "airsusp: error: files is required; see airsusp run --help\n");
+  const auto threads =
+      cli("sweep my.yaml --vary vehicle.damping_N_s_m=800,1000 --threads -1", dir_);
+  EXPECT_EQ(threads.status, 2);
+  EXPECT_EQ(
+      threads.output,
+      "airsusp: error: --threads: Value -1 not in range 0 to 4096; see airsusp sweep --help\n");
+  const auto factor = cli("valve-sizing --max-factor 1e308 --out v", dir_);
+  EXPECT_EQ(factor.status, 2);
+  EXPECT_NE(factor.output.find("accepted (1, 100] times Amax"), std::string::npos) << factor.output;
+  const auto amplitude = cli("frequency my.yaml --amplitude-m 1e308 --out f", dir_);
+  EXPECT_EQ(amplitude.status, 2);
+  EXPECT_NE(amplitude.output.find("accepted (0, 0.5] m"), std::string::npos) << amplitude.output;
+  const auto low = cli("frequency my.yaml --f-min 1e-300 --out f", dir_);
+  EXPECT_EQ(low.status, 2);
+  EXPECT_NE(low.output.find("accepted [0.01, 500] Hz"), std::string::npos) << low.output;
+  EXPECT_FALSE(fs::exists(dir_ / "v"));
+  EXPECT_FALSE(fs::exists(dir_ / "f"));
+}
+
 }  // namespace

@@ -291,7 +291,7 @@ TEST_F(Workflow, ValveSizingTakesItsOptionsAsGiven) {
   }
   const Outcome bad = cli("valve-sizing --max-factor 0.5", dir_);
   EXPECT_EQ(bad.output,
-            "airsusp: error: --max-factor: value 0.5 is out of range; accepted (1, inf) times "
+            "airsusp: error: --max-factor: value 0.5 is out of range; accepted (1, 100] times "
             "Amax\n");
   const Outcome o = cli(
       "valve-sizing --points 2 --max-factor 2 --controllers lqr --no-figures -q --out mine", dir_);

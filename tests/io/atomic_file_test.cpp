@@ -93,25 +93,29 @@ TEST_F(AtomicFile, AFullDiskIsAnErrorNamingTheTargetLeavingTargetAndNoTemporary)
 
 TEST_F(AtomicFile, StaleTemporariesOfEndedProcessesAreRemovedAndNothingElse) {
   fs::create_directories(dir_ / "figures");
+  std::ofstream(dir_ / ".airsusp-outputs") << "# files\nfigures/a.svg\nsummary.json\n";
   const pid_t gone = ended_pid();
   const std::string stale = ".tmp-" + std::to_string(gone);
-  touch(dir_ / ("sweep.csv" + stale));
-  touch(dir_ / "figures" / ("a.svg" + stale));
-  touch(dir_ / ("mine.csv.tmp-" + std::to_string(getpid())));    // this process: in use
-  touch(dir_ / ("other.csv.tmp-" + std::to_string(getppid())));  // a running process
-  touch(dir_ / "notes.tmp-draft");                               // not a process number
+  touch(dir_ / ("sweep.csv" + stale));                             // airsusp's own name
+  touch(dir_ / "figures" / ("a.svg" + stale));                     // in the manifest
+  touch(dir_ / ("figures1.gp" + stale));                           // a figure script of airsusp's
+  touch(dir_ / ("notes.txt" + stale));                             // the user's, named alike: stays
+  touch(dir_ / ("summary.json.tmp-" + std::to_string(getpid())));  // this process: in use
+  touch(dir_ / ("summary.json.tmp-" + std::to_string(getppid())));  // a running process
+  touch(dir_ / "notes.tmp-draft");                                  // not a process number
   touch(dir_ / "sweep.csv");
-  EXPECT_EQ(io::remove_stale_temporaries(dir_), 2u);
+  EXPECT_EQ(io::remove_stale_temporaries(dir_), 3u);
   EXPECT_FALSE(fs::exists(dir_ / ("sweep.csv" + stale)));
   EXPECT_FALSE(fs::exists(dir_ / "figures" / ("a.svg" + stale)));
-  EXPECT_EQ(files_in(dir_), 4u);
+  EXPECT_TRUE(fs::exists(dir_ / ("notes.txt" + stale)));
+  EXPECT_EQ(files_in(dir_), 6u);
 }
 
 TEST_F(AtomicFile, StaleTemporariesAreNotSearchedThroughALinkedFolder) {
   const fs::path elsewhere = dir_ / "elsewhere";
   fs::create_directories(elsewhere);
   fs::create_directories(dir_ / "out");
-  const std::string stale = "x.svg.tmp-" + std::to_string(ended_pid());
+  const std::string stale = "sweep.csv.tmp-" + std::to_string(ended_pid());
   touch(elsewhere / stale);
   fs::create_directory_symlink(elsewhere, dir_ / "out" / "figures");
   EXPECT_EQ(io::remove_stale_temporaries(dir_ / "out"), 0u);

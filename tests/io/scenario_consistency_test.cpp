@@ -115,5 +115,54 @@ TEST(ScenarioConsistency, NestingDeeperThanTheParserTakesIsSaidSoNotBadFile) {
   EXPECT_EQ(e.rfind("x.yaml:1:", 0), 0u) << e;
 }
 
+TEST(ScenarioConsistency, AliasesAreRefusedBeforeTheirExpansionCanCostAnything) {
+  // Nine levels of ten aliases each stand for 10^9 nodes: walking them took minutes.
+  std::string yaml;
+  std::string previous;
+  for (char level = 'a'; level <= 'i'; ++level) {
+    std::string items;
+    for (int k = 0; k < 10; ++k)
+      items += (k ? ", " : "") + (previous.empty() ? "x" : "*" + previous);
+    yaml += std::string(1, level) + ": &" + level + " [" + items + "]\n";
+    previous = std::string(1, level);
+  }
+  const std::string e = error_of(yaml);
+  EXPECT_EQ(e.rfind("x.yaml:2:8: a YAML alias (*name) is not accepted", 0), 0u) << e;
+  const std::string set = error_of("name: x\n", {{"description", "[&a [x], *a]"}});
+  EXPECT_EQ(set.rfind("--set description=...: a YAML alias", 0), 0u) << set;
+}
+
+TEST(ScenarioConsistency, ASecondDocumentIsRefusedNotIgnored) {
+  const std::string e = error_of("---\n---\nname: b\nduration_s: -1\n");
+  EXPECT_NE(e.find("holds more than one YAML document"), std::string::npos) << e;
+}
+
+TEST(ScenarioConsistency, ControlCharactersAreRefusedAtTheirPlace) {
+  EXPECT_EQ(
+      error_of(std::string("name: a\0b\n", 10)).rfind("x.yaml:1:8: control character 0x00", 0), 0u);
+  EXPECT_NE(error_of("description: \"\x1b[31mred\"\n").find("control character 0x1B"),
+            std::string::npos);
+  EXPECT_EQ(error_of("description: \"tab\there\"\n"), "");
+}
+
+TEST(ScenarioConsistency, ANameMustBeShortAndVisibleAsTheFilesItNames) {
+  for (const std::string& name :
+       {std::string(".hidden"), std::string("-rf"), std::string(101, 'a')}) {
+    EXPECT_NE(
+        error_of("name: x\n", {{"name", name}}).find("is not a plain name; accepted 1 to 100"),
+        std::string::npos)
+        << name;
+  }
+  EXPECT_EQ(error_of("name: x\n", {{"name", std::string(100, 'a')}}), "");
+}
+
+TEST(ScenarioConsistency, ADurationWithoutAnOutputSampleIsRefused) {
+  const std::string e = error_of("name: x\n", {{"duration_s", "1e-300"}});
+  EXPECT_NE(e.find("gives no output sample after t = 0; accepted duration_s >= 1 / "
+                   "sample_rate_Hz = 0.001 s"),
+            std::string::npos)
+      << e;
+}
+
 }  // namespace
 }  // namespace airsusp

@@ -12,11 +12,19 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
 
 namespace airsusp::io {
+
+/// A file could not be written (a full disk, a read-only file system): what a command that
+/// created its output folder answers by taking its outputs back.
+class WriteError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
 
 /// Writes `contents` to `path` atomically. Throws std::runtime_error naming the path on
 /// failure; the target is then untouched and no temporary file is left.
@@ -93,8 +101,10 @@ std::vector<std::filesystem::path> committed_files();
 std::size_t remove_temporaries_for_exit();
 
 /// Removes, in `folder` and its sub-folders (not through links), the files named
-/// `<name>.tmp-<pid>` whose process no longer runs: what a command killed outright left.
-/// Returns how many it removed.
+/// `<name>.tmp-<pid>` whose process no longer runs and whose `<name>` is a file airsusp
+/// writes there (listed in the folder's manifest, or one of its own temporaries such as
+/// figures0.gp): what a command killed outright left. A file of the user's that happens to
+/// be named so stays. Returns how many it removed.
 std::size_t remove_stale_temporaries(const std::filesystem::path& folder);
 
 }  // namespace airsusp::io
