@@ -271,7 +271,7 @@ std::vector<Field<RoadSpec>> road_fields(const std::string& type) {
     f.push_back(number<RoadSpec>("frequency_Hz", "Hz", "frequency f", positive(),
                                  [](RoadSpec& r) -> double& { return r.frequency_Hz; }));
     f.push_back(start("time the sine starts"));
-    f.push_back(number<RoadSpec>("end_s", "s", "time it ends (inf: never)", non_negative(),
+    f.push_back(number<RoadSpec>("end_s", "s", "time it ends (inf: never)", closed(0.0, kInf),
                                  [](RoadSpec& r) -> double& { return r.end_s; }));
   } else if (type == "swept_sine") {
     f.push_back(number<RoadSpec>("amplitude_m", "m", "amplitude of the chirp", non_negative(),

@@ -170,6 +170,33 @@ TEST(ScenarioFile, ResolvedScenarioLoadsBackAsTheSameScenario) {
   fs::remove_all(dir);
 }
 
+// Found by fuzzing --set: a sine road that never ends (end_s left at its default, inf) was
+// written as "end_s: inf" into scenario.resolved.yaml, which the loader then refused
+// ("value inf is out of range; accepted [0, inf) s"), so the run's own resolved scenario
+// did not run again. Every road and force type with its defaults loads back.
+TEST(ScenarioFile, ResolvedScenarioOfEveryRoadAndForceTypeWithItsDefaultsLoadsBack) {
+  for (const std::string road :
+       {"flat", "bump", "bumps", "step", "pothole", "sine", "swept_sine", "iso8608"}) {
+    for (const std::string force : {"pulse", "ramp"}) {
+      const std::string yaml = "name: defaults\nroad: {type: " + road +
+                               "}\nbody_force:\n  - {type: " + force + "}\n";
+      const auto s = io::load_scenario_text(yaml, "defaults.yaml");
+      const std::string resolved = io::resolved_scenario_yaml(s);
+      sim::Scenario again;
+      ASSERT_NO_THROW(again = io::load_scenario_text(resolved, "scenario.resolved.yaml"))
+          << road << ", " << force << ":\n" << resolved;
+      EXPECT_EQ(io::resolved_scenario_yaml(again), resolved) << road << ", " << force;
+      for (double time = 0.0; time < 3.0; time += 0.05) {
+        ASSERT_EQ(again.setup.road->height_m(time), s.setup.road->height_m(time)) << road;
+      }
+    }
+  }
+  // As the key's comment says, inf is a sine's end that never comes.
+  const auto never = io::load_scenario_text(
+      "road: {type: sine, amplitude_m: 0.01, frequency_Hz: 2, end_s: inf}\n", "sine.yaml");
+  EXPECT_NEAR(never.setup.road->height_m(1.125), 0.01, 1e-12);
+}
+
 // `defaults --preset realistic` is the realistic preset's car written out: loaded, it is the
 // scenario `preset: realistic` alone gives.
 TEST(ScenarioFile, RealisticDefaultsAreThePresetWrittenOut) {
