@@ -6,7 +6,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <memory>
+#include <new>
 #include <string>
 #include <vector>
 
@@ -78,6 +80,36 @@ TEST(ControllerStep, NoControllerAllocatesInStep) {
       }
     }
   }
+}
+
+// Found by AddressSanitizer: the counting allocator replaced only operator new(size_t) and
+// its deletes, so under ASan a `new (std::nothrow)` (the dense LU solver's) went to ASan's own
+// operator new, uncounted, and was freed by the replaced delete: an alloc-dealloc mismatch
+// that aborted the run. Every form of new is counted and pairs with its delete.
+void* volatile kept = nullptr;  // so that no new-delete pair below is optimised away
+
+TEST(CountingAllocator, CountsEveryFormOfNewAndPairsItWithItsDelete) {
+  const long before = g_allocations.load();
+  int* one = new (std::nothrow) int(1);
+  kept = one;
+  delete one;
+  int* three = new int[3];
+  kept = three;
+  delete[] three;
+  int* more = new (std::nothrow) int[3];
+  kept = more;
+  delete[] more;
+  struct alignas(64) Wide {
+    double lanes[8];
+  };
+  Wide* wide = new Wide;
+  kept = wide;
+  EXPECT_EQ(reinterpret_cast<std::uintptr_t>(wide) % 64, 0u);
+  delete wide;
+  Wide* wide_nothrow = new (std::nothrow) Wide;
+  kept = wide_nothrow;
+  delete wide_nothrow;
+  EXPECT_EQ(g_allocations.load() - before, 5);
 }
 
 }  // namespace
