@@ -56,7 +56,10 @@ std::vector<std::string> mode_lines(double mb, double mus, double k, double c, d
   a << 0, 1, 0, 0, -k / mb, -c / mb, k / mb, c / mb, 0, 0, 0, 1, k / mus, c / mus, -(k + kt) / mus,
       -c / mus;
   std::vector<std::complex<double>> upper;
-  for (const auto& l : Eigen::EigenSolver<Eigen::Matrix4d>(a, false).eigenvalues()) {
+  // Named: a range-for over a temporary solver's eigenvalues() reads them after the solver
+  // is gone (AddressSanitizer: stack-use-after-scope).
+  const Eigen::EigenSolver<Eigen::Matrix4d> solver(a, false);
+  for (const auto& l : solver.eigenvalues()) {
     if (l.imag() > 0.0) upper.push_back(l);
   }
   EXPECT_EQ(upper.size(), 2u);
