@@ -30,15 +30,30 @@ find_package(yaml-cpp REQUIRED)
 add_library(airsusp_warnings INTERFACE)
 target_compile_options(airsusp_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
                        -Wno-sign-conversion $<$<BOOL:${AIRSUSP_WARNINGS_AS_ERRORS}>:-Werror>)
+# Sanitizers on every target (the library, the program, the tests, the benchmarks, the
+# Python module, the fuzz drivers). Any report ends the process with a failure: ASan always
+# does, UBSan only with -fno-sanitize-recover (otherwise it prints and goes on, and the test
+# passes). _GLIBCXX_ASSERTIONS adds libstdc++'s bounds and precondition checks.
+set(AIRSUSP_SANITIZER_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=all
+    -fno-omit-frame-pointer -D_GLIBCXX_ASSERTIONS)
 if(AIRSUSP_FUZZ)
-  # Coverage instrumentation and sanitizers on everything the fuzz target reaches.
-  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
+  # Coverage instrumentation and sanitizers on everything the fuzz targets reach.
+  add_compile_options(-fsanitize=fuzzer-no-link ${AIRSUSP_SANITIZER_FLAGS})
+  add_link_options(-fsanitize=address,undefined)
+elseif(AIRSUSP_SANITIZE)
+  add_compile_options(${AIRSUSP_SANITIZER_FLAGS})
   add_link_options(-fsanitize=address,undefined)
 endif()
+
+# Time limits of the tests [s], scaled up in the sanitizer build (which runs several times
+# slower): one for ordinary tests, one for those that run many inputs or long examples.
 if(AIRSUSP_SANITIZE)
-  target_compile_options(airsusp_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)
-  target_link_options(airsusp_warnings INTERFACE -fsanitize=address,undefined)
+  set(AIRSUSP_TEST_TIMEOUT_SCALE 4)
+else()
+  set(AIRSUSP_TEST_TIMEOUT_SCALE 1)
 endif()
+math(EXPR AIRSUSP_TEST_TIMEOUT "300 * ${AIRSUSP_TEST_TIMEOUT_SCALE}")
+math(EXPR AIRSUSP_TEST_TIMEOUT_LONG "900 * ${AIRSUSP_TEST_TIMEOUT_SCALE}")
 
 # Where the reproduction looks for the independent reference traces (tests only).
 set(AIRSUSP_SHARED_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared" CACHE PATH

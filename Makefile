@@ -4,15 +4,17 @@
 MAKEFLAGS += --no-print-directory
 PRESET ?= ci
 BUILD  := build/$(PRESET)
+# The tests run in a build under the address and undefined-behaviour sanitizers.
+TEST_PRESET ?= asan
+TEST_BUILD  := build/$(TEST_PRESET)
 OUT    ?= results
 PREFIX ?= /usr/local
 
-# The program alone, or everything: the same build tree, so `make test` after
-# `make reproduce` compiles only what the tests add.
+# The program alone, or everything.
 PROGRAM_ONLY := -DAIRSUSP_BUILD_TESTS=OFF -DAIRSUSP_BUILD_BENCH=OFF -DAIRSUSP_BUILD_PYTHON=OFF
 EVERYTHING   := -DAIRSUSP_BUILD_TESTS=ON -DAIRSUSP_BUILD_BENCH=ON -DAIRSUSP_BUILD_PYTHON=ON
 
-.PHONY: all deps test-deps program build reproduce test fuzz bench install clean
+.PHONY: all deps test-deps program build test-build reproduce test fuzz bench install clean
 
 all: build
 
@@ -27,23 +29,31 @@ program: deps
 	@cmake --preset $(PRESET) $(PROGRAM_ONLY) >/dev/null
 	@cmake --build --preset $(PRESET) --target airsusp
 
-# Everything: the program, the tests, the benchmarks and the Python module.
+# Everything, optimised: the program, the tests, the benchmarks and the Python module.
 build: test-deps
 	@cmake --preset $(PRESET) $(EVERYTHING) >/dev/null
 	@cmake --build --preset $(PRESET)
 
+# Everything under ASan and UBSan (any report fails the test that made it): what `make test`
+# tests.
+test-build: test-deps
+	@cmake --preset $(TEST_PRESET) $(EVERYTHING) >/dev/null
+	@cmake --build --preset $(TEST_PRESET)
+
 reproduce: program
 	@$(BUILD)/apps/airsusp reproduce --out $(OUT)
 
-# After the tests, the thesis' tests once more into $(OUT): its last line says whether every
-# run ended as expected and where the report is.
-test: build fuzz
-	@ctest --preset $(PRESET)
+# Every test (GoogleTest, the command line, pytest, the docs' examples, the fuzz replays)
+# in the sanitizer build, the libFuzzer targets, then the thesis' tests once more with the
+# optimised program into $(OUT): its last line says whether every run ended as expected and
+# where the report is.
+test: program test-build fuzz
+	@ctest --preset $(TEST_PRESET)
 	@$(BUILD)/apps/airsusp reproduce --out $(OUT) > $(BUILD)/reproduce.log \
 	  && tail -n 1 $(BUILD)/reproduce.log || { cat $(BUILD)/reproduce.log; exit 1; }
 
-# The libFuzzer target of the scenario loader, built with Clang and run for a bounded
-# number of inputs (its own build tree).
+# The libFuzzer targets (fuzz/), built with Clang, ASan and UBSan and run for a bounded
+# number of inputs each (their own build tree).
 fuzz: test-deps
 	@cmake --preset fuzz >/dev/null
 	@cmake --build --preset fuzz

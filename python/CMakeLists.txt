@@ -84,6 +84,7 @@ if(AIRSUSP_BUILD_TESTS)
     test_parallel
     test_controller
     test_margins
+    test_frequency
     test_describe
     test_reproduce
     test_plot
@@ -115,7 +116,7 @@ if(AIRSUSP_BUILD_TESTS)
     set_tests_properties(python.${test} PROPERTIES
       ENVIRONMENT "${AIRSUSP_PYTHON_TEST_ENV}"
       LABELS python
-      TIMEOUT 300)
+      TIMEOUT ${AIRSUSP_TEST_TIMEOUT})
   endforeach()
   # Every example of README.md and docs/*.md, one CTest test per page (some pages run long
   # sweeps and comparisons as written).
@@ -135,6 +136,6 @@ if(AIRSUSP_BUILD_TESTS)
     set_tests_properties(python.docs_examples.${name} PROPERTIES
       ENVIRONMENT "${AIRSUSP_PYTHON_TEST_ENV}"
       LABELS python
-      TIMEOUT 900)
+      TIMEOUT ${AIRSUSP_TEST_TIMEOUT_LONG})
   endforeach()
 endif()

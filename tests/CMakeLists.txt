@@ -8,7 +8,8 @@ function(airsusp_add_test name)
   target_compile_definitions(${name} PRIVATE
     AIRSUSP_SHARED_DIR="${AIRSUSP_SHARED_DIR}"
     AIRSUSP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  gtest_discover_tests(${name} TEST_PREFIX "${name}." DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(${name} TEST_PREFIX "${name}." DISCOVERY_TIMEOUT 60
+                       PROPERTIES TIMEOUT ${AIRSUSP_TEST_TIMEOUT_LONG})
 endfunction()
 
 add_subdirectory(physics)

@@ -1,5 +1,10 @@
 # Tests of include/airsusp/io
 airsusp_add_test(io_scenario_file_test scenario_file_test.cpp design_section_test.cpp)
+if(AIRSUSP_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  # GCC 12 under -fsanitize sees an uninitialised read inside std::regex's compiler that is
+  # not one (its manual warns of false -Wmaybe-uninitialized with sanitizers).
+  target_compile_options(io_scenario_file_test PRIVATE -Wno-maybe-uninitialized)
+endif()
 airsusp_add_test(io_csv_writer_test csv_writer_test.cpp)
 include(${CMAKE_CURRENT_LIST_DIR}/report.cmake OPTIONAL)
 airsusp_add_test(io_output_folder_test output_folder_test.cpp)
