@@ -1,12 +1,15 @@
-// A driver for the fuzz target without libFuzzer (any compiler): runs every file given and
-// a fixed number of deterministic mutations of each (byte flips, truncations, insertions,
-// splices), so the suite exercises the loader on malformed input on every build.
-// Usage: airsusp_fuzz_replay [-mutations=N] FILE...
+// A driver for a fuzz target without libFuzzer (any compiler): runs every file given (or
+// every file of a folder given) and a fixed number of deterministic mutations of each (byte
+// flips, truncations, insertions, splices), so the suite exercises the target on malformed
+// input on every build. AIRSUSP_FUZZ_TARGET names the target in the last line.
+// Usage: airsusp_fuzz_<target>_replay [-mutations=N] FILE|FOLDER...
 
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <algorithm>
+#include <filesystem>
 #include <fstream>
 #include <random>
 #include <sstream>
@@ -31,12 +34,32 @@ int main(int argc, char** argv) {
       mutations = std::strtol(argv[i] + 11, nullptr, 10);
       continue;
     }
-    std::ifstream in(argv[i], std::ios::binary);
-    std::stringstream s;
-    s << in.rdbuf();
-    inputs.push_back(s.str());
+    std::vector<std::filesystem::path> files;
+    if (std::filesystem::is_directory(argv[i])) {
+      for (const auto& entry : std::filesystem::directory_iterator(argv[i])) {
+        if (entry.is_regular_file()) files.push_back(entry.path());
+      }
+      std::sort(files.begin(), files.end());  // the same mutations on every machine
+    } else {
+      files.emplace_back(argv[i]);
+    }
+    for (const auto& file : files) {
+      std::ifstream in(file, std::ios::binary);
+      if (!in) {
+        std::fprintf(stderr, "cannot read %s\n", file.c_str());
+        return 2;
+      }
+      std::stringstream s;
+      s << in.rdbuf();
+      inputs.push_back(s.str());
+    }
   }
-  const std::string alphabet = "{}[]:,-#'\"\n \t0123456789.eE+-abcdefghijklmnopqrstuvwxyz_&*!|>%@";
+  if (inputs.empty()) {
+    std::fprintf(stderr, "no inputs given\n");
+    return 2;
+  }
+  const std::string alphabet =
+      "{}[]:,-#'\"\n\r \t0123456789.eE+-=abcdefghijklmnopqrstuvwxyz_&*!|>%@";
   std::mt19937_64 random(20261214);
   long runs = 0;
   for (const std::string& original : inputs) {
@@ -67,6 +90,7 @@ int main(int argc, char** argv) {
       ++runs;
     }
   }
-  std::printf("%ld inputs run through the scenario loader, no failure\n", runs);
+  std::printf("%ld inputs run through the %s fuzz target, no failure\n", runs,
+              AIRSUSP_FUZZ_TARGET);
   return 0;
 }
