@@ -63,7 +63,7 @@ bench: build
 	@./bench/reproduce_time $(BUILD)
 
 # `airsusp` into $(PREFIX)/bin (`make install PREFIX=$HOME/.local`); the Python module
-# with `cmake --install build/ci --component python` after `make test` or `make build`.
+# with `cmake --install build/ci --component python` after `make build`.
 install: program
 	@cmake --install $(BUILD) --component program --prefix $(PREFIX)
 
