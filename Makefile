@@ -6,7 +6,6 @@ PRESET ?= ci
 BUILD  := build/$(PRESET)
 # The tests run in a build under the address and undefined-behaviour sanitizers.
 TEST_PRESET ?= asan
-TEST_BUILD  := build/$(TEST_PRESET)
 OUT    ?= results
 PREFIX ?= /usr/local
 
