@@ -8,6 +8,11 @@ function(airsusp_add_test name)
   target_compile_definitions(${name} PRIVATE
     AIRSUSP_SHARED_DIR="${AIRSUSP_SHARED_DIR}"
     AIRSUSP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  if(AIRSUSP_SANITIZE)
+    # The test programs' own code unoptimised in the sanitizer build (the library they test
+    # keeps the build's level): it halves their share of make test's compile time.
+    target_compile_options(${name} PRIVATE -O0)
+  endif()
   gtest_discover_tests(${name} TEST_PREFIX "${name}." DISCOVERY_TIMEOUT 60
                        PROPERTIES TIMEOUT ${AIRSUSP_TEST_TIMEOUT_LONG})
 endfunction()
