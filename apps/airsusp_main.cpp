@@ -23,6 +23,7 @@
 #include "airsusp/experiments/run_scenarios.hpp"
 #include "airsusp/experiments/sweep.hpp"
 #include "airsusp/io/car_report.hpp"
+#include "airsusp/io/output_folder.hpp"
 #include "airsusp/io/margins_report.hpp"
 #include "airsusp/io/scenario_file.hpp"
 #include "interrupts.hpp"

@@ -1,6 +1,11 @@
 #include "airsusp/io/output_folder.hpp"
 
+#include <signal.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <system_error>
 
@@ -43,6 +48,73 @@ std::vector<std::string> manifest_paths(const std::string& text) {
     if (safe_relative(line)) paths.push_back(line);
   }
   return paths;
+}
+
+namespace {
+
+/// Whether `name` (a file's name in `folder`, its temporary suffix taken off) is a file
+/// airsusp writes there: listed in the manifest, or one of its own temporaries.
+bool written_by_airsusp(const std::string& relative, const std::set<std::string>& manifest) {
+  if (manifest.count(relative) != 0) return true;
+  const std::string name = std::filesystem::path(relative).filename().string();
+  static const char* const kOwn[] = {kOutputManifest, "sweep.csv", "sweep.md"};
+  for (const char* own : kOwn) {
+    if (name == own) return true;
+  }
+  // figures<N>.gp, gnuplot<N>.err, gnuplot<N>.out, axes<N>.txt.
+  for (const auto& [stem, ext] : {std::pair{"figures", ".gp"}, std::pair{"gnuplot", ".err"},
+                                  std::pair{"gnuplot", ".out"}, std::pair{"axes", ".txt"}}) {
+    const std::string s(stem), e(ext);
+    if (name.size() > s.size() + e.size() && name.rfind(s, 0) == 0 &&
+        name.compare(name.size() - e.size(), e.size(), e) == 0 &&
+        name.find_first_not_of("0123456789", s.size()) == name.size() - e.size()) {
+      return true;
+    }
+  }
+  return false;
+}
+
+}  // namespace
+
+std::size_t remove_stale_temporaries(const std::filesystem::path& folder) {
+  std::size_t removed = 0;
+  std::error_code ec;
+  std::set<std::string> manifest;
+  {
+    std::ifstream in(folder / kOutputManifest, std::ios::binary);
+    std::ostringstream text;
+    text << in.rdbuf();
+    for (std::string& p : manifest_paths(text.str())) manifest.insert(std::move(p));
+  }
+  auto it = std::filesystem::recursive_directory_iterator(
+      folder, std::filesystem::directory_options::skip_permission_denied, ec);
+  if (ec) return 0;
+  const pid_t self = ::getpid();
+  for (; it != std::filesystem::recursive_directory_iterator(); it.increment(ec)) {
+    if (ec) break;
+    if (it.depth() > 4) it.disable_recursion_pending();
+    const std::filesystem::file_status st = it->symlink_status(ec);
+    if (ec || !std::filesystem::is_regular_file(st)) continue;
+    const std::string name = it->path().filename().string();
+    const std::size_t at = name.rfind(".tmp-");
+    if (at == std::string::npos || at == 0) continue;
+    const std::string digits = name.substr(at + 5);
+    if (digits.empty() || digits.size() > 9 ||
+        digits.find_first_not_of("0123456789") != std::string::npos) {
+      continue;
+    }
+    const auto pid = static_cast<pid_t>(std::stol(digits));
+    if (pid <= 0 || pid == self) continue;
+    const std::string relative =
+        it->path().parent_path().lexically_relative(folder).generic_string();
+    const std::string target =
+        (relative.empty() || relative == "." ? "" : relative + "/") + name.substr(0, at);
+    if (!written_by_airsusp(target, manifest)) continue;
+    // A process of that number still runs: perhaps another airsusp writing here.
+    if (::kill(pid, 0) == 0 || errno != ESRCH) continue;
+    if (std::filesystem::remove(it->path(), ec)) ++removed;
+  }
+  return removed;
 }
 
 OutputFolder::OutputFolder(std::filesystem::path folder) : folder_(std::move(folder)) {

@@ -1,6 +1,7 @@
 // Files written whole or not at all, and the record of temporaries an interrupt removes.
 
 #include "airsusp/io/atomic_file.hpp"
+#include "airsusp/io/output_folder.hpp"
 
 #include <gtest/gtest.h>
 #include <sys/wait.h>

@@ -5,8 +5,8 @@
 ///
 /// Every temporary of the process, and every child process writing one, is recorded, so that
 /// an interrupted command (SIGINT, SIGTERM) can stop the children and remove the temporaries
-/// before it exits (remove_temporaries_for_exit), and a later command can remove what a
-/// process that was killed outright left behind (remove_stale_temporaries).
+/// before it exits (remove_temporaries_for_exit); what a process killed outright left, a
+/// later command removes (output_folder.hpp, remove_stale_temporaries).
 
 #include <sys/types.h>
 
@@ -99,12 +99,5 @@ std::vector<std::filesystem::path> committed_files();
 /// ever, so that nothing creates a temporary after this; call it, then _exit. Returns how
 /// many files it removed.
 std::size_t remove_temporaries_for_exit();
-
-/// Removes, in `folder` and its sub-folders (not through links), the files named
-/// `<name>.tmp-<pid>` whose process no longer runs and whose `<name>` is a file airsusp
-/// writes there (listed in the folder's manifest, or one of its own temporaries such as
-/// figures0.gp): what a command killed outright left. A file of the user's that happens to
-/// be named so stays. Returns how many it removed.
-std::size_t remove_stale_temporaries(const std::filesystem::path& folder);
 
 }  // namespace airsusp::io

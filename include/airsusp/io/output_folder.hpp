@@ -41,4 +41,11 @@ class OutputFolder {
 /// edited by hand can remove nothing outside its folder.
 std::vector<std::string> manifest_paths(const std::string& text);
 
+/// Removes, in `folder` and its sub-folders (not through links), the files named
+/// `<name>.tmp-<pid>` whose process no longer runs and whose `<name>` is a file airsusp
+/// writes there (listed in the folder's manifest, or one of its own temporaries such as
+/// figures0.gp): what a command killed outright left. A file of the user's that happens to
+/// be named so stays. Returns how many it removed.
+std::size_t remove_stale_temporaries(const std::filesystem::path& folder);
+
 }  // namespace airsusp::io
