@@ -36,6 +36,15 @@ add_library(airsusp_core
   control/road_adaptation.cpp
   control/controller_choice.cpp
   sim/cvode_integrator.cpp
+  sim/state_layout.cpp
+  sim/closed_loop.cpp
+  sim/observer.cpp
+  sim/run_driver.cpp
+  sim/blocks/corner.cpp
+  sim/blocks/continuous_law.cpp
+  sim/blocks/held_command.cpp
+  sim/blocks/ecu.cpp
+  sim/blocks/reservoir.cpp
   sim/simulation.cpp
   analysis/linear_loop.cpp
   analysis/margins.cpp

@@ -19,6 +19,22 @@ BacksteppingController::BacksteppingController(const physics::ActivePlantParams&
 
 BacksteppingOutput BacksteppingController::evaluate(const physics::ActiveState& x, double filter_m,
                                                     const ComfortBand& band) const noexcept {
+  return evaluate_with(model_.valve, x, filter_m, band);
+}
+
+BacksteppingOutput BacksteppingController::evaluate(const physics::ActiveState& x, double filter_m,
+                                                    const ComfortBand& band,
+                                                    double supply_pressure_Pa) const noexcept {
+  if (std::isnan(supply_pressure_Pa)) return evaluate_with(model_.valve, x, filter_m, band);
+  physics::ValveParams valve = model_.valve;
+  valve.supply_pressure_Pa = supply_pressure_Pa;
+  return evaluate_with(valve, x, filter_m, band);
+}
+
+BacksteppingOutput BacksteppingController::evaluate_with(const physics::ValveParams& valve,
+                                                         const physics::ActiveState& x,
+                                                         double filter_m,
+                                                         const ComfortBand& band) const noexcept {
   const double mb = model_.car.sprung_mass_kg;
   const double mus = model_.car.unsprung_mass_kg;
   const double ka = model_.spring.stiffness_N_m;
@@ -99,7 +115,7 @@ BacksteppingOutput BacksteppingController::evaluate(const physics::ActiveState& 
   out.pressure_rate_demand_Pa_s = pressure_rate;
   out.mass_flow_demand_kg_s = mass_flow;
 
-  const InvertedCommand command = invert_valve(model_.valve, model_.gas, mass_flow, x[kPressure]);
+  const InvertedCommand command = invert_valve(valve, model_.gas, mass_flow, x[kPressure]);
   out.command_V = command.command_V;
   out.feasible = command.feasible;
   return out;

@@ -51,6 +51,10 @@ class BacksteppingController {
   /// comfort band in force. Pure: the same arguments always give the same output.
   BacksteppingOutput evaluate(const physics::ActiveState& x, double filter_m,
                               const ComfortBand& band) const noexcept;
+  /// The same with the valve inverted at `supply_pressure_Pa` [Pa, absolute] (a finite
+  /// reservoir's, passed by the loop that measures it); NaN: at the model's Ps.
+  BacksteppingOutput evaluate(const physics::ActiveState& x, double filter_m,
+                              const ComfortBand& band, double supply_pressure_Pa) const noexcept;
 
   /// For a target that calls the law every `dt_s` seconds: evaluates it with the filter
   /// state it holds, then advances the filter exactly over dt with ρ and x3 held.
@@ -67,6 +71,10 @@ class BacksteppingController {
   double filter_m() const noexcept { return filter_m_; }
 
  private:
+  BacksteppingOutput evaluate_with(const physics::ValveParams& valve,
+                                   const physics::ActiveState& x, double filter_m,
+                                   const ComfortBand& band) const noexcept;
+
   physics::ActivePlantParams model_;
   BacksteppingGains gains_;
   double static_pressure_Pa_;

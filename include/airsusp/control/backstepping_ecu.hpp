@@ -32,6 +32,8 @@ class BacksteppingEcu final : public Controller {
     d.desired_mass_flow_kg_s = out.mass_flow_demand_kg_s;
     d.road_mode = static_cast<int>(adaptation_.mode());
     d.comfort_band_m1_m = adaptation_.band().m1_m;
+    d.comfort_band_m2_m = adaptation_.band().m2_m;
+    d.filter_m = law_.filter_m();
     filter_m_ = law_.filter_m();
     feasible_ = out.feasible;
     return d;

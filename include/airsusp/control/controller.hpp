@@ -40,6 +40,8 @@ struct ControlDecision {
   bool saturated = false;               ///< the command was limited
   int road_mode = 1;                    ///< road-adaptation state, where the law has one
   double comfort_band_m1_m = 0.0;       ///< m1 in force, where the law has one
+  double comfort_band_m2_m = 0.0;       ///< m2 in force, where the law has one
+  double filter_m = 0.0;  ///< the law's road filter x̄3 after the sample, where it has one
 };
 
 class Controller {

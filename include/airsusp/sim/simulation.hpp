@@ -17,7 +17,10 @@
 #include "airsusp/physics/reservoir.hpp"
 #include "airsusp/physics/road.hpp"
 #include "airsusp/physics/spool.hpp"
+#include "airsusp/sim/block.hpp"
+#include "airsusp/sim/closed_loop.hpp"
 #include "airsusp/sim/cvode_integrator.hpp"
+#include "airsusp/sim/observer.hpp"
 #include "airsusp/sim/trace.hpp"
 
 namespace airsusp::sim {
@@ -105,36 +108,6 @@ struct RunSetup {
 /// (when modelled) and its ECU rate and delay.
 control::DesignModel design_model_of(const RunSetup& setup);
 
-enum class RunStatus { kOk, kActuatorLimit, kNonPhysicalState, kSolverFailure };
-const char* to_string(RunStatus status);
-
-struct ModeSwitch {
-  double t_s;
-  int mode;  ///< RoadMode entered, 1..4
-};
-
-/// The reservoir's compressor switched on or off (pressure switch with hysteresis).
-struct CompressorSwitch {
-  double t_s;
-  bool on;
-  double supply_pressure_Pa;  ///< the reservoir pressure at the switch [Pa, absolute]
-};
-
-/// The tyre left the road or touched it again: a zero of its contact force F_c (located as a
-/// root of the integration, or brought about by a jump of the road at a restart).
-struct ContactChange {
-  double t_s;
-  bool in_contact;  ///< false: lift-off (F_c falls to zero); true: touch-down
-};
-
-/// When and for how long the air-spring pressure left its working range (run goes on).
-struct PressureRangeRecord {
-  std::optional<double> first_below_s;  ///< first time P < min
-  std::optional<double> first_above_s;  ///< first time P > max
-  double time_below_s = 0.0;
-  double time_above_s = 0.0;
-};
-
 struct RunResult {
   std::string name;
   SuspensionSystem system = SuspensionSystem::kActive;
@@ -159,8 +132,15 @@ struct RunResult {
 /// F_c − F_static (≥ −F_static), tyre_contact_force_N the total contact force F_c (≥ 0).
 std::vector<std::string> trace_columns(SuspensionSystem system, bool with_reservoir = false);
 
-/// Called with the simulated time now and then (every 100 output samples).
-using SampleFn = std::function<void(double t_s)>;
+/// The closed loop of a set-up, composed of blocks — active: the corner (x1, x2, x3, x4, P),
+/// then the continuous law (x̄3) or the held command of the sampled ECU (with the spool's
+/// s, s' where modelled), a reservoir (P_r) where there is one, and the ECU; passive: the
+/// passive corner (x1, x2, x3, x4). The road adaptation at rest, the inputs of the segment
+/// from t = 0 on.
+std::unique_ptr<ClosedLoop> make_closed_loop(const RunSetup& setup);
+
+/// The integrator's settings for a loop: the run's tolerances, one per slot of its layout.
+IntegratorOptions integrator_options(const SolverOptions& solver, const StateLayout& layout);
 
 /// Runs one simulation. Never throws on a physical limit or a numerical failure: the
 /// result's status, reason and t_end say what happened.
