@@ -91,6 +91,7 @@ if(AIRSUSP_BUILD_TESTS)
     test_examples
     test_sweep
     test_compare
+    test_stubs
   )
   set(AIRSUSP_PYTHON_TEST_ENV
     "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR}"
@@ -107,6 +108,15 @@ if(AIRSUSP_BUILD_TESTS)
     list(APPEND AIRSUSP_PYTHON_TEST_ENV "LD_PRELOAD=${asan_runtime}:${ubsan_runtime}"
          "ASAN_OPTIONS=detect_leaks=0")
   endif()
+  # Every pytest file is in the list (test_docs_examples runs once per page, below).
+  file(GLOB airsusp_python_test_files CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/python/test_*.py)
+  foreach(file IN LISTS airsusp_python_test_files)
+    get_filename_component(test ${file} NAME_WE)
+    if(NOT test IN_LIST AIRSUSP_PYTHON_TESTS AND NOT test STREQUAL "test_docs_examples")
+      message(FATAL_ERROR "tests/python/${test}.py is in no CTest test: add it to "
+                          "AIRSUSP_PYTHON_TESTS in python/CMakeLists.txt")
+    endif()
+  endforeach()
   foreach(test IN LISTS AIRSUSP_PYTHON_TESTS)
     add_test(NAME python.${test}
              COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider

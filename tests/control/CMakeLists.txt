@@ -1,6 +1,8 @@
 # Tests of include/airsusp/control
 airsusp_add_test(control_backstepping_test backstepping_test.cpp)
 airsusp_add_test(control_road_adaptation_test road_adaptation_test.cpp)
-include(${CMAKE_CURRENT_LIST_DIR}/controllers.cmake OPTIONAL)
-include(${CMAKE_CURRENT_LIST_DIR}/limited_backstepping.cmake OPTIONAL)
+airsusp_add_test(control_skyhook_test skyhook_test.cpp)
+airsusp_add_test(control_lqr_test lqr_test.cpp)
+target_link_libraries(control_lqr_test PRIVATE Eigen3::Eigen)
+airsusp_add_test(control_limited_backstepping_test limited_backstepping_test.cpp)
 airsusp_add_test(control_step_allocation_test step_allocation_test.cpp)
