@@ -18,7 +18,7 @@ endif()
 
 # One run of a scenario, for bench/instructions (callgrind).
 add_executable(airsusp_simulate_once simulate_once.cpp)
-target_link_libraries(airsusp_simulate_once PRIVATE airsusp::core airsusp_warnings)
+target_link_libraries(airsusp_simulate_once PRIVATE airsusp::core fmt::fmt airsusp_warnings)
 if(AIRSUSP_BUILD_TESTS)
   add_test(NAME bench.simulate_once
            COMMAND airsusp_simulate_once ${PROJECT_SOURCE_DIR}/scenarios/test2_bump_5cm.yaml active)

@@ -37,7 +37,7 @@ set(AIRSUSP_PYTHON_PACKAGE_DIR ${CMAKE_CURRENT_BINARY_DIR}/airsusp)
 set_target_properties(airsusp_python PROPERTIES
   OUTPUT_NAME _core
   LIBRARY_OUTPUT_DIRECTORY ${AIRSUSP_PYTHON_PACKAGE_DIR})
-target_link_libraries(airsusp_python PRIVATE airsusp::core airsusp_warnings)
+target_link_libraries(airsusp_python PRIVATE airsusp::core fmt::fmt nlohmann_json::nlohmann_json airsusp_warnings)
 target_compile_definitions(airsusp_python PRIVATE AIRSUSP_VERSION="${PROJECT_VERSION}")
 
 # The pure-Python part of the package, copied next to the extension so that the build tree

@@ -15,7 +15,27 @@ add_custom_command(
   COMMENT "Embedding the thesis scenarios"
   VERBATIM)
 
-add_library(airsusp_core
+# One library per layer, each linking only the layer below it (docs/architecture in
+# README: physics → control → sim → metrics, analysis → io → experiments). Third-party
+# libraries are private where the layer's headers do not need them: the control layer builds
+# with Eigen alone (no SUNDIALS, yaml-cpp or fmt), so an embedded target can take it.
+# tests/layering checks that no file includes a header of a layer above its own.
+include(GNUInstallDirs)
+
+# airsusp_layer(<name> <source>...): the library airsusp_<name>, exported as airsusp::<name>.
+function(airsusp_layer name)
+  add_library(airsusp_${name} ${ARGN})
+  add_library(airsusp::${name} ALIAS airsusp_${name})
+  set_target_properties(airsusp_${name} PROPERTIES EXPORT_NAME ${name}
+                        POSITION_INDEPENDENT_CODE ON)
+  target_include_directories(airsusp_${name} PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_compile_features(airsusp_${name} PUBLIC cxx_std_20)
+  target_link_libraries(airsusp_${name} PRIVATE $<BUILD_INTERFACE:airsusp_warnings>)
+endfunction()
+
+airsusp_layer(physics
   physics/gas.cpp
   physics/valve.cpp
   physics/quarter_car.cpp
@@ -27,14 +47,20 @@ add_library(airsusp_core
   physics/spool.cpp
   physics/air_spring_table.cpp
   physics/bump_stop.cpp
-  physics/reservoir.cpp
+  physics/reservoir.cpp)
+
+airsusp_layer(control
   control/valve_inversion.cpp
   control/backstepping.cpp
   control/limited_backstepping.cpp
   control/skyhook.cpp
   control/lqr.cpp
   control/road_adaptation.cpp
-  control/controller_choice.cpp
+  control/controller_choice.cpp)
+# lqr.hpp holds Eigen matrices: Eigen is part of the control layer's interface.
+target_link_libraries(airsusp_control PUBLIC airsusp_physics Eigen3::Eigen)
+
+airsusp_layer(sim
   sim/cvode_integrator.cpp
   sim/state_layout.cpp
   sim/closed_loop.cpp
@@ -45,17 +71,29 @@ add_library(airsusp_core
   sim/blocks/held_command.cpp
   sim/blocks/ecu.cpp
   sim/blocks/reservoir.cpp
-  sim/simulation.cpp
-  analysis/linear_loop.cpp
-  analysis/margins.cpp
-  analysis/frequency_response.cpp
+  sim/simulation.cpp)
+target_link_libraries(airsusp_sim PUBLIC airsusp_control
+  PRIVATE SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared
+          SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared fmt::fmt)
+
+airsusp_layer(metrics
   metrics/spectrum.cpp
-  analysis/car_description.cpp
   metrics/run_metrics.cpp
   metrics/iso2631.cpp
   metrics/high_pass.cpp
-  metrics/command_activity.cpp
-  experiments/thesis_tests.cpp
+  metrics/command_activity.cpp)
+target_link_libraries(airsusp_metrics PUBLIC airsusp_sim PRIVATE fmt::fmt Eigen3::Eigen)
+
+airsusp_layer(analysis
+  analysis/linear_loop.cpp
+  analysis/margins.cpp
+  analysis/frequency_response.cpp
+  analysis/car_description.cpp)
+# balance.hpp and linear_loop.hpp hold Eigen matrices.
+target_link_libraries(airsusp_analysis PUBLIC airsusp_sim airsusp_metrics Eigen3::Eigen
+  PRIVATE fmt::fmt)
+
+airsusp_layer(io
   io/atomic_file.cpp
   io/provenance.cpp
   io/output_folder.cpp
@@ -69,26 +107,49 @@ add_library(airsusp_core
   io/report_html.cpp
   io/scenario_file.cpp
   io/margins_report.cpp
-  io/car_report.cpp
+  io/car_report.cpp)
+# summary.hpp and the reports' headers hand out JSON documents.
+target_link_libraries(airsusp_io PUBLIC airsusp_analysis airsusp_metrics nlohmann_json::nlohmann_json
+  PRIVATE yaml-cpp fmt::fmt)
+# The version the outputs record (io::library_version); on its one source, so that a new
+# version rebuilds one file.
+set_source_files_properties(io/provenance.cpp PROPERTIES
+  COMPILE_DEFINITIONS AIRSUSP_VERSION="${PROJECT_VERSION}")
+
+airsusp_layer(experiments
+  experiments/thesis_tests.cpp
   experiments/run_scenarios.cpp
   experiments/reproduce.cpp
   experiments/compare.cpp
   experiments/sweep.cpp
   experiments/robustness.cpp
   experiments/frequency.cpp
-  ${AIRSUSP_EMBEDDED}
-)
+  ${AIRSUSP_EMBEDDED})
+target_link_libraries(airsusp_experiments PUBLIC airsusp_io PRIVATE fmt::fmt)
+
+# Everything, for the program, the bindings and the tests.
+add_library(airsusp_core INTERFACE)
 add_library(airsusp::core ALIAS airsusp_core)
-target_include_directories(airsusp_core PUBLIC
-  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
-target_compile_features(airsusp_core PUBLIC cxx_std_20)
-target_link_libraries(airsusp_core
-  PUBLIC SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared
-         SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared
-         fmt::fmt nlohmann_json::nlohmann_json yaml-cpp Eigen3::Eigen
-  PRIVATE airsusp_warnings)
-set_target_properties(airsusp_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
-# The version the outputs record (io::library_version); on its one source, so that a new
-# version rebuilds one file.
-set_source_files_properties(io/provenance.cpp PROPERTIES
-  COMPILE_DEFINITIONS AIRSUSP_VERSION="${PROJECT_VERSION}")
+set_target_properties(airsusp_core PROPERTIES EXPORT_NAME core)
+target_link_libraries(airsusp_core INTERFACE airsusp_experiments)
+
+# cmake --install: the libraries, their headers and a package, so that another project's
+# find_package(airsusp) gives airsusp::physics ... airsusp::core.
+set(AIRSUSP_LAYERS physics control sim metrics analysis io experiments)
+list(TRANSFORM AIRSUSP_LAYERS PREPEND airsusp_ OUTPUT_VARIABLE airsusp_layer_targets)
+install(TARGETS ${airsusp_layer_targets} airsusp_core EXPORT airsuspTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT development
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT development)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/include/airsusp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+        COMPONENT development)
+install(EXPORT airsuspTargets NAMESPACE airsusp:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/airsusp
+        COMPONENT development)
+include(CMakePackageConfigHelpers)
+configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/airsuspConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/airsuspConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/airsusp)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/airsuspConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/airsuspConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/airsuspConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/airsusp COMPONENT development)

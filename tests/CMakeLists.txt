@@ -8,7 +8,7 @@ function(airsusp_add_test name)
     get_filename_component(source "${source}" ABSOLUTE BASE_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
     set_property(GLOBAL APPEND PROPERTY AIRSUSP_TEST_SOURCES "${source}")
   endforeach()
-  target_link_libraries(${name} PRIVATE airsusp::core GTest::gtest GTest::gtest_main airsusp_warnings)
+  target_link_libraries(${name} PRIVATE airsusp::core fmt::fmt GTest::gtest GTest::gtest_main airsusp_warnings)
   target_compile_definitions(${name} PRIVATE
     AIRSUSP_SHARED_DIR="${AIRSUSP_SHARED_DIR}"
     AIRSUSP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -20,6 +20,25 @@ function(airsusp_add_test name)
   gtest_discover_tests(${name} TEST_PREFIX "${name}." DISCOVERY_TIMEOUT 60
                        PROPERTIES TIMEOUT ${AIRSUSP_TEST_TIMEOUT_LONG})
 endfunction()
+
+# No file includes a header of a layer above its own (STYLE.md §2).
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME layering.no_include_goes_up_the_layers
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/layering/check_layers.py
+                 ${PROJECT_SOURCE_DIR})
+
+# Another project finds the installed package and links airsusp::control alone.
+if(AIRSUSP_SANITIZE)
+  string(REPLACE ";" " " airsusp_consumer_flags "${AIRSUSP_SANITIZER_FLAGS}")
+  set(airsusp_consumer_link "-fsanitize=address,undefined")
+endif()
+add_test(NAME package.find_package_links_the_control_layer_alone
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/run.sh ${CMAKE_BINARY_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/package-consumer "${airsusp_consumer_flags}"
+                 "${airsusp_consumer_link}")
+set_tests_properties(package.find_package_links_the_control_layer_alone PROPERTIES
+  PASS_REGULAR_EXPRESSION "backstepping -?[0-9.e+-]+ V\nlqr -?[0-9.e+-]+ V"
+  TIMEOUT ${AIRSUSP_TEST_TIMEOUT})
 
 add_subdirectory(physics)
 add_subdirectory(control)
