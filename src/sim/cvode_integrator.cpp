@@ -13,8 +13,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "airsusp/sim/dense_lu_solver.hpp"
-#include "airsusp/sim/fast_nvector.hpp"
+#include "dense_lu_solver.hpp"
+#include "fast_nvector.hpp"
 
 namespace airsusp::sim {
 

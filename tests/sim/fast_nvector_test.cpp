@@ -2,7 +2,7 @@
 // overridden operation on random vectors of several lengths, the solver against Eigen and
 // SUNLinSol_Dense, and CVODE runs that must not change by a bit when they are swapped in.
 
-#include "airsusp/sim/fast_nvector.hpp"
+#include "sim/fast_nvector.hpp"
 
 #include <cvode/cvode.h>
 #include <gtest/gtest.h>
@@ -17,7 +17,7 @@
 #include <random>
 #include <vector>
 
-#include "airsusp/sim/dense_lu_solver.hpp"
+#include "sim/dense_lu_solver.hpp"
 
 namespace airsusp {
 namespace {
