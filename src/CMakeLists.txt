@@ -35,6 +35,7 @@ add_library(airsusp_core
   control/lqr.cpp
   control/road_adaptation.cpp
   control/controller_choice.cpp
+  sim/integrator.cpp
   sim/cvode_integrator.cpp
   sim/simulation.cpp
   analysis/linear_loop.cpp

@@ -4,6 +4,7 @@
 #include <nvector/nvector_serial.h>
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
+#include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
 #include <cmath>
 #include <cstdio>
@@ -12,6 +13,8 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+
+#include <fmt/format.h>
 
 #include "dense_lu_solver.hpp"
 #include "fast_nvector.hpp"
@@ -46,6 +49,19 @@ void check(int flag, const char* what) {
   if (flag < 0) throw std::runtime_error(std::string("CVODE set-up failed in ") + what);
 }
 
+/// The order limit of `options` for CVODE's method: BDF 1..5, Adams 1..12, 0 the largest.
+int cvode_max_order(const IntegratorOptions& options) {
+  const bool adams = options.method == IntegrationMethod::kCvodeAdams;
+  const int largest = adams ? 12 : 5;
+  if (options.max_order == 0) return largest;
+  if (options.max_order < 1 || options.max_order > largest) {
+    throw std::invalid_argument(
+        fmt::format("IntegratorOptions.max_order: value {} is out of range for {}; accepted [1, {}]",
+                    options.max_order, to_string(options.method), largest));
+  }
+  return options.max_order;
+}
+
 }  // namespace
 
 struct CvodeIntegrator::Impl {
@@ -55,8 +71,11 @@ struct CvodeIntegrator::Impl {
   void* memory = nullptr;
   N_Vector y = nullptr;
   N_Vector abs_tol = nullptr;
-  SUNMatrix matrix = nullptr;
-  SUNLinearSolver solver = nullptr;
+  SUNMatrix matrix = nullptr;           // BDF: the Newton matrix
+  SUNLinearSolver solver = nullptr;     // BDF: its dense LU
+  SUNNonlinearSolver fixed_point = nullptr;  // Adams: the functional iteration
+  bool adams = false;
+  int max_order = 5;
   bool initialised = false;
   bool stepped = false;       // a step was taken since the last (re)start
   bool roots_checked = true;  // every root up to the end of the last step is known
@@ -74,21 +93,20 @@ struct CvodeIntegrator::Impl {
   IntegratorStats segment_stats() const {
     IntegratorStats s;
     if (!initialised) return s;
-    long value = 0;
-    CVodeGetNumSteps(memory, &value);
-    s.steps = value;
-    CVodeGetNumRhsEvals(memory, &value);
-    s.rhs_evaluations = value;
-    CVodeGetNumJacEvals(memory, &value);
-    s.jacobian_evaluations = value;
-    CVodeGetNumErrTestFails(memory, &value);
-    s.error_test_failures = value;
-    CVodeGetNumNonlinSolvConvFails(memory, &value);
-    s.nonlinear_failures = value;
-    CVodeGetNumLinRhsEvals(memory, &value);
-    s.jacobian_rhs_evaluations = value;
-    CVodeGetNumLinSolvSetups(memory, &value);
-    s.linear_setups = value;
+    // A counter CVODE cannot give (the linear solver's, with Adams) counts 0.
+    const auto count = [&](int (*get)(void*, long*)) {
+      long value = 0;
+      return get(memory, &value) < 0 ? 0L : value;
+    };
+    s.steps = count(CVodeGetNumSteps);
+    s.rhs_evaluations = count(CVodeGetNumRhsEvals);
+    s.error_test_failures = count(CVodeGetNumErrTestFails);
+    s.nonlinear_failures = count(CVodeGetNumNonlinSolvConvFails);
+    if (!adams) {
+      s.jacobian_evaluations = count(CVodeGetNumJacEvals);
+      s.jacobian_rhs_evaluations = count(CVodeGetNumLinRhsEvals);
+      s.linear_setups = count(CVodeGetNumLinSolvSetups);
+    }
     sunrealtype h = 0.0;
     CVodeGetLastStep(memory, &h);
     s.last_step_s = h;
@@ -103,6 +121,13 @@ CvodeIntegrator::CvodeIntegrator(const OdeSystem& system, IntegratorOptions opti
   if (static_cast<int>(m.options.abs_tol.size()) != system.size()) {
     throw std::invalid_argument("IntegratorOptions.abs_tol needs one tolerance per state");
   }
+  if (m.options.method != IntegrationMethod::kCvodeBdf &&
+      m.options.method != IntegrationMethod::kCvodeAdams) {
+    throw std::invalid_argument(fmt::format("CvodeIntegrator: method {} is not CVODE's",
+                                            to_string(m.options.method)));
+  }
+  m.adams = m.options.method == IntegrationMethod::kCvodeAdams;
+  m.max_order = cvode_max_order(m.options);
   check(SUNContext_Create(nullptr, &m.context), "SUNContext_Create");
   // Serial vectors with kernels compiled here: Debian's SUNDIALS is built without
   // optimisation (fast_nvector.hpp). CVODE's internal vectors are clones of y.
@@ -112,17 +137,24 @@ CvodeIntegrator::CvodeIntegrator(const OdeSystem& system, IntegratorOptions opti
     NV_Ith_S(m.y, i) = 0.0;
     NV_Ith_S(m.abs_tol, i) = m.options.abs_tol[static_cast<std::size_t>(i)];
   }
-  m.memory = CVodeCreate(CV_BDF, m.context);
+  m.memory = CVodeCreate(m.adams ? CV_ADAMS : CV_BDF, m.context);
   if (m.memory == nullptr) throw std::runtime_error("CVodeCreate failed");
   check(CVodeSetErrHandlerFn(m.memory, error_callback, &m.message), "CVodeSetErrHandlerFn");
-  m.matrix = install_fast_dense_matrix_ops(SUNDenseMatrix(n, n, m.context));
-  m.solver = new_dense_lu_solver(m.y, m.matrix, m.context);  // dense_lu_solver.hpp
+  if (m.adams) {
+    // Adams for non-stiff systems: the corrector by fixed-point iteration, no Jacobian.
+    m.fixed_point = SUNNonlinSol_FixedPoint(m.y, 0, m.context);
+    if (m.fixed_point == nullptr) throw std::runtime_error("SUNNonlinSol_FixedPoint failed");
+  } else {
+    m.matrix = install_fast_dense_matrix_ops(SUNDenseMatrix(n, n, m.context));
+    m.solver = new_dense_lu_solver(m.y, m.matrix, m.context);  // dense_lu_solver.hpp
+  }
   m.roots_found.assign(static_cast<std::size_t>(system.root_count()), 0);
 }
 
 CvodeIntegrator::~CvodeIntegrator() {
   Impl& m = *impl_;
   if (m.memory != nullptr) CVodeFree(&m.memory);
+  if (m.fixed_point != nullptr) SUNNonlinSolFree(m.fixed_point);
   if (m.solver != nullptr) SUNLinSolFree(m.solver);
   if (m.matrix != nullptr) SUNMatDestroy(m.matrix);
   if (m.abs_tol != nullptr) N_VDestroy(m.abs_tol);
@@ -138,11 +170,15 @@ void CvodeIntegrator::start(double t0, std::span<const double> y0,
     check(CVodeInit(m.memory, rhs_callback, t0, m.y), "CVodeInit");
     check(CVodeSVtolerances(m.memory, m.options.rel_tol, m.abs_tol), "CVodeSVtolerances");
     check(CVodeSetUserData(m.memory, const_cast<OdeSystem*>(&m.system)), "CVodeSetUserData");
-    check(CVodeSetLinearSolver(m.memory, m.solver, m.matrix), "CVodeSetLinearSolver");
-    m.analytic_jacobian = m.options.analytic_jacobian && m.system.has_jacobian();
-    if (m.analytic_jacobian) check(CVodeSetJacFn(m.memory, jacobian_callback), "CVodeSetJacFn");
+    if (m.adams) {
+      check(CVodeSetNonlinearSolver(m.memory, m.fixed_point), "CVodeSetNonlinearSolver");
+    } else {
+      check(CVodeSetLinearSolver(m.memory, m.solver, m.matrix), "CVodeSetLinearSolver");
+      m.analytic_jacobian = m.options.analytic_jacobian && m.system.has_jacobian();
+      if (m.analytic_jacobian) check(CVodeSetJacFn(m.memory, jacobian_callback), "CVodeSetJacFn");
+    }
     check(CVodeSetMaxNumSteps(m.memory, m.options.max_steps_per_advance), "CVodeSetMaxNumSteps");
-    check(CVodeSetMaxOrd(m.memory, m.options.max_order), "CVodeSetMaxOrd");
+    check(CVodeSetMaxOrd(m.memory, m.max_order), "CVodeSetMaxOrd");
     if (m.options.max_step_s > 0.0)
       check(CVodeSetMaxStep(m.memory, m.options.max_step_s), "max step");
     if (m.system.root_count() > 0) {
@@ -298,6 +334,8 @@ AdvanceResult CvodeIntegrator::advance(double t_out, double t_stop) {
     if (t_reached >= t_out) return interpolate(t_out);
   }
 }
+
+IntegrationMethod CvodeIntegrator::method() const { return impl_->options.method; }
 
 long CvodeIntegrator::steps() const {
   const Impl& m = *impl_;
