@@ -37,6 +37,7 @@ add_library(airsusp_core
   control/controller_choice.cpp
   sim/integrator.cpp
   sim/cvode_integrator.cpp
+  sim/arkode_integrator.cpp
   sim/simulation.cpp
   analysis/linear_loop.cpp
   analysis/margins.cpp
@@ -75,7 +76,7 @@ target_include_directories(airsusp_core PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
 target_compile_features(airsusp_core PUBLIC cxx_std_20)
 target_link_libraries(airsusp_core
-  PUBLIC SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared
+  PUBLIC SUNDIALS::cvode_shared SUNDIALS::arkode_shared SUNDIALS::nvecserial_shared
          SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared
          fmt::fmt nlohmann_json::nlohmann_json yaml-cpp Eigen3::Eigen
   PRIVATE airsusp_warnings)

@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "airsusp/sim/cvode_integrator.hpp"
+#include "arkode_integrator.hpp"
 
 namespace airsusp::sim {
 
@@ -52,7 +53,7 @@ std::unique_ptr<Integrator> make_integrator(const OdeSystem& system, IntegratorO
       return std::make_unique<CvodeIntegrator>(system, std::move(options));
     case IntegrationMethod::kArkodeImplicit:
     case IntegrationMethod::kArkodeExplicit:
-      break;
+      return std::make_unique<ArkodeIntegrator>(system, std::move(options));
   }
   throw std::invalid_argument("make_integrator: unknown IntegrationMethod");
 }
