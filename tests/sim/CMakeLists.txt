@@ -7,5 +7,6 @@ airsusp_add_test(sim_ecu_restart_test ecu_restart_test.cpp)
 airsusp_add_test(sim_integrator_output_test integrator_output_test.cpp)
 airsusp_add_test(sim_tyre_contact_test tyre_contact_test.cpp)
 airsusp_add_test(sim_reason_text_test reason_text_test.cpp)
+airsusp_add_test(sim_integrator_contract_test integrator_contract_test.cpp)
 # The CVODE kernels are private to the library (src/sim); their own test reads them there.
 target_include_directories(sim_fast_nvector_test PRIVATE ${PROJECT_SOURCE_DIR}/src)
