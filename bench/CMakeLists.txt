@@ -1,7 +1,7 @@
 # Benchmarks (Google Benchmark). Run: build/<preset>/bench/airsusp_bench, or `make bench`.
 find_package(benchmark REQUIRED)
 add_executable(airsusp_bench simulation_bench.cpp jacobian_bench.cpp controller_bench.cpp
-                             analysis_bench.cpp)
+                             analysis_bench.cpp integrator_bench.cpp)
 target_link_libraries(airsusp_bench PRIVATE airsusp::core benchmark::benchmark airsusp_warnings)
 
 # The benchmark program must at least run (no timing is checked).
