@@ -57,13 +57,18 @@ class ReplayedCommandLoop final : public airsusp::sim::OdeSystem {
   explicit ReplayedCommandLoop(const airsusp::sim::RunSetup& setup) : setup_(setup) { hold(0.0); }
   void hold(double command_V) {
     auto& system = systems_[command_V];
-    if (!system) system = airsusp::sim::detail::make_loop_system(setup_, {.held_command_V = command_V});
+    if (!system)
+      system = airsusp::sim::detail::make_loop_system(setup_, {.held_command_V = command_V});
     current_ = system.get();
   }
   int size() const override { return current_->size(); }
   int root_count() const override { return current_->root_count(); }
-  int rhs(double t, const double* y, double* ydot) const override { return current_->rhs(t, y, ydot); }
-  int roots(double t, const double* y, double* g) const override { return current_->roots(t, y, g); }
+  int rhs(double t, const double* y, double* ydot) const override {
+    return current_->rhs(t, y, ydot);
+  }
+  int roots(double t, const double* y, double* g) const override {
+    return current_->roots(t, y, g);
+  }
   bool has_jacobian() const override { return current_->has_jacobian(); }
   int jacobian(double t, const double* y, const double* f, double* J) const override {
     return current_->jacobian(t, y, f, J);
@@ -85,8 +90,14 @@ airsusp::sim::IntegratorOptions options_for(const airsusp::sim::RunSetup& setup,
   o.rel_tol = s.rel_tol;
   o.max_order = order;
   o.analytic_jacobian = s.analytic_jacobian;
-  o.abs_tol = {s.abs_tol_position_m, s.abs_tol_velocity_m_s, s.abs_tol_position_m,
-               s.abs_tol_velocity_m_s, s.abs_tol_pressure_Pa, 1e-6, 1e-3, s.abs_tol_pressure_Pa};
+  o.abs_tol = {s.abs_tol_position_m,
+               s.abs_tol_velocity_m_s,
+               s.abs_tol_position_m,
+               s.abs_tol_velocity_m_s,
+               s.abs_tol_pressure_Pa,
+               1e-6,
+               1e-3,
+               s.abs_tol_pressure_Pa};
   o.abs_tol.resize(static_cast<std::size_t>(n));
   return o;
 }
@@ -203,8 +214,8 @@ void passive_loop(benchmark::State& state, IntegrationMethod method) {
 const bool registered = [] {
   for (const IntegrationMethod m : airsusp::sim::kIntegrationMethods) {
     const std::string name(airsusp::sim::to_string(m));
-    benchmark::RegisterBenchmark(("integrator/sampled_realistic/" + name).c_str(), sampled_loop,
-                                 m, 0)
+    benchmark::RegisterBenchmark(("integrator/sampled_realistic/" + name).c_str(), sampled_loop, m,
+                                 0)
         ->Unit(benchmark::kMillisecond);
     benchmark::RegisterBenchmark(("integrator/passive_realistic/" + name).c_str(), passive_loop, m)
         ->Unit(benchmark::kMillisecond);

@@ -2,6 +2,7 @@
 
 #include <arkode/arkode.h>
 #include <arkode/arkode_arkstep.h>
+#include <fmt/format.h>
 #include <nvector/nvector_serial.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
@@ -12,8 +13,6 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
-
-#include <fmt/format.h>
 
 #include "dense_lu_solver.hpp"
 #include "fast_nvector.hpp"
@@ -84,9 +83,9 @@ int arkode_order(const IntegratorOptions& options) {
   const int largest = implicit ? 5 : 8;
   if (options.max_order == 0) return 5;
   if (options.max_order < 2 || options.max_order > largest) {
-    throw std::invalid_argument(
-        fmt::format("IntegratorOptions.max_order: value {} is out of range for {}; accepted [2, {}]",
-                    options.max_order, to_string(options.method), largest));
+    throw std::invalid_argument(fmt::format(
+        "IntegratorOptions.max_order: value {} is out of range for {}; accepted [2, {}]",
+        options.max_order, to_string(options.method), largest));
   }
   return options.max_order;
 }
@@ -189,8 +188,8 @@ ArkodeIntegrator::ArkodeIntegrator(const OdeSystem& system, IntegratorOptions op
   }
   if (m.options.method != IntegrationMethod::kArkodeImplicit &&
       m.options.method != IntegrationMethod::kArkodeExplicit) {
-    throw std::invalid_argument(fmt::format("ArkodeIntegrator: method {} is not ARKODE's",
-                                            to_string(m.options.method)));
+    throw std::invalid_argument(
+        fmt::format("ArkodeIntegrator: method {} is not ARKODE's", to_string(m.options.method)));
   }
   m.implicit = m.options.method == IntegrationMethod::kArkodeImplicit;
   m.order = arkode_order(m.options);

@@ -23,8 +23,7 @@ class ArkodeIntegrator final : public Integrator {
   ~ArkodeIntegrator() override;
 
   IntegrationMethod method() const override;
-  void start(double t0, std::span<const double> y0,
-             std::span<const int> root_directions) override;
+  void start(double t0, std::span<const double> y0, std::span<const int> root_directions) override;
   AdvanceResult advance(double t_out, double t_stop) override;
   std::span<const double> state() const override;
   long steps() const override;

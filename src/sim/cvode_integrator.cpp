@@ -1,6 +1,7 @@
 #include "airsusp/sim/cvode_integrator.hpp"
 
 #include <cvode/cvode.h>
+#include <fmt/format.h>
 #include <nvector/nvector_serial.h>
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
@@ -13,8 +14,6 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
-
-#include <fmt/format.h>
 
 #include "dense_lu_solver.hpp"
 #include "fast_nvector.hpp"
@@ -55,9 +54,9 @@ int cvode_max_order(const IntegratorOptions& options) {
   const int largest = adams ? 12 : 5;
   if (options.max_order == 0) return largest;
   if (options.max_order < 1 || options.max_order > largest) {
-    throw std::invalid_argument(
-        fmt::format("IntegratorOptions.max_order: value {} is out of range for {}; accepted [1, {}]",
-                    options.max_order, to_string(options.method), largest));
+    throw std::invalid_argument(fmt::format(
+        "IntegratorOptions.max_order: value {} is out of range for {}; accepted [1, {}]",
+        options.max_order, to_string(options.method), largest));
   }
   return options.max_order;
 }
@@ -71,8 +70,8 @@ struct CvodeIntegrator::Impl {
   void* memory = nullptr;
   N_Vector y = nullptr;
   N_Vector abs_tol = nullptr;
-  SUNMatrix matrix = nullptr;           // BDF: the Newton matrix
-  SUNLinearSolver solver = nullptr;     // BDF: its dense LU
+  SUNMatrix matrix = nullptr;                // BDF: the Newton matrix
+  SUNLinearSolver solver = nullptr;          // BDF: its dense LU
   SUNNonlinearSolver fixed_point = nullptr;  // Adams: the functional iteration
   bool adams = false;
   int max_order = 5;
@@ -123,8 +122,8 @@ CvodeIntegrator::CvodeIntegrator(const OdeSystem& system, IntegratorOptions opti
   }
   if (m.options.method != IntegrationMethod::kCvodeBdf &&
       m.options.method != IntegrationMethod::kCvodeAdams) {
-    throw std::invalid_argument(fmt::format("CvodeIntegrator: method {} is not CVODE's",
-                                            to_string(m.options.method)));
+    throw std::invalid_argument(
+        fmt::format("CvodeIntegrator: method {} is not CVODE's", to_string(m.options.method)));
   }
   m.adams = m.options.method == IntegrationMethod::kCvodeAdams;
   m.max_order = cvode_max_order(m.options);

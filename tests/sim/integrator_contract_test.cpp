@@ -4,8 +4,6 @@
 // outputs at exactly the times asked for, restarts at a new state, a step budget and a
 // recoverable right-hand-side failure handled, and the work counted.
 
-#include "airsusp/sim/integrator.hpp"
-
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -14,6 +12,8 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "airsusp/sim/integrator.hpp"
 
 namespace airsusp {
 namespace {
@@ -67,10 +67,10 @@ class HarmonicOscillator final : public sim::OdeSystem {
   }
   bool has_jacobian() const override { return true; }
   int jacobian(double, const double*, const double*, double* J) const override {
-    J[0] = 0.0;                                  // ∂x'/∂x
-    J[1] = -kOmega_rad_s * kOmega_rad_s;         // ∂v'/∂x
-    J[2] = 1.0;                                  // ∂x'/∂v
-    J[3] = 0.0;                                  // ∂v'/∂v
+    J[0] = 0.0;                           // ∂x'/∂x
+    J[1] = -kOmega_rad_s * kOmega_rad_s;  // ∂v'/∂x
+    J[2] = 1.0;                           // ∂x'/∂v
+    J[3] = 0.0;                           // ∂v'/∂v
     return 0;
   }
   static double position(double t) { return std::cos(kOmega_rad_s * t); }
