@@ -61,7 +61,9 @@ airsusp_layer(control
 target_link_libraries(airsusp_control PUBLIC airsusp_physics Eigen3::Eigen)
 
 airsusp_layer(sim
+  sim/integrator.cpp
   sim/cvode_integrator.cpp
+  sim/arkode_integrator.cpp
   sim/state_layout.cpp
   sim/closed_loop.cpp
   sim/observer.cpp
@@ -73,7 +75,7 @@ airsusp_layer(sim
   sim/blocks/reservoir.cpp
   sim/simulation.cpp)
 target_link_libraries(airsusp_sim PUBLIC airsusp_control
-  PRIVATE SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared
+  PRIVATE SUNDIALS::cvode_shared SUNDIALS::arkode_shared SUNDIALS::nvecserial_shared
           SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared fmt::fmt)
 
 airsusp_layer(metrics
