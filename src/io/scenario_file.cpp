@@ -741,8 +741,22 @@ Section<Scenario> scenario_schema() {
                 [](S& s) -> double& { return s.setup.passive.spring_stiffness_N_m; }),
   };
 
-  Section<S> solver{"solver", "CVODE BDF and the run's budget", {}, {}};
+  std::vector<std::string> methods = {"auto"};
+  for (sim::IntegrationMethod m : sim::kIntegrationMethods) methods.emplace_back(sim::to_string(m));
+  Section<S> solver{"solver", "the integrator and the run's budget", {}, {}};
   solver.fields = {
+      choice<S>(
+          "method",
+          "integration method (docs/model.md, Speed); auto: arkode_erk for the sampled loop, "
+          "cvode_bdf for the continuous law and the passive car",
+          methods,
+          [](const S& s) {
+            return s.setup.solver.method ? std::string(sim::to_string(*s.setup.solver.method))
+                                         : std::string("auto");
+          },
+          [](S& s, const std::string& v) {
+            s.setup.solver.method = v == "auto" ? std::nullopt : sim::parse_integration_method(v);
+          }),
       number<S>("rel_tol", "", "relative tolerance", open(0, 1),
                 [](S& s) -> double& { return s.setup.solver.rel_tol; }),
       number<S>("abs_tol_position_m", "m", "absolute tolerance on positions", positive(),
@@ -751,7 +765,7 @@ Section<Scenario> scenario_schema() {
                 [](S& s) -> double& { return s.setup.solver.abs_tol_velocity_m_s; }),
       number<S>("abs_tol_pressure_Pa", "Pa", "absolute tolerance on the pressure", positive(),
                 [](S& s) -> double& { return s.setup.solver.abs_tol_pressure_Pa; }),
-      integer<S>("max_order", "", "BDF order limit", closed(1, 5),
+      integer<S>("max_order", "", "BDF order limit of cvode_bdf", closed(1, 5),
                  [](S& s) -> int& { return s.setup.solver.max_order; }),
       integer<S>("max_steps", "", "step budget of the run", closed(1, 1e12),
                  [](S& s) -> long& { return s.setup.solver.max_steps; }),

@@ -1,4 +1,4 @@
-#include "airsusp/sim/cvode_integrator.hpp"
+#include "cvode_integrator.hpp"
 
 #include <cvode/cvode.h>
 #include <fmt/format.h>

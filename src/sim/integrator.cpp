@@ -4,7 +4,7 @@
 #include <stdexcept>
 #include <utility>
 
-#include "airsusp/sim/cvode_integrator.hpp"
+#include "cvode_integrator.hpp"
 #include "arkode_integrator.hpp"
 
 namespace airsusp::sim {

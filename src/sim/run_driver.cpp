@@ -25,7 +25,7 @@ struct SampledBlock {
 
 class Driver final : public EventSink {
  public:
-  Driver(ClosedLoop& loop, CvodeIntegrator& integrator, const DriveSettings& settings,
+  Driver(ClosedLoop& loop, Integrator& integrator, const DriveSettings& settings,
          std::span<RunObserver* const> observers)
       : loop_(loop),
         integrator_(integrator),
@@ -251,7 +251,7 @@ class Driver final : public EventSink {
   }
 
   ClosedLoop& loop_;
-  CvodeIntegrator& integrator_;
+  Integrator& integrator_;
   const DriveSettings& settings_;
   std::span<RunObserver* const> observers_;
   std::chrono::steady_clock::time_point started_;
@@ -264,7 +264,7 @@ class Driver final : public EventSink {
 
 }  // namespace
 
-DriveOutcome drive(ClosedLoop& loop, CvodeIntegrator& integrator, const DriveSettings& settings,
+DriveOutcome drive(ClosedLoop& loop, Integrator& integrator, const DriveSettings& settings,
                    std::span<RunObserver* const> observers) {
   Driver driver(loop, integrator, settings, observers);
   return driver.run();

@@ -123,10 +123,17 @@ std::unique_ptr<ClosedLoop> make_closed_loop(const RunSetup& setup) {
   return std::make_unique<ClosedLoop>(std::move(parts));
 }
 
-IntegratorOptions integrator_options(const SolverOptions& solver, const StateLayout& layout) {
+IntegrationMethod default_integration_method(const RunSetup& setup) {
+  const bool sampled = setup.system == SuspensionSystem::kActive && setup.ecu.sampled;
+  return sampled ? IntegrationMethod::kArkodeExplicit : IntegrationMethod::kCvodeBdf;
+}
+
+IntegratorOptions integrator_options(const RunSetup& setup, const StateLayout& layout) {
+  const SolverOptions& solver = setup.solver;
   IntegratorOptions o;
+  o.method = solver.method.value_or(default_integration_method(setup));
   o.rel_tol = solver.rel_tol;
-  o.max_order = solver.max_order;
+  o.max_order = o.method == IntegrationMethod::kCvodeBdf ? solver.max_order : 0;
   o.analytic_jacobian = solver.analytic_jacobian;
   o.abs_tol = layout.abs_tol();
   return o;
@@ -134,7 +141,8 @@ IntegratorOptions integrator_options(const SolverOptions& solver, const StateLay
 
 RunResult simulate(const RunSetup& setup, const SampleFn& on_sample) {
   const std::unique_ptr<ClosedLoop> loop = make_closed_loop(setup);
-  CvodeIntegrator integrator(*loop, integrator_options(setup.solver, loop->layout()));
+  const std::unique_ptr<Integrator> integrator =
+      make_integrator(*loop, integrator_options(setup, loop->layout()));
 
   const bool active = setup.system == SuspensionSystem::kActive;
   std::vector<std::string> columns = trace_columns(setup.system, active && setup.reservoir);
@@ -147,7 +155,7 @@ RunResult simulate(const RunSetup& setup, const SampleFn& on_sample) {
 
   const DriveSettings settings{setup.duration_s, setup.sample_rate_Hz, setup.solver.max_steps,
                                setup.solver.max_wall_time_s};
-  DriveOutcome outcome = drive(*loop, integrator, settings, observers);
+  DriveOutcome outcome = drive(*loop, *integrator, settings, observers);
 
   RunResult result;
   result.name = setup.name;

@@ -19,6 +19,7 @@
 #include "airsusp/analysis/car_description.hpp"
 #include "airsusp/io/car_report.hpp"
 #include "airsusp/io/scenario_file.hpp"
+#include "../support/scratch_dir.hpp"
 
 namespace {
 
@@ -183,7 +184,7 @@ TEST(CheckCli, JsonHoldsTheSameNumbersAsTheLibraryAndTheText) {
 }
 
 TEST(CheckCli, BadFileStillGivesOneErrorAndStatusTwo) {
-  const fs::path dir = fs::temp_directory_path() / "airsusp_check_cli_bad";
+  const fs::path dir = airsusp::test::scratch_root() / "airsusp_check_cli_bad";
   fs::remove_all(dir);
   fs::create_directories(dir);
   std::ofstream(dir / "bad.yaml") << "vehicle:\n  sprung_mass_kg: -450\n";

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "../support/cli_runner.hpp"
+#include "../support/scratch_dir.hpp"
 
 namespace {
 
@@ -29,7 +30,7 @@ void write(const fs::path& p, const std::string& text) {
 class Cli : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
+    dir_ = airsusp::test::scratch_root() /
            ("airsusp_cli_" +
             std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
     fs::remove_all(dir_);

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "../support/cli_runner.hpp"
+#include "../support/scratch_dir.hpp"
 
 namespace airsusp {
 namespace {
@@ -30,7 +31,7 @@ bool have_gnuplot() { return std::system("gnuplot --version >/dev/null 2>&1") ==
 
 /// A fresh, empty folder for one test.
 fs::path fresh_folder(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("airsusp_compare_cli_" + name);
+  const fs::path dir = airsusp::test::scratch_root() / ("airsusp_compare_cli_" + name);
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;

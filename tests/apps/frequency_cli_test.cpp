@@ -8,6 +8,7 @@
 #include <string>
 
 #include "../support/cli_runner.hpp"
+#include "../support/scratch_dir.hpp"
 
 namespace {
 
@@ -22,7 +23,7 @@ const std::string kTest2 = std::string(AIRSUSP_SOURCE_DIR) + "/scenarios/test2_b
 class FrequencyCli : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
+    dir_ = airsusp::test::scratch_root() /
            ("airsusp_frequency_cli_" +
             std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
     fs::remove_all(dir_);

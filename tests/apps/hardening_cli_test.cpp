@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "../support/cli_runner.hpp"
+#include "../support/scratch_dir.hpp"
 
 namespace {
 
@@ -27,7 +28,7 @@ using airsusp::test::slurp;
 class Hardening : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
+    dir_ = airsusp::test::scratch_root() /
            ("airsusp_hardening_" +
             std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
     fs::remove_all(dir_);

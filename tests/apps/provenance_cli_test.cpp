@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "../support/cli_runner.hpp"
+#include "../support/scratch_dir.hpp"
 
 namespace {
 
@@ -43,7 +44,7 @@ std::set<std::string> names_in(const fs::path& dir) {
 class Provenance : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
+    dir_ = airsusp::test::scratch_root() /
            ("airsusp_provenance_" +
             std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
     fs::remove_all(dir_);

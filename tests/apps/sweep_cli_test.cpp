@@ -18,6 +18,7 @@
 
 #include "../support/cli_runner.hpp"
 #include "airsusp/io/provenance.hpp"
+#include "../support/scratch_dir.hpp"
 
 namespace {
 
@@ -36,7 +37,7 @@ const std::string kSweep =
 class SweepCli : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
+    dir_ = airsusp::test::scratch_root() /
            ("airsusp_sweep_cli_" +
             std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
     fs::remove_all(dir_);

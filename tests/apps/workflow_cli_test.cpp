@@ -14,6 +14,7 @@
 
 #include "../support/cli_runner.hpp"
 #include "airsusp/io/provenance.hpp"
+#include "../support/scratch_dir.hpp"
 
 namespace {
 
@@ -25,7 +26,7 @@ using airsusp::test::slurp;
 class Workflow : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
+    dir_ = airsusp::test::scratch_root() /
            ("airsusp_workflow_" +
             std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
     fs::remove_all(dir_);

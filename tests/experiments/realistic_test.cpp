@@ -13,6 +13,7 @@
 #include "airsusp/experiments/thesis_tests.hpp"
 #include "airsusp/io/scenario_file.hpp"
 #include "airsusp/metrics/run_metrics.hpp"
+#include "../support/scratch_dir.hpp"
 
 namespace airsusp {
 namespace {
@@ -137,7 +138,7 @@ TEST(Realistic, TheThesisPresetIsUnchanged) {
 
 TEST(Compare, TheBuiltInRoadsGiveOneTableWithImprovementsAndOneNamedScatter) {
   experiments::CompareOptions options;
-  options.out_dir = std::filesystem::temp_directory_path() / "airsusp_compare_test";
+  options.out_dir = airsusp::test::scratch_root() / "airsusp_compare_test";
   std::filesystem::remove_all(options.out_dir);
   options.controllers = {"lqr"};
   options.iso_duration_s = 1.0;
@@ -265,7 +266,7 @@ TEST(Realistic, AFastPressureLoopBehindTheSpoolLimitCycles) {
 
 TEST(ValveSizing, FindsTheSmallestValveThatHalvesThePeak) {
   experiments::SizingOptions options;
-  options.out_dir = std::filesystem::temp_directory_path() / "airsusp_sizing_test";
+  options.out_dir = airsusp::test::scratch_root() / "airsusp_sizing_test";
   std::filesystem::remove_all(options.out_dir);
   options.controllers = {"lqr"};
   options.points = 3;

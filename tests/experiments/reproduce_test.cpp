@@ -11,6 +11,7 @@
 
 #include "airsusp/io/atomic_file.hpp"
 #include "airsusp/io/provenance.hpp"
+#include "../support/scratch_dir.hpp"
 
 namespace airsusp {
 namespace {
@@ -25,7 +26,7 @@ std::string slurp(const fs::path& p) {
 }
 
 fs::path fresh_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("airsusp_test_" + name);
+  const fs::path dir = airsusp::test::scratch_root() / ("airsusp_test_" + name);
   fs::remove_all(dir);
   return dir;
 }

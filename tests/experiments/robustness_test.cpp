@@ -13,6 +13,7 @@
 #include <sstream>
 #include <string>
 #include <vector>
+#include "../support/scratch_dir.hpp"
 
 namespace {
 
@@ -23,7 +24,7 @@ const std::string kTest2 = std::string(AIRSUSP_SOURCE_DIR) + "/scenarios/test2_b
 
 fs::path fresh_folder(const std::string& name) {
   const fs::path p =
-      fs::temp_directory_path() / ("airsusp_robustness_" + name + "_" + std::to_string(::getpid()));
+      airsusp::test::scratch_root() / ("airsusp_robustness_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(p);
   return p;
 }

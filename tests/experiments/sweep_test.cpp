@@ -19,6 +19,7 @@
 
 #include "airsusp/experiments/thesis_tests.hpp"
 #include "airsusp/metrics/run_metrics.hpp"
+#include "../support/scratch_dir.hpp"
 
 namespace {
 
@@ -83,7 +84,7 @@ std::string csv_name(const std::string& prefix, std::size_t i) {
 }
 
 fs::path fresh_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("airsusp_sweep_" + name);
+  const fs::path dir = airsusp::test::scratch_root() / ("airsusp_sweep_" + name);
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;

@@ -14,6 +14,7 @@
 #include <sstream>
 #include <string>
 #include <thread>
+#include "../support/scratch_dir.hpp"
 
 namespace airsusp {
 namespace {
@@ -23,7 +24,7 @@ namespace fs = std::filesystem;
 class AtomicFile : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
+    dir_ = airsusp::test::scratch_root() /
            ("airsusp_atomic_" +
             std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
     fs::remove_all(dir_);

@@ -10,6 +10,7 @@
 #include <sstream>
 #include <string>
 #include <vector>
+#include "../support/scratch_dir.hpp"
 
 namespace airsusp::io {
 namespace {
@@ -29,7 +30,7 @@ std::string slurp(const fs::path& p) {
 }
 
 fs::path fresh_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("airsusp_output_folder_" + name);
+  const fs::path dir = airsusp::test::scratch_root() / ("airsusp_output_folder_" + name);
   fs::remove_all(dir);
   return dir;
 }

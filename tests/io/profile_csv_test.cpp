@@ -11,6 +11,7 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
+#include "../support/scratch_dir.hpp"
 
 namespace airsusp::io {
 namespace {
@@ -23,7 +24,7 @@ class ProfileCsvTest : public ::testing::Test {
  protected:
   void SetUp() override {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    folder_ = fs::temp_directory_path() / ("airsusp_profile_csv_" + std::string(info->name()) +
+    folder_ = airsusp::test::scratch_root() / ("airsusp_profile_csv_" + std::string(info->name()) +
                                            "_" + std::to_string(std::random_device{}()));
     fs::remove_all(folder_);
     fs::create_directories(folder_);

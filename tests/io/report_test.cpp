@@ -29,6 +29,7 @@
 #include "airsusp/metrics/run_metrics.hpp"
 #include "airsusp/sim/scenario.hpp"
 #include "airsusp/sim/simulation.hpp"
+#include "../support/scratch_dir.hpp"
 
 namespace airsusp {
 namespace {
@@ -147,7 +148,7 @@ void expect_self_contained(const std::string& page) {
 /// The DOM headless Chromium has after loading `html` from disk (5 s of virtual time).
 std::string chromium_dom(const fs::path& html) {
   const fs::path profile =
-      fs::temp_directory_path() / ("airsusp_report_chromium_" + std::to_string(::getpid()));
+      airsusp::test::scratch_root() / ("airsusp_report_chromium_" + std::to_string(::getpid()));
   fs::remove_all(profile);
   fs::create_directories(profile);
   const std::string url = "file://" + fs::absolute(html).string();
@@ -184,7 +185,7 @@ std::string body_attribute(const std::string& dom, const std::string& name) {
 
 /// `folder`/index.html copied alone into a fresh folder; returns the copy.
 fs::path copied_alone(const fs::path& folder, const std::string& name) {
-  const fs::path alone = fs::temp_directory_path() /
+  const fs::path alone = airsusp::test::scratch_root() /
                          ("airsusp_report_alone_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(alone);
   fs::create_directories(alone);
@@ -324,7 +325,7 @@ TEST(ReportHtml, HighlightsRunsThatDidNotEndOkAndEscapesNamesAndPaths) {
 
 TEST(ReportHtml, EmbeddedFiguresGetIdsOfTheirOwnAndKeepTheirReferences) {
   const fs::path dir =
-      fs::temp_directory_path() / ("airsusp_report_embed_" + std::to_string(::getpid()));
+      airsusp::test::scratch_root() / ("airsusp_report_embed_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir / "figures");
   // Two drawings with the same ids, one repeated within a drawing (as gnuplot's opaque key).
@@ -362,7 +363,7 @@ TEST(ReportHtml, EmbeddedFiguresGetIdsOfTheirOwnAndKeepTheirReferences) {
 class ReportOfTest2 : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = fs::temp_directory_path() / ("airsusp_report_test_" + std::to_string(::getpid()));
+    dir_ = airsusp::test::scratch_root() / ("airsusp_report_test_" + std::to_string(::getpid()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     gnuplot_ = gnuplot_available();
@@ -598,7 +599,7 @@ class ReportOfReproduce : public ::testing::Test {
   static void SetUpTestSuite() {
     gnuplot_ = gnuplot_available();
     if (!gnuplot_) return;
-    dir_ = fs::temp_directory_path() / ("airsusp_report_reproduce_" + std::to_string(::getpid()));
+    dir_ = airsusp::test::scratch_root() / ("airsusp_report_reproduce_" + std::to_string(::getpid()));
     fs::remove_all(dir_);
     experiments::reproduce({dir_, true});
     html_ = slurp(dir_ / "index.html");

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "airsusp/experiments/thesis_tests.hpp"
+#include "../support/scratch_dir.hpp"
 
 namespace airsusp {
 namespace {
@@ -139,7 +140,7 @@ TEST(ScenarioFile, RoadSpeedInKmPerHourIsTheSameRoad) {
 
 // scenario.resolved.yaml: loaded again it is the same scenario, whatever the file left out.
 TEST(ScenarioFile, ResolvedScenarioLoadsBackAsTheSameScenario) {
-  const fs::path dir = fs::temp_directory_path() / "airsusp_resolved_test";
+  const fs::path dir = airsusp::test::scratch_root() / "airsusp_resolved_test";
   fs::create_directories(dir);
   const std::string yaml =
       "preset: realistic\nname: mine\ncontroller: {type: lqr}\nvehicle: {sprung_mass_kg: 450}\n"

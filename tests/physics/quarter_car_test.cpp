@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "airsusp/physics/air_spring.hpp"
-#include "airsusp/sim/cvode_integrator.hpp"
+#include "airsusp/sim/integrator.hpp"
 #include "airsusp/sim/ode_system.hpp"
 
 namespace airsusp::physics {
@@ -386,7 +386,8 @@ TEST(QuarterCarTest, PassiveSteadyStateMatchesTransferFunction) {
     options.rel_tol = 1e-11;
     options.abs_tol = {1e-14, 1e-13, 1e-14, 1e-13};
     options.max_steps_per_advance = 200000;
-    sim::CvodeIntegrator integrator(system, options);
+    const auto integrator_owner = sim::make_integrator(system, options);
+  sim::Integrator& integrator = *integrator_owner;
     const std::array<double, 4> y0{};
     integrator.start(0.0, y0, {});
 

@@ -14,3 +14,4 @@ airsusp_add_test(sim_closed_loop_test closed_loop_test.cpp)
 airsusp_add_test(sim_integrator_contract_test integrator_contract_test.cpp)
 # The CVODE kernels are private to the library (src/sim); their own test reads them there.
 target_include_directories(sim_fast_nvector_test PRIVATE ${PROJECT_SOURCE_DIR}/src)
+airsusp_add_test(sim_stiff_integrator_test stiff_integrator_test.cpp)

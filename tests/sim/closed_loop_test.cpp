@@ -19,6 +19,7 @@
 #include "airsusp/sim/blocks/held_command.hpp"
 #include "airsusp/sim/blocks/reservoir.hpp"
 #include "airsusp/sim/closed_loop.hpp"
+#include "airsusp/sim/integrator.hpp"
 #include "airsusp/sim/run_driver.hpp"
 #include "airsusp/sim/simulation.hpp"
 
@@ -139,7 +140,8 @@ Driven drive(SharedSupply& s, double command_V, double duration_s) {
   for (auto* command : s.commands) command->hold(command_V);
   sim::IntegratorOptions options;
   options.abs_tol = s.loop->layout().abs_tol();
-  sim::CvodeIntegrator integrator(*s.loop, options);
+  const auto integrator_owner = sim::make_integrator(*s.loop, options);
+  sim::Integrator& integrator = *integrator_owner;
   sim::TraceRecorder recorder;
   sim::RunObserver* observers[] = {&recorder};
   Driven d;

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "airsusp/experiments/thesis_tests.hpp"
-#include "airsusp/sim/cvode_integrator.hpp"
+#include "airsusp/sim/integrator.hpp"
 #include "airsusp/sim/simulation.hpp"
 
 namespace airsusp {
@@ -46,7 +46,7 @@ struct Event {
 };
 
 /// Advances over the grid k·dt up to t_end as the simulator does, recording every return.
-std::vector<Event> run_grid(sim::CvodeIntegrator& integrator, double dt, double t_end) {
+std::vector<Event> run_grid(sim::Integrator& integrator, double dt, double t_end) {
   std::vector<Event> events;
   long next = 1;
   double t = 0.0;
@@ -72,7 +72,8 @@ sim::IntegratorOptions tight() {
 TEST(IntegratorOutput, OutputsAndRootsComeInTimeOrderWithExactValues) {
   // Both roots fall inside one long step, between outputs.
   RampWithTwoRoots system(0.30004, 0.30007);
-  sim::CvodeIntegrator integrator(system, tight());
+  const auto integrator_owner = sim::make_integrator(system, tight());
+  sim::Integrator& integrator = *integrator_owner;
   const double y0 = 0.0;
   integrator.start(0.0, {&y0, 1}, {});
   const std::vector<Event> events = run_grid(integrator, 1e-3, 1.0);
@@ -100,7 +101,8 @@ TEST(IntegratorOutput, OutputsAndRootsComeInTimeOrderWithExactValues) {
 
 TEST(IntegratorOutput, RootsAreCheckedOncePerStepNotOncePerOutput) {
   RampWithTwoRoots system(2.0, 3.0);  // never crossed
-  sim::CvodeIntegrator integrator(system, tight());
+  const auto integrator_owner = sim::make_integrator(system, tight());
+  sim::Integrator& integrator = *integrator_owner;
   const double y0 = 0.0;
   integrator.start(0.0, {&y0, 1}, {});
   const std::vector<Event> events = run_grid(integrator, 1e-3, 1.0);
@@ -134,7 +136,8 @@ class RampWhoseRootsFail final : public sim::OdeSystem {
 // failure was then reported at t = 0 although the run had reached the root.
 TEST(IntegratorOutput, AFailedRootCheckReportsTheTimeReachedNotZero) {
   RampWhoseRootsFail system;
-  sim::CvodeIntegrator integrator(system, tight());
+  const auto integrator_owner = sim::make_integrator(system, tight());
+  sim::Integrator& integrator = *integrator_owner;
   const double y0 = 0.0;
   integrator.start(0.0, {&y0, 1}, {});
   sim::AdvanceResult r;
@@ -169,7 +172,8 @@ TEST(IntegratorOutput, AStepBudgetPerCallEndsTheCallWithAMessage) {
   Oscillating system;
   sim::IntegratorOptions options = tight();
   options.max_steps_per_advance = 25;
-  sim::CvodeIntegrator integrator(system, options);
+  const auto integrator_owner = sim::make_integrator(system, options);
+  sim::Integrator& integrator = *integrator_owner;
   const double y0 = 1.0;
   integrator.start(0.0, {&y0, 1}, {});
   const sim::AdvanceResult r = integrator.advance(10.0, 10.0);

@@ -16,7 +16,7 @@
 #include "airsusp/io/scenario_file.hpp"
 #include "airsusp/metrics/run_metrics.hpp"
 #include "airsusp/physics/gas.hpp"
-#include "airsusp/sim/cvode_integrator.hpp"
+#include "airsusp/sim/integrator.hpp"
 #include "airsusp/sim/detail/loop_system.hpp"
 #include "airsusp/sim/simulation.hpp"
 
@@ -275,7 +275,8 @@ TEST(CvodeIntegratorJacobian, TheAnalyticJacobianReplacesTheDifferenceQuotients)
     sim::IntegratorOptions options;
     options.abs_tol = {1e-10};
     options.analytic_jacobian = analytic;
-    sim::CvodeIntegrator integrator(system, options);
+    const auto integrator_owner = sim::make_integrator(system, options);
+  sim::Integrator& integrator = *integrator_owner;
     const double y0 = 1.0;
     integrator.start(0.0, {&y0, 1}, {});
     ASSERT_EQ(integrator.advance(2.0, 2.0).outcome, sim::AdvanceOutcome::kReached);
@@ -342,11 +343,16 @@ TEST(LoopJacobianEndToEnd, RealisticTest2GivesTheSameFiguresForFewerRightHandSid
   };
   // The sampled loop restarts at every ECU sample (1 kHz), and each restart needs a new
   // Jacobian: 7 right-hand sides each by difference quotients, against ~18 for the steps.
-  // The passive car needs a Jacobian every ~50 steps only.
+  // The passive car needs a Jacobian every ~50 steps only. The sampled loop with CVODE's BDF
+  // (its default, ARKODE's explicit method, needs no Jacobian).
   for (const Case& c :
-       {Case{"realistic, active", {{"preset", "realistic"}}, SuspensionSystem::kActive, 0.8},
+       {Case{"realistic, active",
+             {{"preset", "realistic"}, {"solver.method", "cvode_bdf"}},
+             SuspensionSystem::kActive,
+             0.8},
         Case{"realistic, active, ISO 6358 and reservoir",
              {{"preset", "realistic"},
+              {"solver.method", "cvode_bdf"},
               {"valve.flow_model", "iso6358"},
               {"supply.reservoir", "true"}},
              SuspensionSystem::kActive,

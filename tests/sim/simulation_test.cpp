@@ -1,5 +1,5 @@
 // The simulator's contract: restarts at discontinuities, budgets that end a run with a
-// diagnosis, and an integrator that converges at its tolerance.
+// diagnosis, the same result for the same set-up, convergence at a tighter tolerance.
 
 #include "airsusp/sim/simulation.hpp"
 
@@ -11,7 +11,6 @@
 
 #include "airsusp/experiments/thesis_tests.hpp"
 #include "airsusp/metrics/run_metrics.hpp"
-#include "airsusp/sim/cvode_integrator.hpp"
 
 namespace airsusp {
 namespace {
@@ -21,71 +20,6 @@ sim::RunSetup test2(sim::SuspensionSystem system) {
     if (t.name == "test2_bump_5cm") return experiments::setup_for(t, system);
   }
   throw std::runtime_error("missing test 2");
-}
-
-/// y' = −λ (y − cos t) − sin t has the solution y = cos t for y(0) = 1, stiff for large λ.
-class StiffCosine final : public sim::OdeSystem {
- public:
-  explicit StiffCosine(double lambda) : lambda_(lambda) {}
-  int size() const override { return 1; }
-  int rhs(double t, const double* y, double* ydot) const override {
-    ydot[0] = -lambda_ * (y[0] - std::cos(t)) - std::sin(t);
-    return 0;
-  }
-
- private:
-  double lambda_;
-};
-
-TEST(CvodeIntegrator, ErrorFollowsTheToleranceOnAStiffProblem) {
-  double previous = 1.0;
-  for (double tol : {1e-4, 1e-6, 1e-8, 1e-10}) {
-    StiffCosine system(1e5);
-    sim::IntegratorOptions options;
-    options.rel_tol = tol;
-    options.abs_tol = {tol};
-    sim::CvodeIntegrator integrator(system, options);
-    const double y0 = 1.0;
-    integrator.start(0.0, {&y0, 1}, {});
-    const auto result = integrator.advance(2.0, 2.0);
-    ASSERT_EQ(result.outcome, sim::AdvanceOutcome::kReached);
-    const double error = std::fabs(integrator.state()[0] - std::cos(2.0));
-    EXPECT_LT(error, 100.0 * tol) << "tol " << tol;
-    EXPECT_LT(error, previous) << "tol " << tol;
-    previous = error;
-  }
-}
-
-/// y' = 1 with a root at y = 0.5: the root is located to the solver's precision.
-class Ramp final : public sim::OdeSystem {
- public:
-  int size() const override { return 1; }
-  int root_count() const override { return 1; }
-  int rhs(double, const double*, double* ydot) const override {
-    ydot[0] = 1.0;
-    return 0;
-  }
-  int roots(double, const double* y, double* g) const override {
-    g[0] = y[0] - 0.5;
-    return 0;
-  }
-};
-
-TEST(CvodeIntegrator, LocatesRootsAndStopsExactlyAtTheStopTime) {
-  Ramp system;
-  sim::IntegratorOptions options;
-  options.abs_tol = {1e-12};
-  sim::CvodeIntegrator integrator(system, options);
-  const double y0 = 0.0;
-  const int direction = +1;
-  integrator.start(0.0, {&y0, 1}, {&direction, 1});
-  auto r = integrator.advance(1.0, 0.8);
-  ASSERT_EQ(r.outcome, sim::AdvanceOutcome::kRoot);
-  EXPECT_NEAR(r.t, 0.5, 1e-10);
-  EXPECT_EQ(integrator.root_info()[0], +1);
-  r = integrator.advance(1.0, 0.8);
-  ASSERT_EQ(r.outcome, sim::AdvanceOutcome::kReached);
-  EXPECT_EQ(r.t, 0.8);
 }
 
 TEST(Simulation, RestartAtTheBumpStartSeesTheBumpFromRest) {

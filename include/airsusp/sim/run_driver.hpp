@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "airsusp/sim/closed_loop.hpp"
-#include "airsusp/sim/cvode_integrator.hpp"
+#include "airsusp/sim/integrator.hpp"
 #include "airsusp/sim/observer.hpp"
 
 namespace airsusp::sim {
@@ -33,7 +33,7 @@ struct DriveOutcome {
 
 /// Runs `loop` from its initial state with `integrator` (built on the same loop). Never
 /// throws on a physical limit or a numerical failure: the outcome says what happened.
-DriveOutcome drive(ClosedLoop& loop, CvodeIntegrator& integrator, const DriveSettings& settings,
+DriveOutcome drive(ClosedLoop& loop, Integrator& integrator, const DriveSettings& settings,
                    std::span<RunObserver* const> observers);
 
 }  // namespace airsusp::sim

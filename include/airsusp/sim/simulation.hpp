@@ -19,7 +19,7 @@
 #include "airsusp/physics/spool.hpp"
 #include "airsusp/sim/block.hpp"
 #include "airsusp/sim/closed_loop.hpp"
-#include "airsusp/sim/cvode_integrator.hpp"
+#include "airsusp/sim/integrator.hpp"
 #include "airsusp/sim/observer.hpp"
 #include "airsusp/sim/trace.hpp"
 
@@ -34,7 +34,9 @@ struct SolverOptions {
   double abs_tol_position_m = 1.0e-10;
   double abs_tol_velocity_m_s = 1.0e-9;
   double abs_tol_pressure_Pa = 1.0e-4;
-  int max_order = 5;
+  /// The integration method; none: the loop's own (default_integration_method).
+  std::optional<IntegrationMethod> method;
+  int max_order = 5;  ///< the BDF order limit of cvode_bdf (1..5); the others use their own
   long max_steps = 2'000'000;     ///< over the whole run
   double max_wall_time_s = 60.0;  ///< backstop on the whole run
   /// The hand-derived Jacobian where the system has one (the passive car and the sampled
@@ -139,8 +141,14 @@ std::vector<std::string> trace_columns(SuspensionSystem system, bool with_reserv
 /// from t = 0 on.
 std::unique_ptr<ClosedLoop> make_closed_loop(const RunSetup& setup);
 
+/// The method a set-up's loop is integrated with unless `solver.method` says otherwise:
+/// ARKODE's explicit Runge–Kutta method for the sampled loop (restarted at every ECU sample, a
+/// one-step method keeps its step size where BDF restarts at order 1: docs/model.md, Speed),
+/// CVODE's BDF for the continuous thesis loop (stiff) and the passive car.
+IntegrationMethod default_integration_method(const RunSetup& setup);
+
 /// The integrator's settings for a loop: the run's tolerances, one per slot of its layout.
-IntegratorOptions integrator_options(const SolverOptions& solver, const StateLayout& layout);
+IntegratorOptions integrator_options(const RunSetup& setup, const StateLayout& layout);
 
 /// Runs one simulation. Never throws on a physical limit or a numerical failure: the
 /// result's status, reason and t_end say what happened.
