@@ -5,6 +5,7 @@
 
 #include "airsusp/experiments/reproduce.hpp"
 #include "airsusp/experiments/thesis_tests.hpp"
+#include "test2_traces.hpp"
 
 namespace {
 
@@ -38,6 +39,14 @@ const bool registered = [] {
                                    airsusp::experiments::setup_for(test, system))
           ->Unit(benchmark::kMillisecond);
     }
+  }
+  // Test 2 on the realistic preset (1 kHz ECU, spool, LQR), with the default integrator of
+  // each loop.
+  const airsusp::sim::Scenario realistic = airsusp::bench::test2_scenario({{"preset", "realistic"}});
+  for (auto system : {SuspensionSystem::kPassive, SuspensionSystem::kActive}) {
+    const std::string name = std::string("run/realistic_test2/") + airsusp::sim::to_string(system);
+    benchmark::RegisterBenchmark(name.c_str(), run_one, realistic.setup_for(system))
+        ->Unit(benchmark::kMillisecond);
   }
   benchmark::RegisterBenchmark("all_thesis_simulations", all_simulations)
       ->Unit(benchmark::kMillisecond);
