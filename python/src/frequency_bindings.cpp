@@ -80,7 +80,7 @@ void bind_frequency(py::module_& m) {
         spec.points = points;
         spec.amplitude_m = amplitude_m;
         spec.threads = threads;
-        std::vector<sim::Scenario> actives;
+        std::vector<io::Scenario> actives;
         try {
           spec.method = experiments::frequency_method_from(method);
           experiments::validate_frequency_spec(spec);

@@ -57,7 +57,7 @@ std::size_t column_index(const Result& r, const std::string& name) {
 
 /// The results of a report, in its order (passive before active for each scenario).
 std::vector<Result> results_of(experiments::RunReport& report,
-                               const std::vector<sim::Scenario>& scenarios) {
+                               const std::vector<io::Scenario>& scenarios) {
   std::vector<Result> results;
   results.reserve(report.runs.size());
   for (std::size_t i = 0; i < report.runs.size(); ++i) {
@@ -74,15 +74,15 @@ std::vector<Result> results_of(experiments::RunReport& report,
 
 /// What `run` and `reproduce` hand to the Python layer, which wraps it in airsusp.Report.
 py::tuple report_tuple(experiments::RunReport& report,
-                       const std::vector<sim::Scenario>& scenarios) {
+                       const std::vector<io::Scenario>& scenarios) {
   py::object summary = python_from_json(io::summary_json(report.summary));
   std::vector<Result> results = results_of(report, scenarios);
   return py::make_tuple(summary, py::cast(std::move(results)), report.summary_markdown,
                         report.all_as_expected, report.simulation_seconds);
 }
 
-std::vector<sim::Scenario> scenarios_of(const std::vector<LoadedScenario>& loaded) {
-  std::vector<sim::Scenario> scenarios;
+std::vector<io::Scenario> scenarios_of(const std::vector<LoadedScenario>& loaded) {
+  std::vector<io::Scenario> scenarios;
   std::set<std::string> names;
   for (const auto& l : loaded) {
     if (!names.insert(l.scenario.name).second) {
@@ -97,7 +97,7 @@ std::vector<sim::Scenario> scenarios_of(const std::vector<LoadedScenario>& loade
 }
 
 Result simulate(const LoadedScenario& loaded, const std::string& system_name) {
-  const std::vector<sim::Scenario> one = {only_system(loaded.scenario, system_from(system_name))};
+  const std::vector<io::Scenario> one = {only_system(loaded.scenario, system_from(system_name))};
   experiments::RunReport report;
   {
     py::gil_scoped_release release;
@@ -107,7 +107,7 @@ Result simulate(const LoadedScenario& loaded, const std::string& system_name) {
 }
 
 py::tuple run(const std::vector<LoadedScenario>& loaded) {
-  const std::vector<sim::Scenario> scenarios = scenarios_of(loaded);
+  const std::vector<io::Scenario> scenarios = scenarios_of(loaded);
   experiments::RunReport report;
   {
     py::gil_scoped_release release;
@@ -117,7 +117,7 @@ py::tuple run(const std::vector<LoadedScenario>& loaded) {
 }
 
 py::tuple reproduce(const std::optional<std::filesystem::path>& out_dir, bool figures) {
-  const std::vector<sim::Scenario> scenarios = experiments::thesis_tests();
+  const std::vector<io::Scenario> scenarios = experiments::thesis_tests();
   experiments::RunReport report;
   {
     py::gil_scoped_release release;

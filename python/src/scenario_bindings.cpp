@@ -34,7 +34,7 @@ LoadedScenario reload(LoadedScenario source) {
   return source;
 }
 
-py::dict expected_statuses(const sim::Scenario& s) {
+py::dict expected_statuses(const io::Scenario& s) {
   py::dict out;
   for (const auto system : s.systems) {
     out[sim::to_string(system)] = sim::to_string(s.expected_status(system));
@@ -89,16 +89,15 @@ std::vector<LoadedScenario> thesis_scenarios() {
   return list;
 }
 
-sim::Scenario only_system(const sim::Scenario& scenario, sim::SuspensionSystem system) {
-  if (std::find(scenario.systems.begin(), scenario.systems.end(), system) ==
-      scenario.systems.end()) {
+io::Scenario only_system(const io::Scenario& scenario, sim::SuspensionSystem system) {
+  if (!scenario.runs(system)) {
     throw py::value_error(fmt::format("scenario {} does not run the {} system (systems: {})",
                                       scenario.name, sim::to_string(system),
                                       scenario.systems.size() == 1
                                           ? sim::to_string(scenario.systems.front())
                                           : "active, passive"));
   }
-  sim::Scenario one = scenario;
+  io::Scenario one = scenario;
   one.systems = {system};
   return one;
 }

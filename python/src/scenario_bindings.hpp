@@ -1,5 +1,5 @@
 #pragma once
-/// A scenario as the Python module holds it: the validated sim::Scenario and where it came
+/// A scenario as the Python module holds it: the validated io::Scenario and where it came
 /// from, so that further overrides are applied by the same loader (and validated by it).
 
 #include <filesystem>
@@ -7,14 +7,14 @@
 #include <vector>
 
 #include "airsusp/io/scenario_file.hpp"
-#include "airsusp/sim/scenario.hpp"
+#include "airsusp/io/scenario.hpp"
 
 namespace airsusp::python {
 
 struct LoadedScenario {
   enum class Origin { kFile, kText };
 
-  sim::Scenario scenario;
+  io::Scenario scenario;
   Origin origin = Origin::kText;
   std::string file_or_text;              ///< the file's path, or the YAML text itself
   std::string origin_name;               ///< what messages call the text ("<text>", "<dict>")
@@ -37,7 +37,7 @@ LoadedScenario with_overrides(const LoadedScenario& loaded, const std::vector<io
 std::vector<LoadedScenario> thesis_scenarios();
 
 /// The same scenario restricted to one system (for a single run).
-sim::Scenario only_system(const sim::Scenario& scenario, sim::SuspensionSystem system);
+io::Scenario only_system(const io::Scenario& scenario, sim::SuspensionSystem system);
 
 /// "active" or "passive"; throws pybind11::value_error otherwise.
 sim::SuspensionSystem system_from(const std::string& name);

@@ -207,18 +207,13 @@ PassiveCar passive_car(const physics::QuarterCarParams& car, double elastic_N_m,
   return p;
 }
 
-bool runs(const sim::Scenario& s, sim::SuspensionSystem system) {
-  return std::find(s.systems.begin(), s.systems.end(), system) != s.systems.end();
-}
-
 void warn_low_damping(std::vector<std::string>& warnings, const std::string& car, const char* mode,
                       const VibrationMode& m) {
   if (m.damping_ratio >= kLowDampingRatio) return;
-  warnings.push_back(
-      fmt::format("The {} mode of {} at {:.3g} Hz has a damping ratio of {}, "
-                  "below {:.1f}: it rings.",
-                  mode, car, m.undamped_frequency_Hz, ratio_text(m.damping_ratio),
-                  kLowDampingRatio));
+  warnings.push_back(fmt::format(
+      "The {} mode of {} at {:.3g} Hz has a damping ratio of {}, "
+      "below {:.1f}: it rings.",
+      mode, car, m.undamped_frequency_Hz, ratio_text(m.damping_ratio), kLowDampingRatio));
 }
 
 /// s = +3.73 ± 58.7i 1/s of a pole, or s = +3.73 1/s of a real one.
@@ -242,8 +237,7 @@ void warn_active_modes(std::vector<std::string>& warnings, const ActiveLoopModes
     warnings.push_back(fmt::format(
         "The linearised active loop ({}, {} side) is unstable: a {} {} at {} Hz grows ({}, "
         "doubling in {:.2g} s).",
-        a.controller, to_string(a.side), kind,
-        m->damped_frequency_Hz > 0.0 ? "pole" : "real pole",
+        a.controller, to_string(a.side), kind, m->damped_frequency_Hz > 0.0 ? "pole" : "real pole",
         fmt::format("{:.3g}", m->natural_frequency_Hz), pole_text(*m), doubling_time_s(*m)));
   };
   see(a.body, "body-like");
@@ -256,7 +250,7 @@ void warn_active_modes(std::vector<std::string>& warnings, const ActiveLoopModes
   }
 }
 
-std::vector<std::string> warnings_of(const CarDescription& d, const sim::Scenario& s) {
+std::vector<std::string> warnings_of(const CarDescription& d, const io::Scenario& s) {
   std::vector<std::string> w;
   const StaticPoint& p = d.static_point;
   if (p.pressure_Pa > p.max_pressure_Pa) {
@@ -277,7 +271,7 @@ std::vector<std::string> warnings_of(const CarDescription& d, const sim::Scenari
                     "of {}: at rest it is already outside its working range.",
                     bar(p.pressure_Pa), bar(p.min_pressure_Pa)));
   }
-  if (runs(s, sim::SuspensionSystem::kActive)) {
+  if (s.runs(sim::SuspensionSystem::kActive)) {
     const char* supply = p.reservoir ? "the reservoir's initial pressure" : "the supply pressure";
     if (p.pressure_Pa >= p.supply_pressure_Pa) {
       w.push_back(
@@ -293,7 +287,7 @@ std::vector<std::string> warnings_of(const CarDescription& d, const sim::Scenari
           bar(p.supply_pressure_Pa - p.pressure_Pa)));
     }
   }
-  if (runs(s, sim::SuspensionSystem::kActive) && p.reservoir &&
+  if (s.runs(sim::SuspensionSystem::kActive) && p.reservoir &&
       p.reservoir_cut_in_Pa <= p.pressure_Pa && p.pressure_Pa < p.supply_pressure_Pa) {
     w.push_back(
         fmt::format("The reservoir's compressor starts only at {}, {} below the static "
@@ -400,7 +394,7 @@ QuarterCarModes quarter_car_modes(double sprung_mass_kg, double unsprung_mass_kg
   return out;
 }
 
-CarDescription describe_car(const sim::Scenario& scenario) {
+CarDescription describe_car(const io::Scenario& scenario) {
   const sim::RunSetup setup = scenario.setup_for(sim::SuspensionSystem::kActive);
   const physics::ActivePlant plant(setup.active);
   const physics::ActivePlantParams& params = setup.active;
@@ -448,11 +442,11 @@ CarDescription describe_car(const sim::Scenario& scenario) {
                                (p.pressure_Pa - gas.atmospheric_pressure_Pa) * rest.area_slope_m2_m;
   d.closed_valve =
       passive_car(params.car, params.spring.stiffness_N_m, air_stiffness, params.bump_stops);
-  if (runs(scenario, sim::SuspensionSystem::kPassive)) {
+  if (scenario.runs(sim::SuspensionSystem::kPassive)) {
     d.passive_reference = passive_car(setup.passive.car, setup.passive.spring_stiffness_N_m, 0.0,
                                       setup.passive.bump_stops);
   }
-  if (runs(scenario, sim::SuspensionSystem::kActive)) {
+  if (scenario.runs(sim::SuspensionSystem::kActive)) {
     d.active = active_modes(setup, d.closed_valve.modes, d.static_point);
   }
   d.warnings = warnings_of(d, scenario);

@@ -427,7 +427,7 @@ std::vector<CompareRoad> builtin_roads(const std::string& preset, double iso_dur
 
 CompareRoad file_road(const std::filesystem::path& file,
                       const std::vector<io::Override>& overrides) {
-  const sim::Scenario scenario = io::load_scenario_file(file, overrides);
+  const io::Scenario scenario = io::load_scenario_file(file, overrides);
   return {scenario.name, file.string(), [file, overrides](const auto& extra) {
             std::vector<io::Override> all = overrides;
             all.insert(all.end(), extra.begin(), extra.end());
@@ -533,7 +533,7 @@ std::vector<CompareValue> compare_row_values(const CompareRow& row) {
 }
 
 CompareReport run_compare(const ComparePlan& plan, const ProgressFn& progress) {
-  std::vector<sim::Scenario> scenarios;
+  std::vector<io::Scenario> scenarios;
   for (const CompareCell& c : plan.cells) scenarios.push_back(c.scenario);
   CompareReport report;
   report.runs = run_scenarios(scenarios, progress);
@@ -636,7 +636,7 @@ void write_compare_outputs(io::OutputFolder& folder, CompareReport& report, cons
 void write_compare(CompareReport& report, const ComparePlan& plan,
                    const std::filesystem::path& out_dir, bool figures,
                    const io::Provenance& provenance, const std::vector<std::string>& overrides) {
-  std::vector<sim::Scenario> scenarios;
+  std::vector<io::Scenario> scenarios;
   for (const CompareCell& c : plan.cells) scenarios.push_back(c.scenario);
   OutputOptions output;
   output.out_dir = out_dir;
@@ -679,7 +679,7 @@ double test2_peak(const std::string& preset, const std::string& controller, doub
     overrides.push_back({"valve.max_area_m2", fmt::format("{:.17g}", area_m2)});
     overrides.push_back({"design.valve.max_area_m2", fmt::format("{:.17g}", area_m2)});
   }
-  const sim::Scenario s =
+  const io::Scenario s =
       io::load_scenario_text(thesis_text("test2_bump_5cm.yaml"), "sizing:test2", ".", overrides);
   const auto system = s.systems.front();
   const sim::RunResult r = sim::simulate(s.setup_for(system));

@@ -360,11 +360,11 @@ std::vector<double> study_frequencies(const FrequencySpec& spec) {
   return f;
 }
 
-std::vector<FrequencySystem> frequency_systems(const sim::Scenario& scenario,
-                                               const std::vector<sim::Scenario>& controllers) {
+std::vector<FrequencySystem> frequency_systems(const io::Scenario& scenario,
+                                               const std::vector<io::Scenario>& controllers) {
   std::vector<FrequencySystem> systems;
   systems.push_back({"passive", scenario.setup_for(sim::SuspensionSystem::kPassive)});
-  for (const sim::Scenario& s : controllers) {
+  for (const io::Scenario& s : controllers) {
     systems.push_back(
         {control::to_string(s.setup.controller.type), s.setup_for(sim::SuspensionSystem::kActive)});
   }
@@ -449,7 +449,7 @@ std::vector<FrequencySystem> frequency_plan(const FrequencyOptions& options) {
   validate_frequency_spec(options.spec);
   std::vector<io::Override> sets;
   for (const auto& o : options.overrides) sets.push_back(io::parse_override(o));
-  const sim::Scenario scenario = io::load_scenario_file(options.scenario_file, sets);
+  const io::Scenario scenario = io::load_scenario_file(options.scenario_file, sets);
   const std::vector<std::string>& known = control::controller_type_names();
   std::vector<std::string> names;
   for (const std::string& c : options.controllers) {
@@ -466,7 +466,7 @@ std::vector<FrequencySystem> frequency_plan(const FrequencyOptions& options) {
     }
     names.push_back(c);
   }
-  std::vector<sim::Scenario> controllers;
+  std::vector<io::Scenario> controllers;
   if (options.controllers.empty()) {
     controllers.push_back(scenario);
   }

@@ -22,7 +22,7 @@ RunReport run_thesis_tests(const ProgressFn& progress) {
 
 RunReport reproduce(const ReproduceOptions& options, const ProgressFn& progress,
                     const io::Provenance& provenance) {
-  const std::vector<sim::Scenario> tests = thesis_tests();
+  const std::vector<io::Scenario> tests = thesis_tests();
   RunReport report = run_scenarios(tests, progress);
   OutputOptions output;
   output.out_dir = options.out_dir;

@@ -13,7 +13,7 @@
 
 namespace airsusp::experiments {
 
-std::vector<std::string> default_robustness_cases(const sim::Scenario& nominal) {
+std::vector<std::string> default_robustness_cases(const io::Scenario& nominal) {
   // Relative to the scenario's own car: the body at 200/290 and 450/290 of its mass (200 and
   // 450 kg for the thesis' 290 kg), the valve at 0.7 and 1.5 times its area.
   const double mass = nominal.setup.active.car.sprung_mass_kg;

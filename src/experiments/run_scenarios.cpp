@@ -21,7 +21,7 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-metrics::MetricsContext metrics_context(const sim::Scenario& s) {
+metrics::MetricsContext metrics_context(const io::Scenario& s) {
   metrics::MetricsContext c;
   const auto& car = s.setup.active.car;
   c.static_wheel_load_N = (car.sprung_mass_kg + car.unsprung_mass_kg) * car.gravity_m_s2;
@@ -46,7 +46,7 @@ std::filesystem::path default_run_folder(const std::vector<std::string>& scenari
   return std::filesystem::path("runs") / name;
 }
 
-std::string run_controller_name(const sim::Scenario& scenario, sim::SuspensionSystem system) {
+std::string run_controller_name(const io::Scenario& scenario, sim::SuspensionSystem system) {
   if (system == sim::SuspensionSystem::kPassive) return "passive";
   return control::to_string(scenario.setup.controller.type);
 }
@@ -68,18 +68,17 @@ std::vector<std::string> run_csv_comments(const ScenarioRun& run, const io::Summ
   return lines;
 }
 
-RunReport run_scenarios(const std::vector<sim::Scenario>& scenarios, const ProgressFn& progress) {
+RunReport run_scenarios(const std::vector<io::Scenario>& scenarios, const ProgressFn& progress) {
   RunReport report;
   const auto start = std::chrono::steady_clock::now();
   double total = 0.0;
   for (const auto& s : scenarios)
     total += s.setup.duration_s * static_cast<double>(s.systems.size());
   double done = 0.0;
-  for (const sim::Scenario& scenario : scenarios) {
+  for (const io::Scenario& scenario : scenarios) {
     // Passive first, as in the thesis' tables.
     for (const auto system : {sim::SuspensionSystem::kPassive, sim::SuspensionSystem::kActive}) {
-      if (std::find(scenario.systems.begin(), scenario.systems.end(), system) ==
-          scenario.systems.end()) {
+      if (!scenario.runs(system)) {
         continue;
       }
       ScenarioRun run;
@@ -110,7 +109,7 @@ RunReport run_scenarios(const std::vector<sim::Scenario>& scenarios, const Progr
   return report;
 }
 
-void write_outputs(RunReport& report, const std::vector<sim::Scenario>& scenarios,
+void write_outputs(RunReport& report, const std::vector<io::Scenario>& scenarios,
                    const OutputOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   for (io::SummaryEntry& entry : report.summary) entry.overrides = options.overrides;
@@ -130,7 +129,7 @@ void write_outputs(RunReport& report, const std::vector<sim::Scenario>& scenario
   io::write_file_atomically(folder.file("summary.md"),
                             io::summary_markdown(report.summary, &options.provenance));
   // Every scenario as it ran, every key: scenario.resolved.yaml, or one per scenario.
-  for (const sim::Scenario& scenario : scenarios) {
+  for (const io::Scenario& scenario : scenarios) {
     const std::string name =
         scenarios.size() == 1 ? "scenario.resolved.yaml" : scenario.name + ".resolved.yaml";
     io::write_resolved_scenario(folder.file(name), scenario,
@@ -140,7 +139,7 @@ void write_outputs(RunReport& report, const std::vector<sim::Scenario>& scenario
   std::vector<io::Figure> figures;
   if (options.figures) {
     figures = options.extra_figures;
-    for (const sim::Scenario& scenario : scenarios) {
+    for (const io::Scenario& scenario : scenarios) {
       if (!scenario.figures) continue;
       std::vector<io::RunCsv> csvs;
       for (const ScenarioRun& run : report.runs) {

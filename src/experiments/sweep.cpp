@@ -482,7 +482,7 @@ std::vector<std::pair<io::Override, std::string>> labelled_overrides(const Sweep
   return out;
 }
 
-sim::Scenario load_with(const SweepPlan& plan,
+io::Scenario load_with(const SweepPlan& plan,
                         const std::vector<std::pair<io::Override, std::string>>& labelled,
                         const std::string& context) {
   std::vector<io::Override> overrides = plan.overrides;
@@ -684,7 +684,7 @@ std::vector<io::Override> run_overrides(const SweepPlan& plan, std::uint64_t run
   return out;
 }
 
-sim::Scenario run_scenario(const SweepPlan& plan, std::uint64_t run) {
+io::Scenario run_scenario(const SweepPlan& plan, std::uint64_t run) {
   if (run >= plan.run_count) {
     throw SweepError(fmt::format("run {}: the sweep has runs 0 to {}", run, plan.run_count - 1));
   }
@@ -810,7 +810,7 @@ std::vector<std::string> sweep_columns(const SweepPlan& plan) {
 }
 
 std::vector<SweepRow> run_rows(const SweepPlan& plan, std::uint64_t run) {
-  const sim::Scenario scenario = run_scenario(plan, run);
+  const io::Scenario scenario = run_scenario(plan, run);
   const auto idx = grid_indices(plan, run);
   std::vector<SweepValue> inputs;
   for (std::size_t i = 0; i < plan.axes.size(); ++i) {
@@ -821,8 +821,7 @@ std::vector<SweepRow> run_rows(const SweepPlan& plan, std::uint64_t run) {
   }
   std::vector<SweepRow> rows;
   for (const auto system : {sim::SuspensionSystem::kPassive, sim::SuspensionSystem::kActive}) {
-    if (std::find(scenario.systems.begin(), scenario.systems.end(), system) ==
-        scenario.systems.end()) {
+    if (!scenario.runs(system)) {
       continue;
     }
     const sim::RunSetup setup = scenario.setup_for(system);

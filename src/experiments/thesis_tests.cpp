@@ -4,8 +4,8 @@
 
 namespace airsusp::experiments {
 
-std::vector<sim::Scenario> thesis_tests() {
-  std::vector<sim::Scenario> tests;
+std::vector<io::Scenario> thesis_tests() {
+  std::vector<io::Scenario> tests;
   for (const ScenarioText& file : thesis_scenario_texts()) {
     tests.push_back(io::load_scenario_text(file.text, std::string("scenarios/") + file.file_name));
   }

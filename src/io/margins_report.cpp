@@ -98,7 +98,7 @@ std::string db_text(const std::optional<double>& db, const std::optional<double>
 
 }  // namespace
 
-ordered_json margins_json(const sim::Scenario& scenario, const analysis::MarginsReport& r) {
+ordered_json margins_json(const Scenario& scenario, const analysis::MarginsReport& r) {
   const control::DesignModel design = sim::design_model_of(scenario.setup);
   ordered_json j;
   j["scenario"] = scenario.name;
@@ -130,7 +130,7 @@ ordered_json margins_json(const sim::Scenario& scenario, const analysis::Margins
   return j;
 }
 
-std::vector<std::string> margins_notes(const sim::Scenario& scenario) {
+std::vector<std::string> margins_notes(const Scenario& scenario) {
   const sim::RunSetup& s = scenario.setup;
   std::vector<std::string> notes;
   if (s.valve_drive.dead_band_V > 0.0) {
@@ -153,7 +153,7 @@ std::vector<std::string> margins_notes(const sim::Scenario& scenario) {
   return notes;
 }
 
-std::string margins_text(const sim::Scenario& scenario, const analysis::MarginsReport& r) {
+std::string margins_text(const Scenario& scenario, const analysis::MarginsReport& r) {
   const sim::RunSetup& s = scenario.setup;
   const control::DesignModel design = sim::design_model_of(s);
   std::string out;

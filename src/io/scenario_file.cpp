@@ -398,7 +398,6 @@ std::vector<Field<ForceSpec>> force_fields(const std::string& type) {
 // The schema of a scenario.
 
 using sim::RunStatus;
-using sim::Scenario;
 using sim::SuspensionSystem;
 
 const std::vector<std::string>& statuses() {
@@ -1413,7 +1412,7 @@ std::string involving(const Reader& reader, const std::string& blamed_key,
 /// The static equilibrium the run starts from: the air spring carries the body at its
 /// static height, P0 = Patm + Mb g / A(0), within the spring's working range and below the
 /// supply that fills it (when the active system runs); the static wheel load is finite.
-void check_static_equilibrium(const Reader& reader, const sim::Scenario& s, bool active_runs) {
+void check_static_equilibrium(const Reader& reader, const Scenario& s, bool active_runs) {
   const auto& a = s.setup.active;
   const auto& car = a.car;
   const double patm = a.gas.atmospheric_pressure_Pa;
@@ -1496,7 +1495,7 @@ void check_static_equilibrium(const Reader& reader, const sim::Scenario& s, bool
 }
 
 /// The traces a run holds: duration x output rate rows of every system, 8 bytes a value.
-void check_trace_memory(const Reader& reader, const sim::Scenario& s) {
+void check_trace_memory(const Reader& reader, const Scenario& s) {
   constexpr double kColumns = 23.0;  // the widest row (active, with a reservoir)
   const double rows = s.setup.duration_s * s.setup.sample_rate_Hz + 1.0;
   if (s.setup.duration_s * s.setup.sample_rate_Hz < 1.0) {
@@ -2301,7 +2300,7 @@ Override parse_override(const std::string& text) {
   return {text.substr(0, eq), text.substr(eq + 1)};
 }
 
-sim::Scenario load_scenario_text(const std::string& yaml, const std::string& origin,
+Scenario load_scenario_text(const std::string& yaml, const std::string& origin,
                                  const std::filesystem::path& base_dir,
                                  const std::vector<Override>& overrides) {
   require_utf8(yaml, origin, true);
@@ -2332,7 +2331,7 @@ sim::Scenario load_scenario_text(const std::string& yaml, const std::string& ori
   return read_scenario(root, YAML::Load(yaml), origin, base_dir, overrides);
 }
 
-sim::Scenario load_scenario_file(const std::filesystem::path& path,
+Scenario load_scenario_file(const std::filesystem::path& path,
                                  const std::vector<Override>& overrides) {
   const std::string text = read_scenario_bytes(path);
   // Only blanks and comments: nothing a scenario could start from.

@@ -27,7 +27,7 @@
 #include "airsusp/io/run_figures.hpp"
 #include "airsusp/io/summary.hpp"
 #include "airsusp/metrics/run_metrics.hpp"
-#include "airsusp/sim/scenario.hpp"
+#include "airsusp/io/scenario.hpp"
 #include "airsusp/sim/simulation.hpp"
 
 namespace airsusp {

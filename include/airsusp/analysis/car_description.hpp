@@ -33,7 +33,7 @@
 #include <vector>
 
 #include "airsusp/analysis/linear_loop.hpp"
-#include "airsusp/sim/scenario.hpp"
+#include "airsusp/io/scenario.hpp"
 
 namespace airsusp::analysis {
 
@@ -148,6 +148,6 @@ inline constexpr double kRoadStrokeWarningFraction = 2.0 / 3.0;
 /// Describes the car of a validated scenario. Cheap: no simulation; the active loop is
 /// linearised as `airsusp margins` does. Never throws on a loop that cannot be linearised
 /// (active.reason says why).
-CarDescription describe_car(const sim::Scenario& scenario);
+CarDescription describe_car(const io::Scenario& scenario);
 
 }  // namespace airsusp::analysis

@@ -37,7 +37,7 @@ struct CompareOptions {
 
 /// A road's scenario loaded again with `extra` overrides after its own (a cell's system and
 /// controller); throws io::ScenarioError with the loader's message.
-using RoadLoader = std::function<sim::Scenario(const std::vector<io::Override>& extra)>;
+using RoadLoader = std::function<io::Scenario(const std::vector<io::Override>& extra)>;
 
 /// One road of the comparison.
 struct CompareRoad {
@@ -62,7 +62,7 @@ std::vector<CompareRoad> comparison_roads(const CompareOptions& options);
 struct CompareCell {
   std::string road;
   std::string controller;  ///< "passive" or a controller type
-  sim::Scenario scenario;  ///< named "<road>__<controller>", running that one system
+  io::Scenario scenario;  ///< named "<road>__<controller>", running that one system
 };
 
 struct ComparePlan {

@@ -27,7 +27,7 @@
 
 #include "airsusp/analysis/frequency_response.hpp"
 #include "airsusp/io/provenance.hpp"
-#include "airsusp/sim/scenario.hpp"
+#include "airsusp/io/scenario.hpp"
 
 namespace airsusp::experiments {
 
@@ -87,8 +87,8 @@ struct FrequencySystem {
 
 /// The passive car of `scenario`, then the active set-up of each controller scenario (the
 /// scenario loaded with controller.type set, its controller designed from its design model).
-std::vector<FrequencySystem> frequency_systems(const sim::Scenario& scenario,
-                                               const std::vector<sim::Scenario>& controllers);
+std::vector<FrequencySystem> frequency_systems(const io::Scenario& scenario,
+                                               const std::vector<io::Scenario>& controllers);
 
 /// One curve: a system by one method, a value per study frequency (NaN where none).
 struct FrequencyCurve {

@@ -24,7 +24,7 @@ namespace airsusp::experiments {
 /// 0.5; the body at 200/290 and 450/290 of the scenario's mass (200 and 450 kg for the
 /// thesis' 290 kg, named by their masses); delay 1, spool 45 Hz and the heavy body together;
 /// sensor noise (0.5 mm, 5 mm/s, 5 mbar); a valve of 0.7 and 1.5 times the scenario's area.
-std::vector<std::string> default_robustness_cases(const sim::Scenario& nominal);
+std::vector<std::string> default_robustness_cases(const io::Scenario& nominal);
 
 /// The controllers a robustness study compares by default: the sampled laws designed for
 /// a real valve.

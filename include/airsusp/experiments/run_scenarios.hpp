@@ -11,7 +11,7 @@
 #include "airsusp/io/output_folder.hpp"
 #include "airsusp/io/provenance.hpp"
 #include "airsusp/io/summary.hpp"
-#include "airsusp/sim/scenario.hpp"
+#include "airsusp/io/scenario.hpp"
 
 namespace airsusp::experiments {
 
@@ -34,7 +34,7 @@ struct RunReport {
 using ProgressFn = std::function<void(double fraction)>;
 
 /// Runs every system of every scenario, in order. Writes nothing.
-RunReport run_scenarios(const std::vector<sim::Scenario>& scenarios,
+RunReport run_scenarios(const std::vector<io::Scenario>& scenarios,
                         const ProgressFn& progress = {});
 
 struct OutputOptions {
@@ -54,7 +54,7 @@ struct OutputOptions {
 /// (io::OutputFolder: what an earlier command wrote there and this one does not is
 /// removed). Sets each summary entry's overrides and the report's markdown. Every file is
 /// written whole or not at all. Throws std::runtime_error when a file cannot be written.
-void write_outputs(RunReport& report, const std::vector<sim::Scenario>& scenarios,
+void write_outputs(RunReport& report, const std::vector<io::Scenario>& scenarios,
                    const OutputOptions& options);
 
 /// File name of a run's CSV: "<scenario>_<system>.csv".
@@ -66,7 +66,7 @@ std::filesystem::path default_run_folder(const std::vector<std::string>& scenari
 
 /// The controller a run of `system` uses: controller.type for the active system,
 /// "passive" for the passive one.
-std::string run_controller_name(const sim::Scenario& scenario, sim::SuspensionSystem system);
+std::string run_controller_name(const io::Scenario& scenario, sim::SuspensionSystem system);
 
 /// The comment lines at the top of a run's CSV, without their "# ": "airsusp <version>",
 /// "command: ..." (when there is one), "scenario: <name>; preset: ...; controller: ...;

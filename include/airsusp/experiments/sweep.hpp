@@ -156,7 +156,7 @@ double normal_quantile(double p);
 
 /// The scenario of one run, loaded with the plan's and the run's overrides. Throws
 /// SweepError naming the run and its inputs when that combination is not a valid scenario.
-sim::Scenario run_scenario(const SweepPlan& plan, std::uint64_t run);
+io::Scenario run_scenario(const SweepPlan& plan, std::uint64_t run);
 
 /// One cell of a table: empty (null), a number or a text.
 using SweepValue = std::variant<std::monostate, double, std::string>;

@@ -4,7 +4,7 @@
 
 #include <vector>
 
-#include "airsusp/sim/scenario.hpp"
+#include "airsusp/io/scenario.hpp"
 
 namespace airsusp::experiments {
 
@@ -19,10 +19,10 @@ const std::vector<ScenarioText>& thesis_scenario_texts();
 
 /// Tests 1, 2, 3a (A = 0.0075 m², A = 0.021 m², A = 0.021 m² with V0 scaled) and 3b, read
 /// from the built-in scenario files.
-std::vector<sim::Scenario> thesis_tests();
+std::vector<io::Scenario> thesis_tests();
 
 /// The set-up of one test for one system.
-inline sim::RunSetup setup_for(const sim::Scenario& test, sim::SuspensionSystem system) {
+inline sim::RunSetup setup_for(const io::Scenario& test, sim::SuspensionSystem system) {
   return test.setup_for(system);
 }
 

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "airsusp/analysis/margins.hpp"
-#include "airsusp/sim/scenario.hpp"
+#include "airsusp/io/scenario.hpp"
 
 namespace airsusp::io {
 
@@ -16,15 +16,15 @@ namespace airsusp::io {
 /// design's body mass, the ECU, "worst" and per side ("charging", "venting") the margins
 /// and poles, and under "loops" each side's linearised blocks (matrices as lists of rows;
 /// open_a/b/c the loop without its delay: L(z) = −h (zI − F)⁻¹ g z^{−d}).
-nlohmann::ordered_json margins_json(const sim::Scenario& scenario,
+nlohmann::ordered_json margins_json(const Scenario& scenario,
                                     const analysis::MarginsReport& report);
 
 /// What the linearisation leaves out for this scenario, one sentence each (a dead band,
 /// sensor noise, a design rate other than the ECU's).
-std::vector<std::string> margins_notes(const sim::Scenario& scenario);
+std::vector<std::string> margins_notes(const Scenario& scenario);
 
 /// The report as text: what was linearised, the margins of both sides and of the worse,
 /// and the closed-loop poles of the worse side.
-std::string margins_text(const sim::Scenario& scenario, const analysis::MarginsReport& report);
+std::string margins_text(const Scenario& scenario, const analysis::MarginsReport& report);
 
 }  // namespace airsusp::io

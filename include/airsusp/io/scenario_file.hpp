@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "airsusp/sim/scenario.hpp"
+#include "airsusp/io/scenario.hpp"
 
 namespace airsusp::io {
 
@@ -30,13 +30,13 @@ Override parse_override(const std::string& text);
 
 /// Reads, overrides and validates a scenario file. Relative paths in it (road profiles,
 /// force tables) are relative to the file's folder.
-sim::Scenario load_scenario_file(const std::filesystem::path& path,
-                                 const std::vector<Override>& overrides = {});
+Scenario load_scenario_file(const std::filesystem::path& path,
+                            const std::vector<Override>& overrides = {});
 
 /// The same for YAML text; `origin` names it in messages, `base_dir` resolves paths.
-sim::Scenario load_scenario_text(const std::string& yaml, const std::string& origin,
-                                 const std::filesystem::path& base_dir = ".",
-                                 const std::vector<Override>& overrides = {});
+Scenario load_scenario_text(const std::string& yaml, const std::string& origin,
+                            const std::filesystem::path& base_dir = ".",
+                            const std::vector<Override>& overrides = {});
 
 /// A complete scenario with every key, its default, unit and accepted range as comments.
 /// Run as it is, it is test 2 of the thesis (the 5 cm bump), active and passive; with
@@ -48,11 +48,11 @@ std::string default_scenario_yaml(const std::string& preset = "thesis");
 /// the road's and the forces' keys of their types, file names absolute, and the design
 /// section's keys that differ from the plant's. Loaded again, it is the same scenario
 /// (same outputs, same design fingerprint); `header` lines are written first as comments.
-std::string resolved_scenario_yaml(const sim::Scenario& scenario,
+std::string resolved_scenario_yaml(const Scenario& scenario,
                                    const std::vector<std::string>& header = {});
 
 /// Writes resolved_scenario_yaml(...) to `file` atomically. Throws std::runtime_error.
-void write_resolved_scenario(const std::filesystem::path& file, const sim::Scenario& scenario,
+void write_resolved_scenario(const std::filesystem::path& file, const Scenario& scenario,
                              const std::vector<std::string>& header = {});
 
 /// Every key path the loader accepts (road and force keys per type as "road.<type>.key").

@@ -1,13 +1,15 @@
 #pragma once
-/// A scenario: one vehicle, road and controller set-up, run for one or both systems.
+/// A scenario: one vehicle, road and controller set-up, run for one or both systems, with
+/// what its file said (name, description, source, the keys the plant is built from).
 
+#include <algorithm>
 #include <map>
 #include <string>
 #include <vector>
 
 #include "airsusp/sim/simulation.hpp"
 
-namespace airsusp::sim {
+namespace airsusp::io {
 
 struct Scenario {
   std::string preset = "thesis";  ///< "thesis" or "realistic": the defaults the file starts from
@@ -15,11 +17,13 @@ struct Scenario {
   std::string description;        ///< one line for tables
   bool description_given = true;  ///< false: said of the road by the loader (none in the file)
   std::string source;             ///< the file (or "<text>") it was read from
-  std::vector<SuspensionSystem> systems{SuspensionSystem::kActive, SuspensionSystem::kPassive};
+  std::vector<sim::SuspensionSystem> systems{sim::SuspensionSystem::kActive,
+                                             sim::SuspensionSystem::kPassive};
   /// The end each run is expected to reach; a diagnosed limit can be expected.
-  std::map<SuspensionSystem, RunStatus> expected{{SuspensionSystem::kActive, RunStatus::kOk},
-                                                 {SuspensionSystem::kPassive, RunStatus::kOk}};
-  RunSetup setup;                     ///< `system` is set per run
+  std::map<sim::SuspensionSystem, sim::RunStatus> expected{
+      {sim::SuspensionSystem::kActive, sim::RunStatus::kOk},
+      {sim::SuspensionSystem::kPassive, sim::RunStatus::kOk}};
+  sim::RunSetup setup;                ///< `system` is set per run
   double stroke_extension_m = 0.1;    ///< available stroke in extension, for metrics
   double stroke_compression_m = 0.1;  ///< available stroke in compression, for metrics
   bool figures = true;                ///< draw per-run figures
@@ -43,16 +47,25 @@ struct Scenario {
   std::string resolved_design_yaml;
   std::string base_dir;  ///< absolute folder the file's relative paths are relative to
 
-  RunSetup setup_for(SuspensionSystem system) const {
-    RunSetup s = setup;
+  sim::RunSetup setup_for(sim::SuspensionSystem system) const {
+    sim::RunSetup s = setup;
     s.system = system;
     s.name = name;
     return s;
   }
-  RunStatus expected_status(SuspensionSystem system) const {
+  /// Whether `system` is among the systems this scenario runs.
+  bool runs(sim::SuspensionSystem system) const {
+    return std::find(systems.begin(), systems.end(), system) != systems.end();
+  }
+  sim::RunStatus expected_status(sim::SuspensionSystem system) const {
     const auto it = expected.find(system);
-    return it == expected.end() ? RunStatus::kOk : it->second;
+    return it == expected.end() ? sim::RunStatus::kOk : it->second;
   }
 };
 
+}  // namespace airsusp::io
+
+namespace airsusp::sim {
+/// The scenario under its former name, for the command line's and the tests' code.
+using Scenario = io::Scenario;
 }  // namespace airsusp::sim
