@@ -58,6 +58,7 @@ add_library(airsusp_core
   io/spectrum_figures.cpp
   io/compare_figures.cpp
   io/report_html.cpp
+  io/number_text.cpp
   io/scenario_file.cpp
   io/margins_report.cpp
   io/car_report.cpp

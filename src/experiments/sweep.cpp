@@ -27,10 +27,13 @@
 #include "airsusp/io/atomic_file.hpp"
 #include "airsusp/io/figures.hpp"
 #include "airsusp/io/fingerprint.hpp"
+#include "airsusp/io/number_text.hpp"
 #include "airsusp/metrics/run_metrics.hpp"
 #include "airsusp/sim/simulation.hpp"
 
 namespace airsusp::experiments {
+
+using io::number_text;
 
 namespace {
 
@@ -61,25 +64,12 @@ std::vector<std::string> split(const std::string& s, char separator) {
   return parts;
 }
 
-/// A plain finite decimal number, the whole text (as the scenario loader reads numbers).
-std::optional<double> parse_number(const std::string& s) {
-  if (s.empty() || s.find_first_of("xXnNiI") != std::string::npos) return std::nullopt;
-  char* end = nullptr;
-  errno = 0;
-  const double v = std::strtod(s.c_str(), &end);
-  if (end != s.c_str() + s.size() || !std::isfinite(v)) return std::nullopt;
-  return v;
-}
-
 std::optional<std::uint64_t> parse_count(const std::string& s) {
   if (s.empty() || s.find_first_not_of("0123456789") != std::string::npos || s.size() > 18) {
     return std::nullopt;
   }
   return std::stoull(s);
 }
-
-/// Shortest text that reads back as the same double.
-std::string number_text(double v) { return fmt::format("{}", v); }
 
 std::string value_text(const std::variant<double, std::string>& v) {
   return std::holds_alternative<double>(v) ? number_text(std::get<double>(v))
@@ -251,7 +241,7 @@ SweepAxis parse_vary(const std::string& text) {
   const std::string values = trim(text.substr(eq + 1));
   if (values.empty()) throw fail("no values after '='");
   auto add = [&](const std::string& item) {
-    if (const auto v = parse_number(item)) {
+    if (const auto v = io::parse_number(item, io::Infinity::kRejected)) {
       axis.values.emplace_back(*v);
     } else {
       axis.values.emplace_back(item);
@@ -270,8 +260,8 @@ SweepAxis parse_vary(const std::string& text) {
     throw fail(fmt::format("a range needs START:STOP:N, not {} part{}", parts.size(),
                            parts.size() == 1 ? "" : "s"));
   }
-  const auto start = parse_number(trim(parts[0]));
-  const auto stop = parse_number(trim(parts[1]));
+  const auto start = io::parse_number(trim(parts[0]), io::Infinity::kRejected);
+  const auto stop = io::parse_number(trim(parts[1]), io::Infinity::kRejected);
   const auto n = parse_count(trim(parts[2]));
   if (!start) throw fail(fmt::format("START '{}' is not a number", trim(parts[0])));
   if (!stop) throw fail(fmt::format("STOP '{}' is not a number", trim(parts[1])));
@@ -379,8 +369,8 @@ SweepDistribution parse_distribution(const std::string& text) {
   if (args.size() != 2) {
     throw fail(fmt::format("{} takes 2 numbers, not {}", name, args.size()));
   }
-  const auto a = parse_number(trim(args[0]));
-  const auto b = parse_number(trim(args[1]));
+  const auto a = io::parse_number(trim(args[0]), io::Infinity::kRejected);
+  const auto b = io::parse_number(trim(args[1]), io::Infinity::kRejected);
   if (!a) throw fail(fmt::format("'{}' is not a number", trim(args[0])));
   if (!b) throw fail(fmt::format("'{}' is not a number", trim(args[1])));
   d.a = *a;
@@ -1072,7 +1062,7 @@ std::optional<std::vector<std::string>> split_csv(const std::string& line) {
 
 SweepValue parse_cell(const std::string& text) {
   if (text.empty()) return std::monostate{};
-  if (const auto v = parse_number(text)) return *v;
+  if (const auto v = io::parse_number(text, io::Infinity::kRejected)) return *v;
   return text;
 }
 
@@ -1589,7 +1579,7 @@ SweepReport write_sweep_report(const std::filesystem::path& out_dir, bool figure
     r.system = f[1];
     for (std::size_t i = 0; i < inputs.size(); ++i) {
       r.inputs += (i ? ", " : "") + inputs[i] + "=" + f[2 + i];
-      const auto v = parse_number(f[2 + i]);
+      const auto v = io::parse_number(f[2 + i], io::Infinity::kRejected);
       if (v) {
         lowest[i] = std::min(lowest[i], *v);
         highest[i] = std::max(highest[i], *v);
@@ -1599,9 +1589,9 @@ SweepReport write_sweep_report(const std::filesystem::path& out_dir, bool figure
       }
     }
     if (status != "ok") continue;
-    r.peak = parse_number(f[peak_col]).value_or(std::nan(""));
-    r.a_w = parse_number(f[a_w_col]).value_or(std::nan(""));
-    r.travel = parse_number(f[travel_col]).value_or(std::nan(""));
+    r.peak = io::parse_number(f[peak_col], io::Infinity::kRejected).value_or(std::nan(""));
+    r.a_w = io::parse_number(f[a_w_col], io::Infinity::kRejected).value_or(std::nan(""));
+    r.travel = io::parse_number(f[travel_col], io::Infinity::kRejected).value_or(std::nan(""));
     if (!best_peak || r.peak < best_peak->peak) best_peak = r;
     if (std::isfinite(r.a_w) && (!best_a_w || r.a_w < best_a_w->a_w)) best_a_w = r;
     if (!best_travel || r.travel < best_travel->travel) best_travel = r;

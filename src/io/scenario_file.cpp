@@ -26,6 +26,7 @@
 
 #include "airsusp/io/atomic_file.hpp"
 #include "airsusp/io/fingerprint.hpp"
+#include "airsusp/io/number_text.hpp"
 #include "airsusp/io/profile_csv.hpp"
 #include "airsusp/physics/iso8608.hpp"
 #include "airsusp/physics/road_profiles.hpp"
@@ -57,11 +58,6 @@ Range non_negative() { return {0.0, kInf, false, true}; }
 Range closed(double lo, double hi) { return {lo, hi, false, false}; }
 Range open_closed(double lo, double hi) { return {lo, hi, true, false}; }
 Range open(double lo, double hi) { return {lo, hi, true, true}; }
-
-std::string number_text(double v) {
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  return fmt::format("{}", v);
-}
 
 std::string range_text(const Range& r, const std::string& unit) {
   if (std::isinf(r.lo) && std::isinf(r.hi))
@@ -889,18 +885,6 @@ std::string scalar_text(const YAML::Node& node) {
   return node.IsScalar() ? node.Scalar() : std::string("a ") + (node.IsMap() ? "mapping" : "list");
 }
 
-/// Strict number parsing: the whole scalar must be a finite decimal number.
-std::optional<double> parse_number(const std::string& s) {
-  if (s.empty()) return std::nullopt;
-  if (s == "inf" || s == ".inf" || s == "+inf" || s == "+.inf") return kInf;
-  char* end = nullptr;
-  const double v = std::strtod(s.c_str(), &end);
-  if (end != s.c_str() + s.size() || !std::isfinite(v)) return std::nullopt;
-  // strtod takes hexadecimal and "nan"/"infinity" forms; a scenario has plain decimals.
-  if (s.find_first_of("xXnN") != std::string::npos) return std::nullopt;
-  return v;
-}
-
 std::optional<bool> parse_bool(const std::string& s) {
   if (s == "true" || s == "True" || s == "TRUE" || s == "yes" || s == "on") return true;
   if (s == "false" || s == "False" || s == "FALSE" || s == "no" || s == "off") return false;
@@ -919,7 +903,7 @@ void read_field(Reader& reader, const Field<T>& field, const YAML::Node& node,
     case Kind::kNumber:
     case Kind::kInteger: {
       const std::string accepted = range_text(field.range, field.unit);
-      const auto v = parse_number(value);
+      const auto v = parse_number(value, Infinity::kAccepted);
       if (!v) {
         reader.fail(path, node,
                     fmt::format("value '{}' is not a number; accepted {}", value, accepted));
