@@ -60,6 +60,18 @@ add_library(airsusp_core
   io/report_html.cpp
   io/number_text.cpp
   io/scenario_file.cpp
+  io/scenario/body_force.cpp
+  io/scenario/consistency.cpp
+  io/scenario/design.cpp
+  io/scenario/overrides.cpp
+  io/scenario/preset.cpp
+  io/scenario/reader.cpp
+  io/scenario/road.cpp
+  io/scenario/schema.cpp
+  io/scenario/suggestions.cpp
+  io/scenario/text_checks.cpp
+  io/scenario/tree_reader.cpp
+  io/scenario/writer.cpp
   io/margins_report.cpp
   io/car_report.cpp
   experiments/run_scenarios.cpp
