@@ -2,19 +2,9 @@
 
 #include <fmt/format.h>
 
+#include "airsusp/io/csv_columns.hpp"
+
 namespace airsusp::experiments {
-
-namespace {
-
-int column_of(sim::SuspensionSystem system, const std::string& name) {
-  const auto names = sim::trace_columns(system);
-  for (std::size_t i = 0; i < names.size(); ++i) {
-    if (names[i] == name) return static_cast<int>(i) + 1;
-  }
-  return 0;
-}
-
-}  // namespace
 
 RunReport run_thesis_tests(const ProgressFn& progress) {
   return run_scenarios(thesis_tests(), progress);
@@ -44,7 +34,7 @@ std::vector<io::Figure> thesis_figures(const std::filesystem::path& out_dir) {
     s.label = std::move(label);
     s.csv = out_dir / run_csv_name(test, system);
     s.x_column = 1;
-    s.y_column = column_of(system, column);
+    s.y_column = io::column_of(system, column);
     s.scale = scale;
     s.dashed = dashed;
     return s;

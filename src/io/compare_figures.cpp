@@ -1,18 +1,14 @@
 #include "airsusp/io/compare_figures.hpp"
 
-#include <stdexcept>
+#include <fmt/format.h>
+
+#include <optional>
+
+#include "airsusp/io/csv_columns.hpp"
 
 namespace airsusp::io {
 
 namespace {
-
-/// 1-based column of `name` among `columns` (gnuplot counts from 1); 0 when absent.
-int column_of(const std::vector<std::string>& columns, const std::string& name) {
-  for (std::size_t i = 0; i < columns.size(); ++i) {
-    if (columns[i] == name) return static_cast<int>(i) + 1;
-  }
-  return 0;
-}
 
 /// One quantity of the traces: where it is in the CSV and how it is shown.
 struct Quantity {
@@ -42,18 +38,17 @@ std::vector<Figure> compare_trace_figures(const std::string& road,
     f.x_label = "time [s]";
     f.y_label = q.y_label;
     for (const CompareTrace& run : runs) {
-      const int t = column_of(run.columns, "t_s");
-      const int y = column_of(run.columns, q.column);
-      if (t == 0 || (y == 0 && q.every_run)) {
-        throw std::logic_error("compare_trace_figures: no column t_s or " + std::string(q.column) +
-                               " in the trace of " + run.label);
-      }
-      if (y == 0) continue;
+      const std::string trace = fmt::format("the trace of {}", run.label);
+      const int t = column_of(run.columns, "t_s", trace);
+      // A column of the active system alone is left out of a passive run's figure.
+      const std::optional<int> y = q.every_run ? column_of(run.columns, q.column, trace)
+                                               : find_column(run.columns, q.column);
+      if (!y) continue;
       Series s;
       s.label = run.label;
       s.csv = run.csv;
       s.x_column = t;
-      s.y_column = y;
+      s.y_column = *y;
       f.series.push_back(s);
     }
     if (!f.series.empty()) figures.push_back(std::move(f));

@@ -2,8 +2,7 @@
 
 #include <fmt/format.h>
 
-#include <stdexcept>
-
+#include "airsusp/io/csv_columns.hpp"
 #include "airsusp/io/spectrum_figures.hpp"
 
 namespace airsusp::io {
@@ -11,16 +10,6 @@ namespace airsusp::io {
 namespace {
 
 constexpr double kBarPerPa = 1.0e-5;
-
-/// 1-based column of `name` in the CSV of a run of `system` (gnuplot counts from 1).
-int column_of(sim::SuspensionSystem system, const std::string& name) {
-  const std::vector<std::string> names = sim::trace_columns(system);
-  for (std::size_t i = 0; i < names.size(); ++i) {
-    if (names[i] == name) return static_cast<int>(i) + 1;
-  }
-  throw std::logic_error("scenario_figures: no column " + name + " in the trace of a " +
-                         sim::to_string(system) + " run");
-}
 
 Series series_of(const RunCsv& run, const std::string& column, double scale) {
   Series s;
