@@ -60,6 +60,7 @@ add_library(airsusp_core
   io/report_html.cpp
   io/number_text.cpp
   io/csv_columns.cpp
+  io/scenario.cpp
   io/scenario_file.cpp
   io/scenario/body_force.cpp
   io/scenario/consistency.cpp

@@ -21,16 +21,6 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-metrics::MetricsContext metrics_context(const io::Scenario& s) {
-  metrics::MetricsContext c;
-  const auto& car = s.setup.active.car;
-  c.static_wheel_load_N = (car.sprung_mass_kg + car.unsprung_mass_kg) * car.gravity_m_s2;
-  c.stroke_extension_m = s.stroke_extension_m;
-  c.stroke_compression_m = s.stroke_compression_m;
-  c.max_command_V = s.setup.active.valve.max_command_V;
-  return c;
-}
-
 }  // namespace
 
 std::string run_csv_name(const std::string& scenario, sim::SuspensionSystem system) {
@@ -99,7 +89,7 @@ RunReport run_scenarios(const std::vector<io::Scenario>& scenarios, const Progre
       entry.expected_status = sim::to_string(run.expected);
       entry.preset = scenario.preset;
       entry.controller = run_controller_name(scenario, system);
-      entry.metrics = metrics::compute_metrics(run.result, metrics_context(scenario));
+      entry.metrics = metrics::compute_metrics(run.result, io::metrics_context(scenario, system));
       report.summary.push_back(std::move(entry));
       report.runs.push_back(std::move(run));
     }

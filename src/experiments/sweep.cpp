@@ -814,11 +814,8 @@ std::vector<SweepRow> run_rows(const SweepPlan& plan, std::uint64_t run) {
     if (!scenario.runs(system)) {
       continue;
     }
-    const sim::RunSetup setup = scenario.setup_for(system);
-    const sim::RunResult result = sim::simulate(setup);
-    metrics::MetricsContext context = metrics::metrics_context_for(setup);
-    context.stroke_extension_m = scenario.stroke_extension_m;
-    context.stroke_compression_m = scenario.stroke_compression_m;
+    const sim::RunResult result = sim::simulate(scenario.setup_for(system));
+    const metrics::MetricsContext context = io::metrics_context(scenario, system);
     SweepRow row;
     row.run = run;
     row.values.reserve(2 + inputs.size() + metric_columns().size());

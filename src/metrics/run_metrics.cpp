@@ -171,11 +171,9 @@ void require_positive(double value, const char* name, const char* unit) {
 }  // namespace
 
 MetricsContext table_a1_metrics_context() {
-  const physics::QuarterCarParams car;  // Table A.1: Mb = 290 kg, Mus = 59 kg, g = 9.81 m/s²
-  MetricsContext c;
-  c.static_wheel_load_N = (car.sprung_mass_kg + car.unsprung_mass_kg) * car.gravity_m_s2;
-  c.max_command_V = physics::ValveParams{}.max_command_V;
-  return c;
+  // The default set-up's car and valve are Table A.1's: Mb = 290 kg, Mus = 59 kg, g = 9.81
+  // m/s², umax = 5 V.
+  return metrics_context_for(sim::RunSetup{});
 }
 
 MetricsContext metrics_context_for(const sim::RunSetup& setup) {

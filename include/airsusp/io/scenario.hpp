@@ -9,6 +9,10 @@
 
 #include "airsusp/sim/simulation.hpp"
 
+namespace airsusp::metrics {
+struct MetricsContext;
+}  // namespace airsusp::metrics
+
 namespace airsusp::io {
 
 struct Scenario {
@@ -62,6 +66,11 @@ struct Scenario {
     return it == expected.end() ? sim::RunStatus::kOk : it->second;
   }
 };
+
+/// What the metrics of a run of `system` are measured against: the static wheel load of its
+/// car and umax of its valve (metrics::metrics_context_for of its set-up) and the scenario's
+/// strokes. Include airsusp/metrics/run_metrics.hpp to use it.
+metrics::MetricsContext metrics_context(const Scenario& scenario, sim::SuspensionSystem system);
 
 }  // namespace airsusp::io
 
