@@ -141,11 +141,6 @@ LinearOutcome linear_curve(const FrequencySystem& system, const std::vector<doub
   return out;
 }
 
-int thread_count(int requested, int work) {
-  int n = requested > 0 ? requested : static_cast<int>(std::thread::hardware_concurrency());
-  return std::clamp(n, 1, std::max(work, 1));
-}
-
 double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
@@ -413,7 +408,7 @@ FrequencyStudy run_frequency_study(const std::string& title,
         }
       }
     };
-    study.threads = thread_count(spec.threads, total);
+    study.threads = worker_thread_count(spec.threads, static_cast<std::uint64_t>(total));
     std::vector<std::thread> pool = start_worker_threads(study.threads - 1, work);
     study.threads = static_cast<int>(pool.size()) + 1;
     work();

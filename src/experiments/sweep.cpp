@@ -473,8 +473,8 @@ std::vector<std::pair<io::Override, std::string>> labelled_overrides(const Sweep
 }
 
 io::Scenario load_with(const SweepPlan& plan,
-                        const std::vector<std::pair<io::Override, std::string>>& labelled,
-                        const std::string& context) {
+                       const std::vector<std::pair<io::Override, std::string>>& labelled,
+                       const std::string& context) {
   std::vector<io::Override> overrides = plan.overrides;
   for (const auto& l : labelled) overrides.push_back(l.first);
   try {
@@ -831,23 +831,12 @@ std::vector<SweepRow> run_rows(const SweepPlan& plan, std::uint64_t run) {
 // ---------------------------------------------------------------------------------------
 // The pool.
 
-namespace {
-
-int thread_count(int requested, std::uint64_t work) {
-  int n = requested > 0 ? requested : static_cast<int>(std::thread::hardware_concurrency());
-  if (n < 1) n = 1;
-  if (work < static_cast<std::uint64_t>(n)) n = static_cast<int>(std::max<std::uint64_t>(work, 1));
-  return n;
-}
-
-}  // namespace
-
 void validate_sweep_runs(const SweepPlan& plan, RunRange range, int threads) {
   if (range.end > plan.run_count || range.begin > range.end) {
     throw SweepError(fmt::format("run range [{}, {}): the sweep has runs 0 to {}", range.begin,
                                  range.end, plan.run_count - 1));
   }
-  const int n = thread_count(threads, range.size());
+  const int n = worker_thread_count(threads, range.size());
   std::mutex mutex;
   std::uint64_t next = range.begin;
   std::uint64_t failed_run = std::numeric_limits<std::uint64_t>::max();
@@ -889,7 +878,7 @@ SweepStats run_sweep(const SweepPlan& plan, RunRange range, const SweepOptions& 
   }
   const auto start = std::chrono::steady_clock::now();
   SweepStats stats;
-  stats.threads = thread_count(options.threads, range.size());
+  stats.threads = worker_thread_count(options.threads, range.size());
   stats.window =
       static_cast<std::size_t>(stats.threads) * static_cast<std::size_t>(options.window_per_thread);
 

@@ -4,11 +4,22 @@
 /// parallel command's output does not depend on its thread count), instead of ending in
 /// std::terminate with joinable threads destroyed.
 
+#include <algorithm>
+#include <cstdint>
 #include <system_error>
 #include <thread>
 #include <vector>
 
 namespace airsusp::experiments {
+
+/// The threads a command runs on: `requested`, or every core when it is 0; at least one and
+/// never more than the `work` items there are.
+inline int worker_thread_count(int requested, std::uint64_t work) {
+  int n = requested > 0 ? requested : static_cast<int>(std::thread::hardware_concurrency());
+  if (n < 1) n = 1;
+  if (work < static_cast<std::uint64_t>(n)) n = static_cast<int>(std::max<std::uint64_t>(work, 1));
+  return n;
+}
 
 /// Starts up to `count` threads running `work` and returns those that started (maybe none).
 template <class Work>
