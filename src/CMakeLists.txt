@@ -79,7 +79,15 @@ add_library(airsusp_core
   experiments/run_scenarios.cpp
   experiments/reproduce.cpp
   experiments/compare.cpp
-  experiments/sweep.cpp
+  experiments/sweep/arguments.cpp
+  experiments/sweep/csv.cpp
+  experiments/sweep/merge.cpp
+  experiments/sweep/plan.cpp
+  experiments/sweep/report.cpp
+  experiments/sweep/rows.cpp
+  experiments/sweep/runner.cpp
+  experiments/sweep/sampling.cpp
+  experiments/sweep/text.cpp
   experiments/robustness.cpp
   experiments/frequency.cpp
   ${AIRSUSP_EMBEDDED}
