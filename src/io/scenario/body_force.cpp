@@ -48,13 +48,7 @@ ForceSpec read_force(Reader& reader, const YAML::Node& node, const std::string& 
   std::string type = "pulse";
   if (node["type"]) {
     const YAML::Node t = node["type"];
-    if (!t.IsScalar() ||
-        std::find(force_types().begin(), force_types().end(), t.Scalar()) == force_types().end()) {
-      const auto near = t.IsScalar() ? closest(t.Scalar(), force_types()) : std::nullopt;
-      reader.fail(path + ".type", t,
-                  fmt::format("value '{}' is not one of {}{}", scalar_text(t), join(force_types()),
-                              near ? fmt::format("; did you mean '{}'?", *near) : ""));
-    }
+    require_one_of(reader, path + ".type", t, force_types());
     type = t.Scalar();
   }
   ForceSpec force;

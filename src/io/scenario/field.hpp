@@ -57,15 +57,22 @@ struct Field {
   std::function<void(T&, const std::string&)> set_text;
 };
 
+/// A field's name, kind, description and unit; the builders below add how it is read.
+template <class T>
+Field<T> field_of(std::string key, Kind kind, std::string doc, std::string unit = "") {
+  Field<T> f;
+  f.key = std::move(key);
+  f.kind = kind;
+  f.unit = std::move(unit);
+  f.doc = std::move(doc);
+  return f;
+}
+
 /// A number in the file; `scale` converts it to SI (1e5 for bar).
 template <class T, class Access>
 Field<T> number(std::string key, std::string unit, std::string doc, Range range, Access access,
                 double scale = 1.0) {
-  Field<T> f;
-  f.key = std::move(key);
-  f.kind = Kind::kNumber;
-  f.unit = std::move(unit);
-  f.doc = std::move(doc);
+  Field<T> f = field_of<T>(std::move(key), Kind::kNumber, std::move(doc), std::move(unit));
   f.range = range;
   f.get_number = [access, scale](const T& t) { return access(const_cast<T&>(t)) / scale; };
   f.set_number = [access, scale](T& t, double v) { access(t) = v * scale; };
@@ -74,11 +81,7 @@ Field<T> number(std::string key, std::string unit, std::string doc, Range range,
 
 template <class T, class Access>
 Field<T> integer(std::string key, std::string unit, std::string doc, Range range, Access access) {
-  Field<T> f;
-  f.key = std::move(key);
-  f.kind = Kind::kInteger;
-  f.unit = std::move(unit);
-  f.doc = std::move(doc);
+  Field<T> f = field_of<T>(std::move(key), Kind::kInteger, std::move(doc), std::move(unit));
   f.range = range;
   f.get_number = [access](const T& t) { return static_cast<double>(access(const_cast<T&>(t))); };
   f.set_number = [access](T& t, double v) {
@@ -90,10 +93,7 @@ Field<T> integer(std::string key, std::string unit, std::string doc, Range range
 
 template <class T, class Access>
 Field<T> flag(std::string key, std::string doc, Access access) {
-  Field<T> f;
-  f.key = std::move(key);
-  f.kind = Kind::kBool;
-  f.doc = std::move(doc);
+  Field<T> f = field_of<T>(std::move(key), Kind::kBool, std::move(doc));
   f.get_text = [access](const T& t) {
     return std::string(access(const_cast<T&>(t)) ? "true" : "false");
   };
@@ -103,10 +103,7 @@ Field<T> flag(std::string key, std::string doc, Access access) {
 
 template <class T, class Access>
 Field<T> text(std::string key, std::string doc, Access access) {
-  Field<T> f;
-  f.key = std::move(key);
-  f.kind = Kind::kText;
-  f.doc = std::move(doc);
+  Field<T> f = field_of<T>(std::move(key), Kind::kText, std::move(doc));
   f.get_text = [access](const T& t) { return std::string(access(const_cast<T&>(t))); };
   f.set_text = [access](T& t, const std::string& v) { access(t) = v; };
   return f;
@@ -115,10 +112,7 @@ Field<T> text(std::string key, std::string doc, Access access) {
 template <class T, class Get, class Set>
 Field<T> choice(std::string key, std::string doc, std::vector<std::string> choices, Get get,
                 Set set) {
-  Field<T> f;
-  f.key = std::move(key);
-  f.kind = Kind::kChoice;
-  f.doc = std::move(doc);
+  Field<T> f = field_of<T>(std::move(key), Kind::kChoice, std::move(doc));
   f.choices = std::move(choices);
   f.get_text = get;
   f.set_text = set;

@@ -13,6 +13,18 @@ std::optional<bool> parse_bool(const std::string& s) {
   return std::nullopt;
 }
 
+void require_one_of(const Reader& reader, const std::string& path, const YAML::Node& node,
+                    const std::vector<std::string>& options) {
+  if (node.IsScalar() &&
+      std::find(options.begin(), options.end(), node.Scalar()) != options.end()) {
+    return;
+  }
+  const auto near = node.IsScalar() ? closest(node.Scalar(), options) : std::nullopt;
+  reader.fail(path, node,
+              fmt::format("value '{}' is not one of {}{}", scalar_text(node), join(options),
+                          near ? fmt::format("; did you mean '{}'?", *near) : ""));
+}
+
 [[noreturn]] void unknown_key(Reader& reader, const std::string& path, const YAML::Node& key,
                               const std::vector<std::string>& known) {
   const auto near = closest(key.Scalar(), known);

@@ -81,6 +81,11 @@ std::string scalar_text(const YAML::Node& node);
 /// true / false in YAML's spellings (True, TRUE, yes, on; False, FALSE, no, off).
 std::optional<bool> parse_bool(const std::string& s);
 
+/// Refuses `node` at `path` unless it is one of `options`: "value 'V' is not one of a, b, c",
+/// with the closest option when one is ("; did you mean 'b'?").
+void require_one_of(const Reader& reader, const std::string& path, const YAML::Node& node,
+                    const std::vector<std::string>& options);
+
 /// Refuses an unknown key, suggesting the closest known one or listing them.
 [[noreturn]] void unknown_key(Reader& reader, const std::string& path, const YAML::Node& key,
                               const std::vector<std::string>& known);
@@ -132,12 +137,7 @@ void read_field(Reader& reader, const Field<T>& field, const YAML::Node& node,
       break;
     }
     case Kind::kChoice: {
-      if (std::find(field.choices.begin(), field.choices.end(), value) == field.choices.end()) {
-        const auto near = closest(value, field.choices);
-        reader.fail(path, node,
-                    fmt::format("value '{}' is not one of {}{}", value, join(field.choices),
-                                near ? fmt::format("; did you mean '{}'?", *near) : ""));
-      }
+      require_one_of(reader, path, node, field.choices);
       field.set_text(target, value);
       break;
     }

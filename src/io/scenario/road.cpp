@@ -204,13 +204,7 @@ RoadSpec read_road(Reader& reader, const YAML::Node& node) {
   if (node["type"]) {
     const YAML::Node t = node["type"];
     reader.seen("road.type", t);
-    if (!t.IsScalar() ||
-        std::find(road_types().begin(), road_types().end(), t.Scalar()) == road_types().end()) {
-      const auto near = t.IsScalar() ? closest(t.Scalar(), road_types()) : std::nullopt;
-      reader.fail("road.type", t,
-                  fmt::format("value '{}' is not one of {}{}", scalar_text(t), join(road_types()),
-                              near ? fmt::format("; did you mean '{}'?", *near) : ""));
-    }
+    require_one_of(reader, "road.type", t, road_types());
     type = t.Scalar();
   }
   RoadSpec road = road_defaults(type);

@@ -33,6 +33,20 @@ std::string road_and_forces_yaml(RoadSpec road, std::vector<ForceSpec> forces,
   return out;
 }
 
+namespace {
+
+/// Every section of the schema with its keys, a blank line and the section's comment before
+/// each.
+void write_schema(std::string& out, const Section<Scenario>& schema, const Scenario& s) {
+  write_fields(out, schema.fields, s, "");
+  for (const auto& c : schema.children) {
+    out += fmt::format("\n{:<44} # {}\n", c.key + ":", c.doc);
+    write_section(out, c, s, "  ");
+  }
+}
+
+}  // namespace
+
 }  // namespace airsusp::io::scenario_detail
 
 namespace airsusp::io {
@@ -59,11 +73,7 @@ std::string default_scenario_yaml(const std::string& preset) {
     out += "# test 2 of the thesis (the 5 cm bump), active and passive:\n";
     out += "#   airsusp defaults > my.yaml && airsusp run my.yaml\n\n";
   }
-  write_fields(out, schema.fields, s, "");
-  for (const auto& c : schema.children) {
-    out += fmt::format("\n{:<44} # {}\n", c.key + ":", c.doc);
-    write_section(out, c, s, "  ");
-  }
+  write_schema(out, schema, s);
   out +=
       "\n# design:                                    # the model the controller is designed "
       "from\n";
@@ -118,11 +128,7 @@ std::string resolved_scenario_yaml(const Scenario& scenario,
   }
   out += "# airsusp scenario as run: every key with its value, unit and accepted range.\n";
   out += "# Run it again with: airsusp run <this file>\n\n";
-  write_fields(out, schema.fields, s, "");
-  for (const auto& c : schema.children) {
-    out += fmt::format("\n{:<44} # {}\n", c.key + ":", c.doc);
-    write_section(out, c, s, "  ");
-  }
+  write_schema(out, schema, s);
   out += scenario.resolved_road_yaml;
   out += scenario.resolved_design_yaml;
   return out;
