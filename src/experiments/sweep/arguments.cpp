@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <tuple>
+#include <utility>
 
 #include "airsusp/experiments/sweep_plan.hpp"
 #include "airsusp/io/number_text.hpp"
@@ -22,19 +24,32 @@ constexpr const char* kDistributionForms =
     "expected key.path=normal(mu,sigma) or key.path=uniform(a,b), e.g. "
     "vehicle.sprung_mass_kg=normal(290,15)";
 
+/// The error of an argument: "--vary TEXT: what is wrong; the accepted forms".
+auto failure(const char* option, const std::string& text, const char* forms) {
+  return [option, &text, forms](const std::string& what) {
+    return SweepError(fmt::format("{} {}: {}; {}", option, text, what, forms));
+  };
+}
+
+/// The key before the first '=' and the text after it, both trimmed; refused with `fail`
+/// when there is no '=' or no key.
+template <class Fail>
+std::pair<std::string, std::string> key_and_rest(const std::string& text, const Fail& fail) {
+  const auto eq = text.find('=');
+  if (eq == std::string::npos) throw fail("no '='");
+  std::string key = trim(text.substr(0, eq));
+  if (key.empty()) throw fail("no key before '='");
+  return {std::move(key), trim(text.substr(eq + 1))};
+}
+
 }  // namespace
 
 SweepAxis parse_vary(const std::string& text) {
-  auto fail = [&](const std::string& what) -> SweepError {
-    return SweepError(fmt::format("--vary {}: {}; {}", text, what, kVaryForms));
-  };
-  const auto eq = text.find('=');
-  if (eq == std::string::npos) throw fail("no '='");
+  const auto fail = failure("--vary", text, kVaryForms);
   SweepAxis axis;
   axis.argument = text;
-  axis.key = trim(text.substr(0, eq));
-  if (axis.key.empty()) throw fail("no key before '='");
-  const std::string values = trim(text.substr(eq + 1));
+  std::string values;
+  std::tie(axis.key, values) = key_and_rest(text, fail);
   if (values.empty()) throw fail("no values after '='");
   auto add = [&](const std::string& item) {
     if (const auto v = io::parse_number(item, io::Infinity::kRejected)) {
@@ -139,16 +154,11 @@ SweepAxis parse_cases(const std::vector<std::string>& texts) {
 }
 
 SweepDistribution parse_distribution(const std::string& text) {
-  auto fail = [&](const std::string& what) -> SweepError {
-    return SweepError(fmt::format("--distribution {}: {}; {}", text, what, kDistributionForms));
-  };
-  const auto eq = text.find('=');
-  if (eq == std::string::npos) throw fail("no '='");
+  const auto fail = failure("--distribution", text, kDistributionForms);
   SweepDistribution d;
   d.argument = text;
-  d.key = trim(text.substr(0, eq));
-  if (d.key.empty()) throw fail("no key before '='");
-  const std::string rest = trim(text.substr(eq + 1));
+  std::string rest;
+  std::tie(d.key, rest) = key_and_rest(text, fail);
   const auto open = rest.find('(');
   if (open == std::string::npos || rest.back() != ')') {
     throw fail("the distribution is not written name(a,b)");

@@ -137,6 +137,16 @@ std::string_view checked_cells(const std::string& line, const std::string& name,
   return cells;
 }
 
+std::vector<std::string> row_fields(const std::string& line, const std::string& name,
+                                    std::size_t number, std::size_t columns) {
+  const auto fields = split_csv(std::string(checked_cells(line, name, number)));
+  if (!fields || fields->size() != columns) {
+    throw SweepError(fmt::format("{}:{}: the row does not have the {} columns of the header", name,
+                                 number, columns + 1));
+  }
+  return *fields;
+}
+
 std::string runs_text(std::uint64_t begin, std::uint64_t end) {
   return end - begin == 1 ? fmt::format("run {}", begin)
                           : fmt::format("runs {} to {}", begin, end - 1);
@@ -206,15 +216,12 @@ SweepTable read_sweep_csv(const std::filesystem::path& path) {
   RunSequence sequence(path.string(), head.range);
   std::string line;
   for (std::size_t number = 3; std::getline(in, line); ++number) {
-    const auto fields = split_csv(std::string(checked_cells(line, path.string(), number)));
-    if (!fields || fields->size() != table.columns.size()) {
-      throw SweepError(fmt::format("{}:{}: the row does not have the {} columns of the header",
-                                   path.string(), number, table.columns.size() + 1));
-    }
+    const std::vector<std::string> fields =
+        row_fields(line, path.string(), number, table.columns.size());
     SweepRow row;
     row.run = row_run(line, path.string(), number);
-    sequence.next(row.run, (*fields)[1], number);
-    for (const auto& f : *fields) row.values.push_back(parse_cell(f));
+    sequence.next(row.run, fields[1], number);
+    for (const auto& f : fields) row.values.push_back(parse_cell(f));
     table.rows.push_back(std::move(row));
   }
   sequence.finish();

@@ -36,6 +36,11 @@ std::string_view checked_cells(const std::string& line, const std::string& name,
 /// Splits a CSV line into fields, undoing the quoting of the writer.
 std::optional<std::vector<std::string>> split_csv(const std::string& line);
 
+/// The fields of a row of a table of `columns` columns (the check left out), once its check
+/// matches and it has them all; else a SweepError naming the file and line.
+std::vector<std::string> row_fields(const std::string& line, const std::string& name,
+                                    std::size_t number, std::size_t columns);
+
 /// "run 3" or "runs 3 to 7" of [begin, end).
 std::string runs_text(std::uint64_t begin, std::uint64_t end);
 

@@ -120,12 +120,9 @@ void merge_sweep_csv(const std::vector<std::filesystem::path>& inputs,
     RunSequence sequence(names[i], heads[i].range);
     std::string line;
     for (std::size_t number = 3; std::getline(in, line); ++number) {
-      const auto fields = split_csv(std::string(checked_cells(line, names[i], number)));
-      if (!fields || fields->size() != heads[i].columns.size()) {
-        throw SweepError(fmt::format("{}:{}: the row does not have the {} columns of the header",
-                                     names[i], number, heads[i].columns.size() + 1));
-      }
-      sequence.next(row_run(line, names[i], number), (*fields)[1], number);
+      const std::vector<std::string> fields =
+          row_fields(line, names[i], number, heads[i].columns.size());
+      sequence.next(row_run(line, names[i], number), fields[1], number);
       out.write_line(line);
     }
     sequence.finish();

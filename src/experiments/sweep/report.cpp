@@ -146,12 +146,9 @@ SweepReport write_sweep_report(const std::filesystem::path& out_dir, bool figure
 
   std::string line;
   for (std::size_t number = 3; std::getline(in, line); ++number) {
-    const auto fields = split_csv(std::string(checked_cells(line, csv.string(), number)));
-    if (!fields || fields->size() != head.columns.size()) {
-      throw SweepError(fmt::format("{}:{}: the row does not have the {} columns of the header",
-                                   csv.string(), number, head.columns.size() + 1));
-    }
-    const auto& f = *fields;
+    const std::vector<std::string> fields =
+        row_fields(line, csv.string(), number, head.columns.size());
+    const auto& f = fields;
     ++report.rows;
     const std::string& status = f[status_col];
     if (counts[status]++ == 0) report.status_counts.emplace_back(status, 0);
