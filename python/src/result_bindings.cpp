@@ -73,8 +73,7 @@ std::vector<Result> results_of(experiments::RunReport& report,
 }
 
 /// What `run` and `reproduce` hand to the Python layer, which wraps it in airsusp.Report.
-py::tuple report_tuple(experiments::RunReport& report,
-                       const std::vector<io::Scenario>& scenarios) {
+py::tuple report_tuple(experiments::RunReport& report, const std::vector<io::Scenario>& scenarios) {
   py::object summary = python_from_json(io::summary_json(report.summary));
   std::vector<Result> results = results_of(report, scenarios);
   return py::make_tuple(summary, py::cast(std::move(results)), report.summary_markdown,

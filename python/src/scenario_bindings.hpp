@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "airsusp/io/scenario_file.hpp"
 #include "airsusp/io/scenario.hpp"
+#include "airsusp/io/scenario_file.hpp"
 
 namespace airsusp::python {
 

@@ -62,7 +62,7 @@ std::vector<CompareRoad> comparison_roads(const CompareOptions& options);
 struct CompareCell {
   std::string road;
   std::string controller;  ///< "passive" or a controller type
-  io::Scenario scenario;  ///< named "<road>__<controller>", running that one system
+  io::Scenario scenario;   ///< named "<road>__<controller>", running that one system
 };
 
 struct ComparePlan {

@@ -10,8 +10,8 @@
 #include "airsusp/io/figures.hpp"
 #include "airsusp/io/output_folder.hpp"
 #include "airsusp/io/provenance.hpp"
-#include "airsusp/io/summary.hpp"
 #include "airsusp/io/scenario.hpp"
+#include "airsusp/io/summary.hpp"
 
 namespace airsusp::experiments {
 
