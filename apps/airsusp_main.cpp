@@ -694,7 +694,7 @@ int run_command(int argc, char** argv) {
       for (const auto& file : files) {
         try {
           const auto s = airsusp::io::load_scenario_file(file, overrides);
-          const auto car = airsusp::analysis::describe_car(s);
+          const auto car = airsusp::io::describe_car(s);
           if (check_json) {
             std::fputs((airsusp::io::car_json(car).dump(-1, ' ', false,
                                                         nlohmann::json::error_handler_t::replace) +

@@ -107,7 +107,22 @@ airsusp_layer(io
   io/spectrum_figures.cpp
   io/compare_figures.cpp
   io/report_html.cpp
+  io/number_text.cpp
+  io/csv_columns.cpp
+  io/scenario.cpp
   io/scenario_file.cpp
+  io/scenario/body_force.cpp
+  io/scenario/consistency.cpp
+  io/scenario/design.cpp
+  io/scenario/overrides.cpp
+  io/scenario/preset.cpp
+  io/scenario/reader.cpp
+  io/scenario/road.cpp
+  io/scenario/schema.cpp
+  io/scenario/suggestions.cpp
+  io/scenario/text_checks.cpp
+  io/scenario/tree_reader.cpp
+  io/scenario/writer.cpp
   io/margins_report.cpp
   io/car_report.cpp)
 # summary.hpp and the reports' headers hand out JSON documents.
@@ -123,7 +138,15 @@ airsusp_layer(experiments
   experiments/run_scenarios.cpp
   experiments/reproduce.cpp
   experiments/compare.cpp
-  experiments/sweep.cpp
+  experiments/sweep/arguments.cpp
+  experiments/sweep/csv.cpp
+  experiments/sweep/merge.cpp
+  experiments/sweep/plan.cpp
+  experiments/sweep/report.cpp
+  experiments/sweep/rows.cpp
+  experiments/sweep/runner.cpp
+  experiments/sweep/sampling.cpp
+  experiments/sweep/text.cpp
   experiments/robustness.cpp
   experiments/frequency.cpp
   ${AIRSUSP_EMBEDDED})

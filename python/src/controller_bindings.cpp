@@ -201,7 +201,7 @@ them (airsusp.margins is the documented entry point).
   m.def(
       "_describe",
       [](const LoadedScenario& loaded) {
-        return python_from_json(io::car_json(analysis::describe_car(loaded.scenario)));
+        return python_from_json(io::car_json(io::describe_car(loaded.scenario)));
       },
       py::arg("scenario"), R"doc(
 The scenario's car described at rest, as ``airsusp check --json`` prints it

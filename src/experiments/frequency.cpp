@@ -141,11 +141,6 @@ LinearOutcome linear_curve(const FrequencySystem& system, const std::vector<doub
   return out;
 }
 
-int thread_count(int requested, int work) {
-  int n = requested > 0 ? requested : static_cast<int>(std::thread::hardware_concurrency());
-  return std::clamp(n, 1, std::max(work, 1));
-}
-
 double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
@@ -360,11 +355,11 @@ std::vector<double> study_frequencies(const FrequencySpec& spec) {
   return f;
 }
 
-std::vector<FrequencySystem> frequency_systems(const sim::Scenario& scenario,
-                                               const std::vector<sim::Scenario>& controllers) {
+std::vector<FrequencySystem> frequency_systems(const io::Scenario& scenario,
+                                               const std::vector<io::Scenario>& controllers) {
   std::vector<FrequencySystem> systems;
   systems.push_back({"passive", scenario.setup_for(sim::SuspensionSystem::kPassive)});
-  for (const sim::Scenario& s : controllers) {
+  for (const io::Scenario& s : controllers) {
     systems.push_back(
         {control::to_string(s.setup.controller.type), s.setup_for(sim::SuspensionSystem::kActive)});
   }
@@ -413,7 +408,7 @@ FrequencyStudy run_frequency_study(const std::string& title,
         }
       }
     };
-    study.threads = thread_count(spec.threads, total);
+    study.threads = worker_thread_count(spec.threads, static_cast<std::uint64_t>(total));
     std::vector<std::thread> pool = start_worker_threads(study.threads - 1, work);
     study.threads = static_cast<int>(pool.size()) + 1;
     work();
@@ -449,7 +444,7 @@ std::vector<FrequencySystem> frequency_plan(const FrequencyOptions& options) {
   validate_frequency_spec(options.spec);
   std::vector<io::Override> sets;
   for (const auto& o : options.overrides) sets.push_back(io::parse_override(o));
-  const sim::Scenario scenario = io::load_scenario_file(options.scenario_file, sets);
+  const io::Scenario scenario = io::load_scenario_file(options.scenario_file, sets);
   const std::vector<std::string>& known = control::controller_type_names();
   std::vector<std::string> names;
   for (const std::string& c : options.controllers) {
@@ -466,7 +461,7 @@ std::vector<FrequencySystem> frequency_plan(const FrequencyOptions& options) {
     }
     names.push_back(c);
   }
-  std::vector<sim::Scenario> controllers;
+  std::vector<io::Scenario> controllers;
   if (options.controllers.empty()) {
     controllers.push_back(scenario);
   }

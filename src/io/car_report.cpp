@@ -7,6 +7,20 @@
 
 namespace airsusp::io {
 
+analysis::CarDescription describe_car(const Scenario& scenario) {
+  analysis::CarToDescribe car;
+  car.setup = scenario.setup_for(sim::SuspensionSystem::kActive);
+  car.name = scenario.name;
+  car.source = scenario.source;
+  car.preset = scenario.preset;
+  car.stroke_extension_m = scenario.stroke_extension_m;
+  car.stroke_compression_m = scenario.stroke_compression_m;
+  car.runs_active = scenario.runs(sim::SuspensionSystem::kActive);
+  car.runs_passive = scenario.runs(sim::SuspensionSystem::kPassive);
+  return analysis::describe_car(car);
+}
+
+
 namespace {
 
 using nlohmann::ordered_json;

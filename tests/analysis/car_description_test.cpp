@@ -6,6 +6,7 @@
 // against the poles `airsusp margins` lists; and the warnings' sentences with their numbers.
 
 #include "airsusp/analysis/car_description.hpp"
+#include "airsusp/io/car_report.hpp"
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>

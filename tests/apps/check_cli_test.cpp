@@ -162,7 +162,7 @@ TEST(CheckCli, JsonHoldsTheSameNumbersAsTheLibraryAndTheText) {
   const auto j = nlohmann::json::parse(out);
   // The same object the library builds for the same file.
   const auto scenario = airsusp::io::load_scenario_file(kTest2);
-  EXPECT_EQ(out, airsusp::io::car_json(airsusp::analysis::describe_car(scenario)).dump() + "\n");
+  EXPECT_EQ(out, airsusp::io::car_json(airsusp::io::describe_car(scenario)).dump() + "\n");
   EXPECT_NEAR(j.at("static").at("pressure_bar_abs").get<double>(), 1.0 + 290.0 * 9.81 / 750.0,
               1e-12);
   EXPECT_NEAR(j.at("static").at("pressure_bar_gauge").get<double>(), 290.0 * 9.81 / 750.0, 1e-12);

@@ -33,7 +33,7 @@
 #include <vector>
 
 #include "airsusp/analysis/linear_loop.hpp"
-#include "airsusp/sim/scenario.hpp"
+#include "airsusp/sim/simulation.hpp"
 
 namespace airsusp::analysis {
 
@@ -148,6 +148,19 @@ inline constexpr double kRoadStrokeWarningFraction = 2.0 / 3.0;
 /// Describes the car of a validated scenario. Cheap: no simulation; the active loop is
 /// linearised as `airsusp margins` does. Never throws on a loop that cannot be linearised
 /// (active.reason says why).
-CarDescription describe_car(const sim::Scenario& scenario);
+/// What a description needs besides the car: the active set-up (its passive reference
+/// included) and what the scenario says of its runs and its name.
+struct CarToDescribe {
+  sim::RunSetup setup;
+  std::string name;
+  std::string source;
+  std::string preset;
+  double stroke_extension_m = 0.0;    ///< the metrics' stroke, without bump stops [m]
+  double stroke_compression_m = 0.0;  ///< [m]
+  bool runs_active = true;
+  bool runs_passive = true;
+};
+
+CarDescription describe_car(const CarToDescribe& car);
 
 }  // namespace airsusp::analysis

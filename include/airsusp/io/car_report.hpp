@@ -8,8 +8,13 @@
 #include <string>
 
 #include "airsusp/analysis/car_description.hpp"
+#include "airsusp/io/scenario.hpp"
 
 namespace airsusp::io {
+
+/// Describes the car of a validated scenario (analysis::describe_car on its active set-up,
+/// its name and runs, the metrics' strokes). Cheap: no simulation.
+analysis::CarDescription describe_car(const Scenario& scenario);
 
 /// The description as JSON: scenario, source, preset, the masses, "static" (pressures in bar
 /// absolute or gauge, their margins, the spring's area, volume and air), "passive_closed_valve"
