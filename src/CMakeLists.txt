@@ -107,6 +107,7 @@ airsusp_layer(io
   io/spectrum_figures.cpp
   io/compare_figures.cpp
   io/report_html.cpp
+  io/report_assets.cpp
   io/number_text.cpp
   io/csv_columns.cpp
   io/scenario.cpp

@@ -36,6 +36,10 @@ std::string names_of(const std::vector<Named>& items) {
 
 }  // namespace
 
+std::string prefixed(const std::string& prefix, std::string_view name) {
+  return prefix.empty() ? std::string(name) : fmt::format("{}.{}", prefix, name);
+}
+
 int StateLayout::add_slots(std::vector<StateSlot> slots) {
   const int first = size();
   for (StateSlot& slot : slots) {

@@ -22,6 +22,10 @@ struct SignalInfo {
   std::string unit;
 };
 
+/// A block's name for one of its slots, roots, ports or signals: `name`, or `prefix.name`
+/// (a block of a loop with several of its kind: "left.body_m").
+std::string prefixed(const std::string& prefix, std::string_view name);
+
 class StateLayout {
  public:
   /// Appends a block's state slots; returns the index of the first.

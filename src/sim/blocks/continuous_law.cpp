@@ -21,10 +21,6 @@ enum LawSignal : int {
   kM2 = 6,
 };
 
-std::string named(const std::string& prefix, const char* name) {
-  return prefix.empty() ? std::string(name) : fmt::format("{}.{}", prefix, name);
-}
-
 }  // namespace
 
 ContinuousLaw::ContinuousLaw(const physics::ActivePlantParams& design,
@@ -41,21 +37,21 @@ void ContinuousLaw::connect(const ActiveCorner& corner, const SupplySource* supp
 void ContinuousLaw::declare(StateLayout& layout) {
   if (!corner_) throw std::logic_error("a continuous law without its corner");
   const std::string& p = settings_.prefix;
-  slot_ = layout.add_slots({{named(p, "filter_m"), "m", settings_.filter_abs_tol_m}});
-  std::vector<std::string> roots = {named(p, "road_adaptation")};
-  if (!settings_.drive.saturate) roots.push_back(named(p, "valve_inversion"));
+  slot_ = layout.add_slots({{prefixed(p, "filter_m"), "m", settings_.filter_abs_tol_m}});
+  std::vector<std::string> roots = {prefixed(p, "road_adaptation")};
+  if (!settings_.drive.saturate) roots.push_back(prefixed(p, "valve_inversion"));
   root_ = layout.add_roots(std::move(roots));
-  command_port_ = layout.add_port(named(p, "command_V"));
-  filter_rate_port_ = layout.add_port(named(p, "filter_rate_m_s"));
-  request_port_ = layout.add_port(named(p, "request_V"));
-  demand_port_ = layout.add_port(named(p, "command_magnitude_V"));
-  signal_ = layout.add_signals({{named(p, "u_V"), "V"},
-                                {named(p, "valve_V"), "V"},
-                                {named(p, "u_request_V"), "V"},
-                                {named(p, "filter_m"), "m"},
-                                {named(p, "road_mode"), "1"},
-                                {named(p, "m1_m"), "m"},
-                                {named(p, "m2_m"), "m"}});
+  command_port_ = layout.add_port(prefixed(p, "command_V"));
+  filter_rate_port_ = layout.add_port(prefixed(p, "filter_rate_m_s"));
+  request_port_ = layout.add_port(prefixed(p, "request_V"));
+  demand_port_ = layout.add_port(prefixed(p, "command_magnitude_V"));
+  signal_ = layout.add_signals({{prefixed(p, "u_V"), "V"},
+                                {prefixed(p, "valve_V"), "V"},
+                                {prefixed(p, "u_request_V"), "V"},
+                                {prefixed(p, "filter_m"), "m"},
+                                {prefixed(p, "road_mode"), "1"},
+                                {prefixed(p, "m1_m"), "m"},
+                                {prefixed(p, "m2_m"), "m"}});
 }
 
 std::vector<const Block*> ContinuousLaw::reads() const {

@@ -38,19 +38,15 @@ enum CornerSignal : int {
   kMassFlow = 12,
 };
 
-std::string named(const std::string& prefix, const char* name) {
-  return prefix.empty() ? std::string(name) : fmt::format("{}.{}", prefix, name);
-}
-
 std::vector<StateSlot> corner_slots(const CornerSettings& s, bool active) {
   const CornerTolerances& tol = s.tolerances;
   std::vector<StateSlot> slots = {
-      {named(s.prefix, "body_m"), "m", tol.position_m},
-      {named(s.prefix, "body_vel_m_s"), "m/s", tol.velocity_m_s},
-      {named(s.prefix, "wheel_m"), "m", tol.position_m},
-      {named(s.prefix, "wheel_vel_m_s"), "m/s", tol.velocity_m_s},
+      {prefixed(s.prefix, "body_m"), "m", tol.position_m},
+      {prefixed(s.prefix, "body_vel_m_s"), "m/s", tol.velocity_m_s},
+      {prefixed(s.prefix, "wheel_m"), "m", tol.position_m},
+      {prefixed(s.prefix, "wheel_vel_m_s"), "m/s", tol.velocity_m_s},
   };
-  if (active) slots.push_back({named(s.prefix, "pressure_Pa_abs"), "Pa", tol.pressure_Pa});
+  if (active) slots.push_back({prefixed(s.prefix, "pressure_Pa_abs"), "Pa", tol.pressure_Pa});
   return slots;
 }
 
@@ -59,7 +55,26 @@ void input_breakpoints(const SegmentInputs& inputs, std::vector<double>& times) 
   for (double t : inputs.force.breakpoints_s()) times.push_back(t);
 }
 
+/// The signals both corners give, road to roll (all but the acceleration and the air), from
+/// x1..x4 at t over the road and force at t.
+void wheel_signals(double* s, const double* x, double road_m, double force_N,
+                   const physics::TyreLoad& tyre, double track_width_m) {
+  s[kRoad] = road_m;
+  for (int i = 0; i < 4; ++i) s[kBody + i] = x[i];
+  s[kTravel] = x[kBodyPosition] - x[kWheelPosition];
+  s[kTyreForce] = tyre.dynamic_load_N;
+  s[kContactForce] = tyre.contact_force_N;
+  s[kBodyForce] = force_N;
+  s[kRoll] = roll_deg(x[kBodyPosition], track_width_m);
+}
+
 }  // namespace
+
+void TyreContact::set(double t, bool in_contact, EventSink& events) {
+  if (in_contact == in_contact_) return;
+  in_contact_ = in_contact;
+  events.event({RunEvent::Kind::kContactChange, t, in_contact});
+}
 
 physics::PlantInputs SegmentInputs::at(double t) const {
   return {road_at(t), force.force_in_segment_N(t, segment_start_s)};
@@ -76,21 +91,21 @@ double roll_deg(double body_m, double track_m) {
 
 std::vector<SignalInfo> corner_signals(const std::string& prefix, bool active) {
   std::vector<SignalInfo> signals = {
-      {named(prefix, "road_m"), "m"},
-      {named(prefix, "body_m"), "m"},
-      {named(prefix, "body_vel_m_s"), "m/s"},
-      {named(prefix, "wheel_m"), "m"},
-      {named(prefix, "wheel_vel_m_s"), "m/s"},
-      {named(prefix, "travel_m"), "m"},
-      {named(prefix, "body_accel_m_s2"), "m/s^2"},
-      {named(prefix, "tyre_force_N"), "N"},
-      {named(prefix, "tyre_contact_force_N"), "N"},
-      {named(prefix, "body_force_N"), "N"},
-      {named(prefix, "roll_deg"), "deg"},
+      {prefixed(prefix, "road_m"), "m"},
+      {prefixed(prefix, "body_m"), "m"},
+      {prefixed(prefix, "body_vel_m_s"), "m/s"},
+      {prefixed(prefix, "wheel_m"), "m"},
+      {prefixed(prefix, "wheel_vel_m_s"), "m/s"},
+      {prefixed(prefix, "travel_m"), "m"},
+      {prefixed(prefix, "body_accel_m_s2"), "m/s^2"},
+      {prefixed(prefix, "tyre_force_N"), "N"},
+      {prefixed(prefix, "tyre_contact_force_N"), "N"},
+      {prefixed(prefix, "body_force_N"), "N"},
+      {prefixed(prefix, "roll_deg"), "deg"},
   };
   if (active) {
-    signals.push_back({named(prefix, "pressure_Pa_abs"), "Pa"});
-    signals.push_back({named(prefix, "mass_flow_kg_s"), "kg/s"});
+    signals.push_back({prefixed(prefix, "pressure_Pa_abs"), "Pa"});
+    signals.push_back({prefixed(prefix, "mass_flow_kg_s"), "kg/s"});
   }
   return signals;
 }
@@ -116,14 +131,14 @@ double ActiveCorner::supply_pressure_Pa(const double* y) const {
 void ActiveCorner::declare(StateLayout& layout) {
   if (!command_) throw std::logic_error("an active corner without a valve command");
   slot_ = layout.add_slots(corner_slots(settings_, true));
-  root_ = layout.add_roots({named(settings_.prefix, "pressure_low"),
-                            named(settings_.prefix, "pressure_high"),
-                            named(settings_.prefix, "spring_volume"),
-                            named(settings_.prefix, "pressure_zero"),
-                            named(settings_.prefix, "tyre_contact")});
+  root_ = layout.add_roots({prefixed(settings_.prefix, "pressure_low"),
+                            prefixed(settings_.prefix, "pressure_high"),
+                            prefixed(settings_.prefix, "spring_volume"),
+                            prefixed(settings_.prefix, "pressure_zero"),
+                            prefixed(settings_.prefix, "tyre_contact")});
   signal_ = layout.add_signals(corner_signals(settings_.prefix, true));
   if (supply_) {
-    drawn_port_ = layout.add_port(named(settings_.prefix, "drawn_kg_s"));
+    drawn_port_ = layout.add_port(prefixed(settings_.prefix, "drawn_kg_s"));
     supply_->connect_draw(drawn_port_);
   }
 }
@@ -233,19 +248,13 @@ void ActiveCorner::root_directions(int* directions) const {
   directions[root_ + kRootPressureZero] = -1;
 }
 
-void ActiveCorner::set_contact(double t, bool in_contact, EventSink& events) {
-  if (in_contact == in_contact_) return;
-  in_contact_ = in_contact;
-  events.event({RunEvent::Kind::kContactChange, t, in_contact});
-}
-
 EventResponse ActiveCorner::on_roots(double t, const double* y, const int* info,
                                      EventSink& events) {
   const int* mine = info + root_;
   EventResponse response;
   if (mine[kRootContact] != 0) {
     // The contact force crossed zero: falling, the wheel lifts off; rising, it lands.
-    set_contact(t, mine[kRootContact] > 0, events);
+    contact_.set(t, mine[kRootContact] > 0, events);
     response.restart = true;
   }
   const ActiveState x = state(y);
@@ -285,8 +294,7 @@ EventResponse ActiveCorner::on_roots(double t, const double* y, const int* info,
 /// stays as it was.
 void ActiveCorner::on_restart(double t, const double* y, EventSink& events) {
   inputs_.segment_start_s = t;
-  const double margin = plant_.tyre(state(y), inputs_.road->height_m(t)).contact_margin_N;
-  if (margin != 0.0) set_contact(t, margin > 0.0, events);
+  contact_.follow(t, plant_.tyre(state(y), inputs_.road->height_m(t)).contact_margin_N, events);
 }
 
 void ActiveCorner::breakpoints(std::vector<double>& times) const { input_breakpoints(inputs_, times); }
@@ -297,14 +305,7 @@ std::optional<RunEnd> ActiveCorner::signals(double t, const double* y, const Por
   const double force = inputs_.force.force_N(t);
   const ActiveState x = state(y);
   double* s = out + signal_;
-  s[kRoad] = road;
-  for (int i = 0; i < 4; ++i) s[kBody + i] = x[static_cast<std::size_t>(i)];
-  s[kTravel] = x[kBodyPosition] - x[kWheelPosition];
-  const physics::TyreLoad tyre = plant_.tyre(x, road);
-  s[kTyreForce] = tyre.dynamic_load_N;
-  s[kContactForce] = tyre.contact_force_N;
-  s[kBodyForce] = force;
-  s[kRoll] = roll_deg(x[kBodyPosition], settings_.track_width_m);
+  wheel_signals(s, x.data(), road, force, plant_.tyre(x, road), settings_.track_width_m);
   physics::PlantInputs in{road, force};
   in.supply_pressure_Pa = supply_pressure_Pa(y);
   const double valve = ports[command_->command_port()].value;
@@ -329,7 +330,7 @@ PassiveCorner::PassiveCorner(const physics::PassivePlantParams& plant, SegmentIn
 
 void PassiveCorner::declare(StateLayout& layout) {
   slot_ = layout.add_slots(corner_slots(settings_, false));
-  root_ = layout.add_roots({named(settings_.prefix, "tyre_contact")});
+  root_ = layout.add_roots({prefixed(settings_.prefix, "tyre_contact")});
   signal_ = layout.add_signals(corner_signals(settings_.prefix, false));
 }
 
@@ -356,23 +357,16 @@ void PassiveCorner::roots(double t, const double* y, const Ports&, double* g) co
   g[root_] = plant_.tyre(state(y), inputs_.road_at(t)).contact_margin_N;
 }
 
-void PassiveCorner::set_contact(double t, bool in_contact, EventSink& events) {
-  if (in_contact == in_contact_) return;
-  in_contact_ = in_contact;
-  events.event({RunEvent::Kind::kContactChange, t, in_contact});
-}
-
 EventResponse PassiveCorner::on_roots(double t, const double*, const int* info,
                                       EventSink& events) {
   if (info[root_] == 0) return {};
-  set_contact(t, info[root_] > 0, events);
+  contact_.set(t, info[root_] > 0, events);
   return {.restart = true, .end = std::nullopt};
 }
 
 void PassiveCorner::on_restart(double t, const double* y, EventSink& events) {
   inputs_.segment_start_s = t;
-  const double margin = plant_.tyre(state(y), inputs_.road->height_m(t)).contact_margin_N;
-  if (margin != 0.0) set_contact(t, margin > 0.0, events);
+  contact_.follow(t, plant_.tyre(state(y), inputs_.road->height_m(t)).contact_margin_N, events);
 }
 
 void PassiveCorner::breakpoints(std::vector<double>& times) const {
@@ -385,14 +379,7 @@ std::optional<RunEnd> PassiveCorner::signals(double t, const double* y, const Po
   const double force = inputs_.force.force_N(t);
   const physics::PassiveState x = state(y);
   double* s = out + signal_;
-  s[kRoad] = road;
-  for (int i = 0; i < 4; ++i) s[kBody + i] = x[static_cast<std::size_t>(i)];
-  s[kTravel] = x[kBodyPosition] - x[kWheelPosition];
-  const physics::TyreLoad tyre = plant_.tyre(x, road);
-  s[kTyreForce] = tyre.dynamic_load_N;
-  s[kContactForce] = tyre.contact_force_N;
-  s[kBodyForce] = force;
-  s[kRoll] = roll_deg(x[kBodyPosition], settings_.track_width_m);
+  wheel_signals(s, x.data(), road, force, plant_.tyre(x, road), settings_.track_width_m);
   s[kBodyAccel] = plant_.derivatives(x, physics::PlantInputs{road, force})[kBodyVelocity];
   return std::nullopt;
 }

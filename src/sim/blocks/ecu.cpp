@@ -8,12 +8,6 @@ namespace airsusp::sim::blocks {
 
 using physics::kPressure;
 
-namespace {
-std::string named(const std::string& prefix, const char* name) {
-  return prefix.empty() ? std::string(name) : fmt::format("{}.{}", prefix, name);
-}
-}  // namespace
-
 EcuBlock::EcuBlock(std::unique_ptr<control::Controller> controller, EcuBlockSettings settings)
     : controller_(std::move(controller)),
       settings_(std::move(settings)),
@@ -32,10 +26,10 @@ void EcuBlock::connect(const ActiveCorner& corner, HeldCommand& command,
 void EcuBlock::declare(StateLayout& layout) {
   if (!corner_ || !command_) throw std::logic_error("an ECU without its corner and valve");
   const std::string& p = settings_.prefix;
-  signal_ = layout.add_signals({{named(p, "filter_m"), "m"},
-                                {named(p, "road_mode"), "1"},
-                                {named(p, "m1_m"), "m"},
-                                {named(p, "m2_m"), "m"}});
+  signal_ = layout.add_signals({{prefixed(p, "filter_m"), "m"},
+                                {prefixed(p, "road_mode"), "1"},
+                                {prefixed(p, "m1_m"), "m"},
+                                {prefixed(p, "m2_m"), "m"}});
 }
 
 void EcuBlock::on_start(double, const double* y, EventSink&) {

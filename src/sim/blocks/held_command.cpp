@@ -6,12 +6,6 @@
 
 namespace airsusp::sim::blocks {
 
-namespace {
-std::string named(const std::string& prefix, const char* name) {
-  return prefix.empty() ? std::string(name) : fmt::format("{}.{}", prefix, name);
-}
-}  // namespace
-
 bool HeldCommand::hold(double command_V) {
   const double before = physics::effective_command_V(settings_.drive, held_V_);
   const bool changed = physics::effective_command_V(settings_.drive, command_V) != before;
@@ -22,12 +16,12 @@ bool HeldCommand::hold(double command_V) {
 void HeldCommand::declare(StateLayout& layout) {
   const std::string& p = settings_.prefix;
   if (settings_.spool) {
-    slot_ = layout.add_slots({{named(p, "spool_V"), "V", settings_.spool_abs_tol_V},
-                              {named(p, "spool_rate_V_s"), "V/s", settings_.spool_rate_abs_tol_V_s}});
+    slot_ = layout.add_slots({{prefixed(p, "spool_V"), "V", settings_.spool_abs_tol_V},
+                              {prefixed(p, "spool_rate_V_s"), "V/s", settings_.spool_rate_abs_tol_V_s}});
   }
-  command_port_ = layout.add_port(named(p, "command_V"));
+  command_port_ = layout.add_port(prefixed(p, "command_V"));
   signal_ = layout.add_signals(
-      {{named(p, "u_V"), "V"}, {named(p, "valve_V"), "V"}, {named(p, "u_request_V"), "V"}});
+      {{prefixed(p, "u_V"), "V"}, {prefixed(p, "valve_V"), "V"}, {prefixed(p, "u_request_V"), "V"}});
 }
 
 int HeldCommand::outputs(double, const double* y, Ports& ports, bool gradients) const {

@@ -4,22 +4,16 @@
 
 namespace airsusp::sim::blocks {
 
-namespace {
-std::string named(const std::string& prefix, const char* name) {
-  return prefix.empty() ? std::string(name) : fmt::format("{}.{}", prefix, name);
-}
-}  // namespace
-
 ReservoirBlock::ReservoirBlock(const physics::ReservoirParams& params,
                                const physics::GasParams& gas, ReservoirSettings settings)
     : params_(params), gas_(gas), settings_(std::move(settings)) {}
 
 void ReservoirBlock::declare(StateLayout& layout) {
   const std::string& p = settings_.prefix;
-  slot_ = layout.add_slots({{named(p, "supply_Pa_abs"), "Pa", settings_.abs_tol_Pa}});
-  root_ = layout.add_roots({named(p, "compressor_switch")});
-  pressure_port_ = layout.add_port(named(p, "supply_Pa"));
-  signal_ = layout.add_signals({{named(p, "supply_Pa_abs"), "Pa"}, {named(p, "compressor_on"), "1"}});
+  slot_ = layout.add_slots({{prefixed(p, "supply_Pa_abs"), "Pa", settings_.abs_tol_Pa}});
+  root_ = layout.add_roots({prefixed(p, "compressor_switch")});
+  pressure_port_ = layout.add_port(prefixed(p, "supply_Pa"));
+  signal_ = layout.add_signals({{prefixed(p, "supply_Pa_abs"), "Pa"}, {prefixed(p, "compressor_on"), "1"}});
 }
 
 void ReservoirBlock::initial_state(double* y) const { y[slot_] = params_.initial_pressure_Pa; }

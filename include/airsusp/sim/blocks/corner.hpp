@@ -43,6 +43,22 @@ struct CornerSettings {
   double min_volume_fraction = 0.01;
 };
 
+/// Whether a corner's tyre is on the road (static equilibrium at the start), its changes
+/// reported as events.
+class TyreContact {
+ public:
+  /// A lift-off (false) or a touch-down (true) at t; nothing when the contact is as it was.
+  void set(double t, bool in_contact, EventSink& events);
+  /// At a restart: the change a jump of the road brings about (a step down the wheel cannot
+  /// follow). A contact force of exactly zero leaves the contact as it was.
+  void follow(double t, double contact_margin_N, EventSink& events) {
+    if (contact_margin_N != 0.0) set(t, contact_margin_N > 0.0, events);
+  }
+
+ private:
+  bool in_contact_ = true;
+};
+
 /// The active corner: slots x1, x2, x3, x4 [m, m/s] and P [Pa]; reads its valve's command
 /// and, with a reservoir, the supply pressure, and gives the reservoir the flow it draws.
 /// Roots: P at the bounds of its working range, the spring's collapse, P = 0, the tyre's
@@ -83,7 +99,6 @@ class ActiveCorner final : public Block {
 
  private:
   physics::PlantInputs inputs_at(double t, const Ports& ports) const;
-  void set_contact(double t, bool in_contact, EventSink& events);
 
   physics::ActivePlant plant_;
   SegmentInputs inputs_;
@@ -95,7 +110,7 @@ class ActiveCorner final : public Block {
   int root_ = 0;
   int signal_ = 0;
   int drawn_port_ = -1;
-  bool in_contact_ = true;  ///< the tyre on the road (static equilibrium at the start)
+  TyreContact contact_;
 };
 
 /// The passive reference corner: slots x1, x2, x3, x4; root: the tyre's contact force.
@@ -122,7 +137,6 @@ class PassiveCorner final : public Block {
   physics::PassiveState state(const double* y) const {
     return {y[slot_], y[slot_ + 1], y[slot_ + 2], y[slot_ + 3]};
   }
-  void set_contact(double t, bool in_contact, EventSink& events);
 
   physics::PassivePlant plant_;
   SegmentInputs inputs_;
@@ -130,7 +144,7 @@ class PassiveCorner final : public Block {
   int slot_ = 0;
   int root_ = 0;
   int signal_ = 0;
-  bool in_contact_ = true;
+  TyreContact contact_;
 };
 
 /// Roll angle from a corner's heave [5.1]: atan(2 x1 / T_track) [deg].
