@@ -1,6 +1,7 @@
 // The airsusp command line.
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -16,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "airsusp/control/controller_registry.hpp"
 #include "airsusp/experiments/compare.hpp"
 #include "airsusp/experiments/frequency.hpp"
 #include "airsusp/experiments/reproduce.hpp"
@@ -339,7 +341,8 @@ int run_command(int argc, char** argv) {
   auto* sizing = app.add_subcommand(
       "valve-sizing",
       "Smallest valve at which a controller halves test 2's peak body acceleration");
-  std::string sizing_controllers = "limited_backstepping,skyhook,lqr";
+  std::string sizing_controllers =
+      fmt::format("{}", fmt::join(airsusp::experiments::SizingOptions{}.controllers, ","));
   int sizing_points = 9;
   double sizing_max = 16.0;
   std::string sizing_out = "valve_sizing";
@@ -469,9 +472,10 @@ int run_command(int argc, char** argv) {
   robustness->add_option("file", robustness_file, "Scenario file (YAML)")->required();
   robustness->add_option("--set", sets, "Override a key of every run: key.path=value (repeatable)")
       ->allow_extra_args(false);
-  robustness->add_option("--controllers", robustness_controllers,
-                         "Comma-separated controller.type values (default "
-                         "limited_backstepping,skyhook,lqr)");
+  robustness->add_option(
+      "--controllers", robustness_controllers,
+      fmt::format("Comma-separated controller.type values (default {})",
+                  fmt::join(airsusp::experiments::default_robustness_controllers(), ",")));
   robustness
       ->add_option("--case", robustness_cases,
                    "A perturbed plant, NAME:key.path=value[,key.path=value...] (repeatable; "
@@ -604,9 +608,14 @@ int run_command(int argc, char** argv) {
       std::stringstream list(robustness_controllers);
       for (std::string item; std::getline(list, item, ',');) options.controllers.push_back(item);
       if (robustness->count("--controllers") > 0 && options.controllers.empty()) {
-        throw airsusp::experiments::SweepError(
-            "--controllers: an empty list; give at least one of limited_backstepping, skyhook, "
-            "lqr, backstepping");
+        std::vector<std::string> accepted = airsusp::experiments::default_robustness_controllers();
+        for (const std::string& name : airsusp::control::controller_type_names()) {
+          if (std::find(accepted.begin(), accepted.end(), name) == accepted.end()) {
+            accepted.push_back(name);
+          }
+        }
+        throw airsusp::experiments::SweepError(fmt::format(
+            "--controllers: an empty list; give at least one of {}", fmt::join(accepted, ", ")));
       }
       options.cases = robustness_cases;
       options.vary = robustness_vary;
@@ -642,8 +651,8 @@ int run_command(int argc, char** argv) {
             frequency_text, airsusp::experiments::frequency_method_from(frequency_method));
         if (frequency->count("--controllers") > 0 && options.controllers.empty()) {
           throw airsusp::experiments::FrequencyError(
-              "--controllers: an empty list; give at least one of backstepping, "
-              "limited_backstepping, skyhook, lqr");
+              fmt::format("--controllers: an empty list; give at least one of {}",
+                          fmt::join(airsusp::control::controller_type_names(), ", ")));
         }
         // Every scenario is valid and every option in range before anything runs.
         systems = airsusp::experiments::frequency_plan(options);
@@ -852,8 +861,8 @@ int run_command(int argc, char** argv) {
       options.controllers = split(controllers_text);
       if (compare->count("--controllers") > 0 && options.controllers.empty()) {
         throw airsusp::io::ScenarioError(
-            "--controllers: an empty list; give at least one of backstepping, "
-            "limited_backstepping, skyhook, lqr");
+            fmt::format("--controllers: an empty list; give at least one of {}",
+                        fmt::join(airsusp::control::controller_type_names(), ", ")));
       }
       for (const char* option : {"--preset", "--iso-duration"}) {
         if (!options.files.empty() && compare->count(option) > 0) {

@@ -19,8 +19,8 @@ void lqr_design(benchmark::State& state, int delay_samples) {
   airsusp::control::DesignModel design = airsusp::sim::design_model_of(scenario.setup);
   design.delay_samples = delay_samples;
   for (auto _ : state) {
-    const airsusp::control::LqrDesign d =
-        airsusp::control::design_lqr(design, scenario.setup.controller.lqr);
+    const airsusp::control::LqrDesign d = airsusp::control::design_lqr(
+        design, scenario.setup.controller.params<airsusp::control::LqrParams>("lqr").weights);
     benchmark::DoNotOptimize(d.k);
   }
 }

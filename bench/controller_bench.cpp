@@ -10,13 +10,12 @@
 #include <string>
 
 #include "airsusp/control/controller_choice.hpp"
+#include "airsusp/control/controller_registry.hpp"
 #include "test2_traces.hpp"
 
 namespace {
 
-using airsusp::control::ControllerType;
-
-void controller_step(benchmark::State& state, ControllerType type, bool supply_measured) {
+void controller_step(benchmark::State& state, const std::string& type, bool supply_measured) {
   static const airsusp::sim::Scenario scenario =
       airsusp::bench::test2_scenario({{"preset", "realistic"}});
   static const airsusp::bench::TraceStates states = airsusp::bench::trace_states(
@@ -45,9 +44,8 @@ void controller_step(benchmark::State& state, ControllerType type, bool supply_m
 }
 
 const bool registered = [] {
-  for (ControllerType type : {ControllerType::kBackstepping, ControllerType::kLimitedBackstepping,
-                              ControllerType::kSkyhook, ControllerType::kLqr}) {
-    const std::string name = std::string("controller_step/") + airsusp::control::to_string(type);
+  for (const std::string& type : airsusp::control::controller_type_names()) {
+    const std::string name = "controller_step/" + type;
     benchmark::RegisterBenchmark(name.c_str(), controller_step, type, false);
     benchmark::RegisterBenchmark((name + "/supply_measured").c_str(), controller_step, type, true);
   }

@@ -56,7 +56,9 @@ airsusp_layer(control
   control/skyhook.cpp
   control/lqr.cpp
   control/road_adaptation.cpp
-  control/controller_choice.cpp)
+  control/backstepping_ecu.cpp
+  control/controller_choice.cpp
+  control/controller_registry.cpp)
 # lqr.hpp holds Eigen matrices: Eigen is part of the control layer's interface.
 target_link_libraries(airsusp_control PUBLIC airsusp_physics Eigen3::Eigen)
 

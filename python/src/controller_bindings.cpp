@@ -12,6 +12,7 @@
 #include "airsusp/analysis/margins.hpp"
 #include "airsusp/control/controller.hpp"
 #include "airsusp/control/controller_choice.hpp"
+#include "airsusp/control/controller_registry.hpp"
 #include "airsusp/io/car_report.hpp"
 #include "airsusp/io/margins_report.hpp"
 #include "bindings.hpp"
@@ -119,26 +120,56 @@ Attributes:
                     d.comfort_band_m1_m);
       });
 
-  py::class_<Controller>(m, "Controller", R"doc(
-The scenario's sampled controller on its own (``controller.type``: backstepping,
-limited_backstepping, skyhook or lqr, with the scenario's parameters, designed from its
+  // The docstrings name the registry's controllers as it holds them when the module loads.
+  static const std::string class_doc = fmt::format(R"doc(
+The scenario's sampled controller on its own (``controller.type``: {},
+with the scenario's parameters, designed from its
 design model: the plant with its ``design:`` section over it), as
 the simulator's ECU builds and runs it: call ``step`` once per sample period with the
 measured state and hold the command it returns until the next call.
 
 Example:
     >>> s = airsusp.load_scenario("scenarios/test2_bump_5cm.yaml",
-    ...                           {"preset": "realistic", "controller.type": "lqr"})
+    ...                           {{"preset": "realistic", "controller.type": "lqr"}})
     >>> c = airsusp.Controller(s)
     >>> c.step([0.0, 0.0, 0.0, 0.0, s.static_pressure_Pa], t_s=0.0).command_V
     0.0
-)doc")
+)doc",
+                                                   controller_names_text(false, "or"));
+  static const std::string name_doc = controller_names_text(true, "or") + ".";
+  m.def(
+      "controller_types",
+      [] {
+        py::list out;
+        for (const control::ControllerEntry& entry : control::controller_entries()) {
+          py::dict e;
+          e["name"] = entry.name;
+          e["description"] = entry.description;
+          e["continuous_time"] = entry.continuous_time;
+          e["bounded_command"] = entry.bounded_command;
+          py::list keys;
+          for (const control::ControllerParameter& p : entry.parameters) {
+            keys.append(fmt::format("controller.{}.{}", entry.name, p.key));
+          }
+          e["keys"] = keys;
+          out.append(e);
+        }
+        return out;
+      },
+      R"doc(
+The controllers a scenario's ``controller.type`` can name, in the engine's order: for each a
+dict with ``name``, ``description`` (one line), ``continuous_time`` (runs without
+``ecu.sampled``), ``bounded_command`` (keeps its command within a limit of its own; the
+robustness study and the valve sizing compare these by default) and ``keys`` (the key paths
+of its own parameters).
+)doc");
+
+  py::class_<Controller>(m, "Controller", class_doc.c_str())
       .def(py::init(&make), py::arg("scenario"), R"doc(
 Builds the controller of ``scenario`` at its ECU rate (``ecu.sample_rate_Hz``), at rest.
 )doc")
       .def_property_readonly(
-          "name", [](const Controller& c) { return c.law->name(); },
-          "'backstepping', 'limited_backstepping', 'skyhook' or 'lqr'.")
+          "name", [](const Controller& c) { return c.law->name(); }, name_doc.c_str())
       .def_readonly("scenario", &Controller::scenario, "Name of the scenario it was built from.")
       .def_readonly("sample_period_s", &Controller::sample_period_s,
                     "The ECU's period, 1 / ecu.sample_rate_Hz [s]: the default dt_s of step.")

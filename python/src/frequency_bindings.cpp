@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "airsusp/control/controller_choice.hpp"
+#include "airsusp/control/controller_registry.hpp"
 #include "airsusp/experiments/frequency.hpp"
 #include "airsusp/metrics/spectrum.hpp"
 #include "bindings.hpp"

@@ -5,6 +5,8 @@
 
 #include <cmath>
 
+#include "airsusp/control/controller_registry.hpp"
+
 namespace py = pybind11;
 
 namespace airsusp::python {
@@ -142,6 +144,17 @@ py::object python_from_json(const nlohmann::ordered_json& value) {
       break;
   }
   throw std::logic_error("python_from_json: a JSON value of no Python kind");
+}
+
+std::string controller_names_text(bool quoted, const std::string& last) {
+  const std::vector<std::string>& names = control::controller_type_names();
+  std::string out;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    const bool final = i + 1 == names.size() && i > 0;
+    if (i > 0) out += final && !last.empty() ? fmt::format(" {} ", last) : std::string(", ");
+    out += quoted ? fmt::format("'{}'", names[i]) : names[i];
+  }
+  return out;
 }
 
 }  // namespace airsusp::python

@@ -27,4 +27,8 @@ std::vector<io::Override> overrides_from_python(pybind11::handle overrides);
 /// or None.
 pybind11::object python_from_json(const nlohmann::ordered_json& value);
 
+/// The registry's controller names for a docstring: "a, b, c or d" (`last` "or"), each in
+/// single quotes with `quoted`; `last` empty: "a, b, c, d".
+std::string controller_names_text(bool quoted, const std::string& last);
+
 }  // namespace airsusp::python

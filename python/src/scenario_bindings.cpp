@@ -109,6 +109,8 @@ sim::SuspensionSystem system_from(const std::string& name) {
 }
 
 void bind_scenario(py::module_& m) {
+  static const std::string controller_doc =
+      fmt::format("The sampled controller: {}.", controller_names_text(true, ""));
   py::class_<LoadedScenario>(m, "Scenario", R"doc(
 A validated scenario: vehicle, air spring, valve, controller, road and solver settings, run
 for the active system, the passive one or both.
@@ -226,11 +228,8 @@ Raises:
           [](const LoadedScenario& s) { return s.scenario.setup.ecu.sample_rate_Hz; },
           "Rate of the ECU that runs the controller [Hz].")
       .def_property_readonly(
-          "controller",
-          [](const LoadedScenario& s) {
-            return std::string(control::to_string(s.scenario.setup.controller.type));
-          },
-          "The sampled controller: 'backstepping', 'limited_backstepping', 'skyhook', 'lqr'.")
+          "controller", [](const LoadedScenario& s) { return s.scenario.setup.controller.type; },
+          controller_doc.c_str())
       .def_property_readonly(
           "has_body_force",
           [](const LoadedScenario& s) { return !s.scenario.setup.body_force.empty(); },

@@ -146,7 +146,7 @@ std::optional<VibrationMode> nearest(const std::vector<VibrationMode>& modes, bo
 ActiveLoopModes active_modes(const sim::RunSetup& setup, const QuarterCarModes& passive,
                              const StaticPoint& p) {
   ActiveLoopModes a;
-  a.controller = control::to_string(setup.controller.type);
+  a.controller = setup.controller.type;
   a.sample_rate_Hz = setup.ecu.sample_rate_Hz;
   if (!setup.ecu.sampled) {
     a.reason =

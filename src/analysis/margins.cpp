@@ -203,7 +203,7 @@ MarginsReport margins_report(const sim::RunSetup& setup) {
   r.design_fingerprint = setup.design_fingerprint;
   r.charging_loop = linearise_loop(setup, ValveSide::kCharging);
   r.venting_loop = linearise_loop(setup, ValveSide::kVenting);
-  r.controller = control::to_string(setup.controller.type);
+  r.controller = setup.controller.type;
   r.charging = loop_margins(r.charging_loop);
   r.venting = loop_margins(r.venting_loop);
   // The worse of the two sides, figure by figure.

@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "airsusp/control/controller_choice.hpp"
 #include "airsusp/control/valve_inversion.hpp"
 #include "airsusp/physics/air_spring.hpp"
 #include "airsusp/physics/valve.hpp"
@@ -310,6 +311,41 @@ ControlDecision LimitedBacksteppingController::step(const Measurement& measured,
   decision.road_mode = static_cast<int>(road_.mode());
   decision.comfort_band_m1_m = band.m1_m;
   return decision;
+}
+
+ControllerEntry limited_backstepping_entry() {
+  using P = LimitedBacksteppingParams;
+  const ParameterRange positive = ParameterRange::positive();
+  ControllerEntry e;
+  e.name = "limited_backstepping";
+  e.description = "command-limited backstepping (docs/controllers.md)";
+  e.defaults = P{};
+  e.parameters = {
+      parameter<P>("c1_1_s", "1/s", "rate of the body-position error", positive, &P::c1_1_s),
+      parameter<P>("c2_1_s", "1/s", "rate of the body-velocity error", positive, &P::c2_1_s),
+      parameter<P>("c3_1_s", "1/s", "rate of the force error", positive, &P::c3_1_s),
+      parameter<P>("lambda1_1_s2", "1/s^2", "weight of the position error", positive,
+                   &P::lambda1_1_s2),
+      parameter<P>("lambda3_1_s2", "1/s^2", "weight of the force error", positive,
+                   &P::lambda3_1_s2),
+      parameter<P>("kappa1_1_s", "1/s", "gain of phi_m on the filter rate",
+                   ParameterRange::non_negative(), &P::kappa1_1_s),
+      parameter<P>("filter_natural_frequency_rad_s", "rad/s",
+                   "command filter of the virtual control", positive,
+                   &P::filter_natural_frequency_rad_s),
+      parameter<P>("min_desired_pressure_bar", "bar", "lowest pressure the law plans for", positive,
+                   &P::min_desired_pressure_Pa, 1e5),
+      parameter<P>("max_desired_pressure_bar", "bar", "highest pressure the law plans for",
+                   positive, &P::max_desired_pressure_Pa, 1e5),
+      parameter<P>("max_command_V", "V", "the law keeps |u| within this", positive,
+                   &P::max_command_V),
+  };
+  e.make = [](const DesignModel& design, const ControllerChoice& choice, const BacksteppingGains&,
+              const RoadAdaptationParams&) -> std::unique_ptr<Controller> {
+    return std::make_unique<LimitedBacksteppingController>(
+        design.plant, choice.params<P>(), design.sample_rate_Hz, choice.levelling_time_s);
+  };
+  return e;
 }
 
 }  // namespace airsusp::control

@@ -6,6 +6,7 @@
 #include <string>
 #include <unsupported/Eigen/MatrixFunctions>
 
+#include "airsusp/control/controller_choice.hpp"
 #include "airsusp/control/valve_inversion.hpp"
 
 namespace airsusp::control {
@@ -370,6 +371,39 @@ ControlDecision LqrController::step(const Measurement& measured, double dt_s) {
   }
   load_.advance(x[kBodyPosition] - x[kWheelPosition], dt_s);
   return decision;
+}
+
+ControllerEntry lqr_entry() {
+  using P = LqrParams;
+  const ParameterRange non_negative = ParameterRange::non_negative();
+  ControllerEntry e;
+  e.name = "lqr";
+  e.description = "LQR on the linearised plant, weights of its cost (docs/controllers.md)";
+  e.defaults = P{};
+  e.parameters = {
+      parameter<P>("body_accel", "1/(m/s^2)^2", "weight of the body acceleration", non_negative,
+                   [](P& p) -> double& { return p.weights.body_accel; }),
+      parameter<P>("travel", "1/m^2", "weight of the travel", non_negative,
+                   [](P& p) -> double& { return p.weights.travel; }),
+      parameter<P>("tyre_deflection", "1/m^2", "weight of the wheel displacement", non_negative,
+                   [](P& p) -> double& { return p.weights.tyre_deflection; }),
+      parameter<P>("body_velocity", "1/(m/s)^2", "weight of the body velocity", non_negative,
+                   [](P& p) -> double& { return p.weights.body_velocity; }),
+      parameter<P>("mass_flow", "1/(kg/s)^2", "weight of the commanded mass flow (the input)",
+                   ParameterRange::positive(), [](P& p) -> double& { return p.weights.mass_flow; }),
+      parameter<P>("flow_rate", "1/(kg/s^2)^2",
+                   "weight of the rate of the flow the spool passes (with a spool model)",
+                   non_negative, [](P& p) -> double& { return p.weights.flow_rate; }),
+      parameter<P>("max_command_V", "V", "the command is clipped to +-this",
+                   ParameterRange::positive(), &P::max_command_V),
+  };
+  e.make = [](const DesignModel& design, const ControllerChoice& choice, const BacksteppingGains&,
+              const RoadAdaptationParams&) -> std::unique_ptr<Controller> {
+    const P& p = choice.params<P>();
+    return std::make_unique<LqrController>(design, p.weights, p.max_command_V,
+                                           choice.levelling_time_s);
+  };
+  return e;
 }
 
 }  // namespace airsusp::control

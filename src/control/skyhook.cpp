@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "airsusp/control/controller_choice.hpp"
 #include "airsusp/control/valve_inversion.hpp"
 
 namespace airsusp::control {
@@ -128,6 +129,30 @@ ControlDecision SkyhookController::step(const Measurement& measured, double dt_s
   decision.desired_mass_flow_kg_s = out.mass_flow_demand_kg_s;
   decision.saturated = out.saturated;
   return decision;
+}
+
+ControllerEntry skyhook_entry() {
+  using P = SkyhookParams;
+  ControllerEntry e;
+  e.name = "skyhook";
+  e.description = "force-tracking skyhook, clipped (docs/controllers.md)";
+  e.defaults = P{};
+  e.parameters = {
+      parameter<P>("sky_damping_N_s_m", "N s/m", "c_sky of F = -c_sky x2",
+                   ParameterRange::non_negative(), &P::sky_damping_N_s_m),
+      parameter<P>("pressure_loop_1_s", "1/s", "bandwidth of the pressure-tracking loop",
+                   ParameterRange::positive(), &P::pressure_loop_1_s),
+      parameter<P>("pressure_margin_bar", "bar", "margin from both ends of the pressure range",
+                   ParameterRange::non_negative(), &P::pressure_margin_Pa, 1e5),
+      parameter<P>("max_command_V", "V", "the command is clipped to +-this",
+                   ParameterRange::positive(), &P::max_command_V),
+  };
+  e.make = [](const DesignModel& design, const ControllerChoice& choice, const BacksteppingGains&,
+              const RoadAdaptationParams&) -> std::unique_ptr<Controller> {
+    return std::make_unique<SkyhookController>(design.plant, choice.params<P>(),
+                                               choice.levelling_time_s);
+  };
+  return e;
 }
 
 }  // namespace airsusp::control

@@ -10,6 +10,7 @@
 
 #include "airsusp/analysis/margins.hpp"
 #include "airsusp/control/controller_choice.hpp"
+#include "airsusp/control/controller_registry.hpp"
 #include "airsusp/experiments/thesis_tests.hpp"
 #include "airsusp/io/atomic_file.hpp"
 #include "airsusp/io/compare_figures.hpp"

@@ -17,6 +17,7 @@
 
 #include "airsusp/analysis/linear_loop.hpp"
 #include "airsusp/control/controller_choice.hpp"
+#include "airsusp/control/controller_registry.hpp"
 #include "airsusp/experiments/worker_threads.hpp"
 #include "airsusp/io/atomic_file.hpp"
 #include "airsusp/io/figures.hpp"
@@ -360,8 +361,7 @@ std::vector<FrequencySystem> frequency_systems(const io::Scenario& scenario,
   std::vector<FrequencySystem> systems;
   systems.push_back({"passive", scenario.setup_for(sim::SuspensionSystem::kPassive)});
   for (const io::Scenario& s : controllers) {
-    systems.push_back(
-        {control::to_string(s.setup.controller.type), s.setup_for(sim::SuspensionSystem::kActive)});
+    systems.push_back({s.setup.controller.type, s.setup_for(sim::SuspensionSystem::kActive)});
   }
   return systems;
 }

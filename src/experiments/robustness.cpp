@@ -7,6 +7,7 @@
 #include <map>
 #include <variant>
 
+#include "airsusp/control/controller_registry.hpp"
 #include "airsusp/io/atomic_file.hpp"
 #include "airsusp/io/figures.hpp"
 #include "airsusp/io/scenario_file.hpp"
@@ -40,9 +41,8 @@ std::vector<std::string> default_robustness_cases(const io::Scenario& nominal) {
   };
 }
 
-const std::vector<std::string>& default_robustness_controllers() {
-  static const std::vector<std::string> controllers = {"limited_backstepping", "skyhook", "lqr"};
-  return controllers;
+std::vector<std::string> default_robustness_controllers() {
+  return control::bounded_controller_names();
 }
 
 namespace {
@@ -100,7 +100,7 @@ SweepPlan robustness_plan(const RobustnessOptions& options) {
   spec.scenario_file = options.scenario_file;
   spec.overrides = options.overrides;
   spec.overrides.push_back("systems=active");
-  const std::vector<std::string>& controllers =
+  const std::vector<std::string> controllers =
       options.controllers.empty() ? default_robustness_controllers() : options.controllers;
   for (std::size_t i = 0; i < controllers.size(); ++i) {
     if (controllers[i].empty()) throw SweepError("--controllers: an empty name in the list");

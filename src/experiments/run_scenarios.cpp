@@ -38,7 +38,7 @@ std::filesystem::path default_run_folder(const std::vector<std::string>& scenari
 
 std::string run_controller_name(const io::Scenario& scenario, sim::SuspensionSystem system) {
   if (system == sim::SuspensionSystem::kPassive) return "passive";
-  return control::to_string(scenario.setup.controller.type);
+  return scenario.setup.controller.type;
 }
 
 std::vector<std::string> run_csv_comments(const ScenarioRun& run, const io::SummaryEntry& entry,

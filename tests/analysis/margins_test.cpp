@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "airsusp/control/lqr.hpp"
 #include "airsusp/io/scenario_file.hpp"
 #include "airsusp/sim/simulation.hpp"
 
@@ -128,9 +129,9 @@ TEST(LinearLoop, TheLqrLinearisesToItsOwnGain) {
       realistic({{"valve.spool_dynamics", "false"}, {"design.valve.spool_dynamics", "false"}});
   const sim::RunSetup setup = s.setup_for(sim::SuspensionSystem::kActive);
   const LinearLoop loop = linearise_loop(setup, ValveSide::kCharging);
-  const control::LqrController lqr(sim::design_model_of(setup), setup.controller.lqr,
-                                   setup.controller.lqr_max_command_V,
-                                   setup.controller.levelling_time_s);
+  const control::LqrParams& params = setup.controller.params<control::LqrParams>("lqr");
+  const control::LqrController lqr(sim::design_model_of(setup), params.weights,
+                                   params.max_command_V, setup.controller.levelling_time_s);
   const control::LqrGain k = lqr.gain();
   ASSERT_EQ(loop.controller_states, 1);
   for (int i = 0; i < 5; ++i) {

@@ -14,14 +14,13 @@
 
 #include "../support/counting_allocator.hpp"
 #include "airsusp/control/controller_choice.hpp"
+#include "airsusp/control/controller_registry.hpp"
 #include "airsusp/experiments/thesis_tests.hpp"
 #include "airsusp/io/scenario_file.hpp"
 #include "airsusp/sim/simulation.hpp"
 
 namespace airsusp {
 namespace {
-
-using control::ControllerType;
 
 std::string test2_text() {
   for (const auto& t : experiments::thesis_scenario_texts()) {
@@ -50,8 +49,7 @@ TEST(ControllerStep, NoControllerAllocatesInStep) {
     const sim::RunResult run = sim::simulate(s.setup_for(sim::SuspensionSystem::kActive));
     const std::vector<physics::ActiveState> states = trace_states(run);
     ASSERT_GT(states.size(), 2000u) << preset << ": " << run.reason;
-    for (ControllerType type : {ControllerType::kBackstepping, ControllerType::kLimitedBackstepping,
-                                ControllerType::kSkyhook, ControllerType::kLqr}) {
+    for (const std::string& type : control::controller_type_names()) {
       control::ControllerChoice choice = s.setup.controller;
       choice.type = type;
       const double rate = s.setup.ecu.sample_rate_Hz;
@@ -72,8 +70,8 @@ TEST(ControllerStep, NoControllerAllocatesInStep) {
             const control::ControlDecision d = controller->step(m, 1.0 / rate);
             sum += std::isfinite(d.command_V) ? d.command_V : 0.0;
           }
-          EXPECT_EQ(g_allocations.load(), before) << preset << ", " << control::to_string(type)
-                                                  << ", supply measured " << supply_measured;
+          EXPECT_EQ(g_allocations.load(), before)
+              << preset << ", " << type << ", supply measured " << supply_measured;
           EXPECT_TRUE(std::isfinite(sum));
           EXPECT_NE(sum, 0.0);  // the law acted on the bump
         }

@@ -133,7 +133,7 @@ TEST(Realistic, TheThesisPresetIsUnchanged) {
   EXPECT_TRUE(r.setup.spool_dynamics);
   EXPECT_NE(r.setup.active.spring_table, nullptr);
   EXPECT_TRUE(r.setup.active.bump_stops.has_value());
-  EXPECT_EQ(r.setup.controller.type, control::ControllerType::kLqr);
+  EXPECT_EQ(r.setup.controller.type, "lqr");
 }
 
 TEST(Compare, TheBuiltInRoadsGiveOneTableWithImprovementsAndOneNamedScatter) {

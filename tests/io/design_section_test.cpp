@@ -90,7 +90,7 @@ TEST(DesignSection, SharedKeysReachBoth) {
       load("name: t\n",
            {{"preset", "realistic"}, {"controller.type", "skyhook"}, {"valve.dead_band_V", "0.2"}});
   EXPECT_TRUE(s.setup.design->spool.has_value());
-  EXPECT_EQ(s.setup.controller.type, control::ControllerType::kSkyhook);
+  EXPECT_EQ(s.setup.controller.type, "skyhook");
   EXPECT_EQ(s.setup.valve_drive.dead_band_V, 0.2);
   const sim::Scenario sampled = load("name: t\n", {{"ecu.sampled", "true"}});
   EXPECT_TRUE(sampled.setup.ecu.sampled);

@@ -5,6 +5,7 @@
 
 #include "airsusp/control/backstepping.hpp"
 #include "airsusp/control/controller.hpp"
+#include "airsusp/control/controller_registry.hpp"
 #include "airsusp/control/road_adaptation.hpp"
 
 namespace airsusp::control {
@@ -56,5 +57,9 @@ class BacksteppingEcu final : public Controller {
   double filter_m_ = 0.0;
   bool feasible_ = true;
 };
+
+/// The registry's entry of `controller.type: backstepping` (controller_registry.hpp): the
+/// only law that also runs in continuous time, designed from the thesis gains.
+ControllerEntry backstepping_entry();
 
 }  // namespace airsusp::control

@@ -21,6 +21,7 @@
 
 #include "airsusp/control/comfort_band.hpp"
 #include "airsusp/control/controller.hpp"
+#include "airsusp/control/controller_registry.hpp"
 #include "airsusp/control/road_adaptation.hpp"
 #include "airsusp/control/static_pressure.hpp"
 #include "airsusp/physics/quarter_car.hpp"
@@ -180,5 +181,9 @@ class LimitedBacksteppingController final : public Controller {
   LimitedBacksteppingState state_{};
   LimitedBacksteppingOutput last_{};
 };
+
+/// The registry's entry of `controller.type: limited_backstepping` (controller_registry.hpp):
+/// the keys of LimitedBacksteppingParams in `controller.limited_backstepping`.
+ControllerEntry limited_backstepping_entry();
 
 }  // namespace airsusp::control

@@ -67,6 +67,7 @@
 #include <string>
 
 #include "airsusp/control/controller.hpp"
+#include "airsusp/control/controller_registry.hpp"
 #include "airsusp/control/design_model.hpp"
 #include "airsusp/control/static_pressure.hpp"
 #include "airsusp/physics/quarter_car.hpp"
@@ -88,6 +89,13 @@ struct LqrWeights {
   /// per (kg/s²)² of the rate of the flow the spool lets through, q̇ (with a spool model
   /// only): a penalty on the loop's bandwidth that keeps it below the spool's.
   double flow_rate = 0.0;
+};
+
+/// The LQR's parameters in a scenario (`controller.lqr`): the weights of its cost and the
+/// limit of its command.
+struct LqrParams {
+  LqrWeights weights;
+  double max_command_V = 5.0;  ///< the command is clipped to ±this [V]
 };
 
 using LqrStateMatrix = Eigen::Matrix<double, 5, 5>;
@@ -190,5 +198,9 @@ class LqrController : public Controller {
   Eigen::VectorXd predicted_;
   Eigen::VectorXd scratch_;
 };
+
+/// The registry's entry of `controller.type: lqr` (controller_registry.hpp): the keys of
+/// LqrParams in `controller.lqr`.
+ControllerEntry lqr_entry();
 
 }  // namespace airsusp::control

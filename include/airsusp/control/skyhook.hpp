@@ -48,6 +48,7 @@
 #include <string>
 
 #include "airsusp/control/controller.hpp"
+#include "airsusp/control/controller_registry.hpp"
 #include "airsusp/control/static_pressure.hpp"
 #include "airsusp/physics/quarter_car.hpp"
 
@@ -122,5 +123,9 @@ class SkyhookController : public Controller {
   double max_reference_Pa_;
   StaticPressureEstimate load_;
 };
+
+/// The registry's entry of `controller.type: skyhook` (controller_registry.hpp): the keys
+/// of SkyhookParams in `controller.skyhook`.
+ControllerEntry skyhook_entry();
 
 }  // namespace airsusp::control

@@ -12,6 +12,7 @@
 #include <variant>
 #include <vector>
 
+#include "airsusp/control/controller_registry.hpp"
 #include "airsusp/experiments/run_scenarios.hpp"
 #include "airsusp/io/provenance.hpp"
 #include "airsusp/io/report_html.hpp"
@@ -153,7 +154,8 @@ namespace airsusp::experiments {
 
 struct SizingOptions {
   std::filesystem::path out_dir = "valve_sizing";
-  std::vector<std::string> controllers = {"limited_backstepping", "skyhook", "lqr"};
+  /// The laws designed for a real valve (control::bounded_controller_names()).
+  std::vector<std::string> controllers = control::bounded_controller_names();
   std::string preset = "realistic";
   /// Valve areas tried, as multiples of the thesis' Amax = 3e-5 m² (geometric grid).
   double min_factor = 1.0;

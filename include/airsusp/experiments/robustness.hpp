@@ -27,8 +27,8 @@ namespace airsusp::experiments {
 std::vector<std::string> default_robustness_cases(const io::Scenario& nominal);
 
 /// The controllers a robustness study compares by default: the sampled laws designed for
-/// a real valve.
-const std::vector<std::string>& default_robustness_controllers();
+/// a real valve (control::bounded_controller_names()).
+std::vector<std::string> default_robustness_controllers();
 
 struct RobustnessOptions {
   std::filesystem::path scenario_file;

@@ -7,6 +7,7 @@
 #include <initializer_list>
 #include <vector>
 
+#include "airsusp/control/controller_registry.hpp"
 #include "airsusp/io/number_text.hpp"
 
 namespace airsusp::io::scenario_detail {
@@ -87,12 +88,12 @@ void check_key_combinations(const Reader& reader, const Scenario& scenario,
                     a.spring.max_pressure_Pa / 1e5, prefix, a.spring.min_pressure_Pa / 1e5));
   }
 
-  if (scenario.setup.controller.type != control::ControllerType::kBackstepping &&
+  if (!control::controller_entry(scenario.setup.controller.type).continuous_time &&
       !scenario.setup.ecu.sampled) {
     reader.fail_at("controller.type",
                    fmt::format("value '{}' needs ecu.sampled: true (only the thesis backstepping "
                                "runs in continuous time)",
-                               control::to_string(scenario.setup.controller.type)));
+                               scenario.setup.controller.type));
   }
   // A design that assumes a delay carries a predictor whose memory is sized once.
   if (!prefix.empty() && scenario.setup.ecu.delay_samples > control::kMaxDesignDelaySamples) {

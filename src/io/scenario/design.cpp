@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <map>
 
+#include "airsusp/control/controller_registry.hpp"
 #include "airsusp/io/fingerprint.hpp"
 #include "schema.hpp"
 #include "writer.hpp"
@@ -113,9 +114,9 @@ std::string design_text(const Scenario& design) {
     }
   }
   const Section<Scenario>& controller = section_of("controller");
-  const control::ControllerType type = design.setup.controller.type;
+  const control::ControllerEntry& entry = control::controller_entry(design.setup.controller.type);
   const std::vector<std::string> type_only = {"type", "levelling_time_s"};
-  if (type == control::ControllerType::kBackstepping) {
+  if (entry.thesis_gains) {
     std::vector<std::string> own;
     for (const auto& f : controller.fields) {
       if (f.key != "levelling_time_s") own.push_back(f.key);
@@ -128,9 +129,8 @@ std::string design_text(const Scenario& design) {
     }
   } else {
     fields(controller, "controller.", &type_only);
-    const std::string own = control::to_string(type);
     for (const auto& child : controller.children) {
-      if (child.key == own) fields(child, "controller." + own + ".", nullptr);
+      if (child.key == entry.name) fields(child, "controller." + entry.name + ".", nullptr);
     }
   }
   return out;

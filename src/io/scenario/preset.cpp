@@ -14,7 +14,7 @@ void apply_preset(Scenario& s, const std::string& preset) {
   s.setup.ecu.sample_rate_Hz = 1000.0;
   s.spring_characteristic = "double_convoluted";
   s.bump_stops_enabled = true;
-  s.setup.controller.type = control::ControllerType::kLqr;
+  s.setup.controller.type = "lqr";
 }
 
 Scenario default_scenario() {

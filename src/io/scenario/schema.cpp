@@ -1,12 +1,14 @@
 #include "schema.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
 
+#include "airsusp/control/controller_registry.hpp"
 #include "airsusp/io/number_text.hpp"
 #include "airsusp/io/scenario_file.hpp"
 #include "body_force.hpp"
@@ -227,11 +229,8 @@ Section<Scenario> scenario_schema() {
       choice<S>(
           "type",
           "control law; all but the thesis backstepping need ecu.sampled (see docs/controllers.md)",
-          control::controller_type_names(),
-          [](const S& s) { return std::string(control::to_string(s.setup.controller.type)); },
-          [](S& s, const std::string& v) {
-            s.setup.controller.type = control::controller_type_from(v);
-          }),
+          control::controller_type_names(), [](const S& s) { return s.setup.controller.type; },
+          [](S& s, const std::string& v) { s.setup.controller.type = v; }),
       number<S>("c1_1_s", "1/s", "c1", positive(),
                 [](S& s) -> double& { return s.setup.gains.c1_1_s; }),
       number<S>("c2_1_s", "1/s", "c2", positive(),
@@ -249,74 +248,30 @@ Section<Scenario> scenario_schema() {
                 "|u| at which the valve inversion is singular: ends the run as actuator_limit",
                 positive(), [](S& s) -> double& { return s.setup.inversion_limit_V; }),
       number<S>("levelling_time_s", "s",
-                "levelling time: the sampled laws (limited_backstepping, skyhook, lqr) learn "
-                "the static pressure by integrating the travel; inf: the first measurement",
+                fmt::format("levelling time: the sampled laws ({}) learn the static pressure "
+                            "by integrating the travel; inf: the first measurement",
+                            fmt::join(control::levelling_controller_names(), ", ")),
                 open_closed(0, kInf),
                 [](S& s) -> double& { return s.setup.controller.levelling_time_s; }),
   };
 
-  Section<S> limited{
-      "limited_backstepping", "command-limited backstepping (docs/controllers.md)", {}, {}};
-  limited.fields = {
-      number<S>("c1_1_s", "1/s", "rate of the body-position error", positive(),
-                [](S& s) -> double& { return s.setup.controller.limited.c1_1_s; }),
-      number<S>("c2_1_s", "1/s", "rate of the body-velocity error", positive(),
-                [](S& s) -> double& { return s.setup.controller.limited.c2_1_s; }),
-      number<S>("c3_1_s", "1/s", "rate of the force error", positive(),
-                [](S& s) -> double& { return s.setup.controller.limited.c3_1_s; }),
-      number<S>("lambda1_1_s2", "1/s^2", "weight of the position error", positive(),
-                [](S& s) -> double& { return s.setup.controller.limited.lambda1_1_s2; }),
-      number<S>("lambda3_1_s2", "1/s^2", "weight of the force error", positive(),
-                [](S& s) -> double& { return s.setup.controller.limited.lambda3_1_s2; }),
-      number<S>("kappa1_1_s", "1/s", "gain of phi_m on the filter rate", non_negative(),
-                [](S& s) -> double& { return s.setup.controller.limited.kappa1_1_s; }),
-      number<S>("filter_natural_frequency_rad_s", "rad/s", "command filter of the virtual control",
-                positive(),
-                [](S& s) -> double& {
-                  return s.setup.controller.limited.filter_natural_frequency_rad_s;
-                }),
-      number<S>(
-          "min_desired_pressure_bar", "bar", "lowest pressure the law plans for", positive(),
-          [](S& s) -> double& { return s.setup.controller.limited.min_desired_pressure_Pa; }, 1e5),
-      number<S>(
-          "max_desired_pressure_bar", "bar", "highest pressure the law plans for", positive(),
-          [](S& s) -> double& { return s.setup.controller.limited.max_desired_pressure_Pa; }, 1e5),
-      number<S>("max_command_V", "V", "the law keeps |u| within this", positive(),
-                [](S& s) -> double& { return s.setup.controller.limited.max_command_V; }),
-  };
-  Section<S> skyhook{"skyhook", "force-tracking skyhook, clipped (docs/controllers.md)", {}, {}};
-  skyhook.fields = {
-      number<S>("sky_damping_N_s_m", "N s/m", "c_sky of F = -c_sky x2", non_negative(),
-                [](S& s) -> double& { return s.setup.controller.skyhook.sky_damping_N_s_m; }),
-      number<S>("pressure_loop_1_s", "1/s", "bandwidth of the pressure-tracking loop", positive(),
-                [](S& s) -> double& { return s.setup.controller.skyhook.pressure_loop_1_s; }),
-      number<S>(
-          "pressure_margin_bar", "bar", "margin from both ends of the pressure range",
-          non_negative(),
-          [](S& s) -> double& { return s.setup.controller.skyhook.pressure_margin_Pa; }, 1e5),
-      number<S>("max_command_V", "V", "the command is clipped to +-this", positive(),
-                [](S& s) -> double& { return s.setup.controller.skyhook.max_command_V; }),
-  };
-  Section<S> lqr{
-      "lqr", "LQR on the linearised plant, weights of its cost (docs/controllers.md)", {}, {}};
-  lqr.fields = {
-      number<S>("body_accel", "1/(m/s^2)^2", "weight of the body acceleration", non_negative(),
-                [](S& s) -> double& { return s.setup.controller.lqr.body_accel; }),
-      number<S>("travel", "1/m^2", "weight of the travel", non_negative(),
-                [](S& s) -> double& { return s.setup.controller.lqr.travel; }),
-      number<S>("tyre_deflection", "1/m^2", "weight of the wheel displacement", non_negative(),
-                [](S& s) -> double& { return s.setup.controller.lqr.tyre_deflection; }),
-      number<S>("body_velocity", "1/(m/s)^2", "weight of the body velocity", non_negative(),
-                [](S& s) -> double& { return s.setup.controller.lqr.body_velocity; }),
-      number<S>("mass_flow", "1/(kg/s)^2", "weight of the commanded mass flow (the input)",
-                positive(), [](S& s) -> double& { return s.setup.controller.lqr.mass_flow; }),
-      number<S>("flow_rate", "1/(kg/s^2)^2",
-                "weight of the rate of the flow the spool passes (with a spool model)",
-                non_negative(), [](S& s) -> double& { return s.setup.controller.lqr.flow_rate; }),
-      number<S>("max_command_V", "V", "the command is clipped to +-this", positive(),
-                [](S& s) -> double& { return s.setup.controller.lqr_max_command_V; }),
-  };
-  controller.children = {limited, skyhook, lqr};
+  // Each controller's own section, as its registry entry describes it.
+  for (const control::ControllerEntry& entry : control::controller_entries()) {
+    if (entry.parameters.empty()) continue;
+    Section<S> own{entry.name, entry.description, {}, {}};
+    for (const control::ControllerParameter& p : entry.parameters) {
+      Field<S> f = field_of<S>(p.key, Kind::kNumber, p.description, p.unit);
+      f.range = Range{p.range.lo, p.range.hi, p.range.lo_open, p.range.hi_open};
+      f.get_number = [get = p.get, name = entry.name](const S& s) {
+        return get(s.setup.controller.params_of(name));
+      };
+      f.set_number = [set = p.set, name = entry.name](S& s, double v) {
+        set(s.setup.controller.params_of(name), v);
+      };
+      own.fields.push_back(std::move(f));
+    }
+    controller.children.push_back(std::move(own));
+  }
 
   auto band = [](std::string key, bool rough) {
     Section<S> b{std::move(key), rough ? "comfort band on rough roads" : "on smooth roads", {}, {}};

@@ -197,7 +197,7 @@ Scenario read_scenario(YAML::Node root, YAML::Node design_root, const std::strin
       throw ScenarioError(fmt::format(
           "{}: controller.type: the {} controller cannot be designed for its design model "
           "(the plant's keys with design.* over them): {}",
-          origin, control::to_string(scenario.setup.controller.type), e.what()));
+          origin, scenario.setup.controller.type, e.what()));
     }
   }
   return scenario;
