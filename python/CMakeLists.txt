@@ -92,6 +92,7 @@ if(AIRSUSP_BUILD_TESTS)
     test_sweep
     test_compare
     test_stubs
+    test_controller_types
   )
   set(AIRSUSP_PYTHON_TEST_ENV
     "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR}"

@@ -29,11 +29,28 @@ from ._core import (
     Result,
     Scenario,
     __version__,
+    controller_types,
     defaults,
     key_paths,
     scenario_yaml,
     thesis_scenarios,
 )
+
+
+def _lists_controllers(function):
+    """Fills the {controllers} and {bounded_controllers} of a docstring from the engine's
+    controllers (controller_types()), so that no list of them is written here."""
+    if function.__doc__ is None:  # python -OO
+        return function
+    types = controller_types()
+    every = [t["name"] for t in types]
+    bounded = [t["name"] for t in types if t["bounded_command"]]
+    if len(bounded) > 1:
+        bounded = [", ".join(bounded[:-1]) + " and " + bounded[-1]]
+    text = function.__doc__.replace("{controllers}", ", ".join(every))
+    function.__doc__ = text.replace("{bounded_controllers}", "".join(bounded))
+    return function
+
 
 __all__ = [
     "Controller",
@@ -43,6 +60,7 @@ __all__ = [
     "Result",
     "Scenario",
     "__version__",
+    "controller_types",
     "defaults",
     "frequency",
     "describe",
@@ -572,6 +590,7 @@ def sweep(
     return SweepResult(merge_sweep_tables([f.result() for f in futures]))
 
 
+@_lists_controllers
 def robustness(
     scenario: ScenarioSource,
     controllers: Optional[Sequence[str]] = None,
@@ -586,7 +605,7 @@ def robustness(
 
     Args:
         scenario: a path, YAML text, a dict or a Scenario (as ``load_scenario``).
-        controllers: controller.type values; None: limited_backstepping, skyhook and lqr.
+        controllers: controller.type values; None: {bounded_controllers}.
         cases: named perturbed plants as ``sweep``'s ``cases``; None: the command line's
             default cases (nominal, delay 1 and 2 samples, spool 45 and 40 Hz and damping
             0.5, body 200 and 450 kg, the three together, sensor noise, valve x0.7 and x1.5)
@@ -654,6 +673,7 @@ class CompareTable(list):
         return f"<airsusp.CompareTable of {len(self)} rows, {len(self.ended_early)} ended early>"
 
 
+@_lists_controllers
 def compare(
     files_or_scenarios: Union[ScenarioSource, Iterable[ScenarioSource], None],
     controllers: Optional[Sequence[str]] = None,
@@ -669,8 +689,8 @@ def compare(
     Args:
         files_or_scenarios: one scenario or several (each anything ``load_scenario`` takes);
             None: the command line's built-in roads under the realistic preset.
-        controllers: controller.type values; None: every controller (backstepping,
-            limited_backstepping, skyhook, lqr). "passive" may be listed; it runs anyway.
+        controllers: controller.type values; None: every controller ({controllers}).
+            "passive" may be listed; it runs anyway.
         out_dir: when given, writes there what the command line writes (compare.md,
             compare.csv, every run's CSV, summary.json, index.html and, with ``figures``,
             the overlaid traces and the comfort-against-travel scatter); nothing when None.

@@ -67,7 +67,7 @@ class Scenario:
         """Rate of the ECU [Hz]."""
     @property
     def controller(self) -> str:
-        """'backstepping', 'limited_backstepping', 'skyhook' or 'lqr'."""
+        """Its controller.type: a name of controller_types()."""
     @property
     def has_body_force(self) -> bool:
         """Whether a force acts on the body."""
@@ -174,7 +174,7 @@ class Controller:
     def __init__(self, scenario: Scenario) -> None: ...
     @property
     def name(self) -> str:
-        """'backstepping', 'limited_backstepping', 'skyhook' or 'lqr'."""
+        """Its controller.type: a name of controller_types()."""
     @property
     def scenario(self) -> str:
         """Name of the scenario it was built from."""
@@ -204,6 +204,10 @@ def thesis_scenarios() -> list[Scenario]:
 
 def defaults(preset: str = "thesis") -> str:
     """A complete, commented scenario with every key (``airsusp defaults``)."""
+
+def controller_types() -> list[dict[str, Any]]:
+    """The controllers controller.type can name: name, description, continuous_time,
+    bounded_command and keys of each."""
 
 def key_paths() -> list[str]:
     """Every key path the loader accepts."""
