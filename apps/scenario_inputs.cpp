@@ -1,0 +1,50 @@
+#include "scenario_inputs.hpp"
+
+#include <fmt/format.h>
+
+#include <set>
+#include <sstream>
+
+namespace airsusp::cli {
+
+std::vector<io::Override> parse_overrides(const std::vector<std::string>& sets) {
+  std::vector<io::Override> overrides;
+  for (const auto& s : sets) overrides.push_back(io::parse_override(s));
+  return overrides;
+}
+
+std::vector<sim::Scenario> load_all(const std::vector<std::string>& files,
+                                    const std::vector<std::string>& sets) {
+  const auto overrides = parse_overrides(sets);
+  std::vector<sim::Scenario> scenarios;
+  std::set<std::string> names;
+  for (const auto& file : files) {
+    scenarios.push_back(io::load_scenario_file(file, overrides));
+    if (!names.insert(scenarios.back().name).second) {
+      throw io::ScenarioError(
+          fmt::format("{}: name: value '{}' is already the name of another scenario given; "
+                      "outputs would overwrite each other",
+                      file, scenarios.back().name));
+    }
+  }
+  return scenarios;
+}
+
+void write_resolved(const std::filesystem::path& folder, const std::string& file,
+                    const std::vector<std::string>& sets, const io::Provenance& provenance) {
+  const auto scenario = io::load_scenario_file(file, parse_overrides(sets));
+  io::write_resolved_scenario(folder / "scenario.resolved.yaml", scenario,
+                              io::resolved_header(provenance));
+}
+
+std::vector<std::string> comma_list(const std::string& text) {
+  std::vector<std::string> items;
+  std::stringstream stream(text);
+  std::string item;
+  while (std::getline(stream, item, ',')) {
+    if (!item.empty()) items.push_back(item);
+  }
+  return items;
+}
+
+}  // namespace airsusp::cli
