@@ -1,6 +1,6 @@
 # Tests of the airsusp command line, run as a user runs it.
 airsusp_add_test(apps_cli_test cli_test.cpp sweep_cli_test.cpp frequency_cli_test.cpp
-                 check_cli_test.cpp)
+                 check_cli_test.cpp commands_cli_test.cpp)
 target_compile_definitions(apps_cli_test PRIVATE AIRSUSP_CLI="$<TARGET_FILE:airsusp>")
 target_link_libraries(apps_cli_test PRIVATE nlohmann_json::nlohmann_json)
 add_dependencies(apps_cli_test airsusp)
