@@ -2,6 +2,9 @@
 // One command of the airsusp command line (`airsusp run`, `airsusp sweep`, ...): it owns its
 // options, so no other command sees or sets them; it adds itself, with its help, to the
 // program's CLI::App; and it runs once the command line is parsed.
+//
+// A new command is a file here with a class deriving from Command, its make_*_command below,
+// its entry in airsusp_main.cpp's table and its file in apps/CMakeLists.txt.
 
 #include <CLI/CLI.hpp>
 #include <memory>
