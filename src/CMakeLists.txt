@@ -141,6 +141,7 @@ airsusp_layer(experiments
   experiments/run_scenarios.cpp
   experiments/reproduce.cpp
   experiments/compare.cpp
+  experiments/valve_sizing.cpp
   experiments/sweep/arguments.cpp
   experiments/sweep/csv.cpp
   experiments/sweep/merge.cpp
@@ -152,6 +153,7 @@ airsusp_layer(experiments
   experiments/sweep/text.cpp
   experiments/robustness.cpp
   experiments/frequency.cpp
+  experiments/frequency_outputs.cpp
   ${AIRSUSP_EMBEDDED})
 target_link_libraries(airsusp_experiments PUBLIC airsusp_io PRIVATE fmt::fmt)
 

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "airsusp/control/controller_registry.hpp"
-#include "airsusp/experiments/compare.hpp"
+#include "airsusp/experiments/valve_sizing.hpp"
 #include "airsusp/io/scenario_file.hpp"
 #include "command.hpp"
 #include "out_folder.hpp"

@@ -24,22 +24,13 @@ constexpr const char* kPassive = "passive";
 constexpr const char* kNoFigure = "—";       ///< a run that ended early
 constexpr const char* kNotApplicable = "–";  ///< e.g. the passive run's improvement
 
-std::string thesis_text(const std::string& file_name) {
-  for (const auto& t : thesis_scenario_texts()) {
-    if (file_name == t.file_name) return t.text;
-  }
-  return "";
-}
-
 /// "road__controller": the scenario name of one cell of the comparison.
 std::string cell_name(const std::string& road, const std::string& controller) {
   return road + "__" + controller;
 }
 
 std::string joined(const std::vector<std::string>& items, const char* separator) {
-  std::string out;
-  for (const std::string& item : items) out += (out.empty() ? "" : separator) + item;
-  return out;
+  return fmt::format("{}", fmt::join(items, separator));
 }
 
 /// 100 (passive − value) / passive [%]: positive when the controller's figure is smaller.
@@ -159,33 +150,6 @@ std::string csv_cell(const CompareValue& v) {
   std::string out = "\"";
   for (const char c : text) out += c == '"' ? std::string("\"\"") : std::string(1, c);
   return out + "\"";
-}
-
-/// A table as Markdown: its caption as a paragraph, then the table with '|' escaped.
-std::string markdown_of(const io::ReportTable& table) {
-  const auto cell = [](const std::string& text) {
-    std::string out;
-    for (const char c : text) {
-      if (c == '|') out += '\\';
-      out += c;
-    }
-    return out;
-  };
-  fmt::memory_buffer out;
-  auto line = [&](const std::vector<std::string>& cells) {
-    std::string text = "|";
-    for (const std::string& c : cells) text += " " + cell(c) + " |";
-    fmt::format_to(std::back_inserter(out), "{}\n", text);
-  };
-  if (!table.caption.empty()) fmt::format_to(std::back_inserter(out), "{}\n\n", table.caption);
-  line(table.header);
-  fmt::format_to(std::back_inserter(out), "|{}\n", [&] {
-    std::string rule;
-    for (std::size_t i = 0; i < table.header.size(); ++i) rule += "---|";
-    return rule;
-  }());
-  for (const auto& row : table.rows) line(row);
-  return fmt::to_string(out);
 }
 
 CompareRow row_of(const CompareCell& cell, const io::SummaryEntry& entry) {
@@ -401,8 +365,8 @@ std::vector<CompareRoad> builtin_roads(const std::string& preset, double iso_dur
         "--iso-duration: value {} is out of range; accepted (0, 1e6] s", iso_duration_s));
   }
   std::vector<std::pair<std::string, std::string>> texts = {
-      {"test2_bump_5cm", thesis_text("test2_bump_5cm.yaml")},
-      {"test3a_bump_10cm", thesis_text("test3a_bump_10cm.yaml")}};
+      {"test2_bump_5cm", thesis_scenario_text("test2_bump_5cm.yaml")},
+      {"test3a_bump_10cm", thesis_scenario_text("test3a_bump_10cm.yaml")}};
   for (char road_class : {'B', 'C', 'D'}) {
     for (int kmh : {50, 90}) {
       const std::string name = fmt::format("iso8608_{}_{}kmh", road_class, kmh);
@@ -556,7 +520,7 @@ CompareReport run_compare(const ComparePlan& plan, const ProgressFn& progress) {
   report.tables = {comparison_table(plan, report.rows), activity_table(report.rows),
                    margins_table(plan, report.margins_csv)};
   for (std::size_t i = 0; i < report.tables.size(); ++i) {
-    report.table_markdown += (i == 0 ? "" : "\n") + markdown_of(report.tables[i]);
+    report.table_markdown += (i == 0 ? "" : "\n") + io::markdown_table(report.tables[i]);
   }
   fmt::memory_buffer csv;
   fmt::format_to(std::back_inserter(csv), "{}\n", joined(compare_columns(), ","));
@@ -657,160 +621,6 @@ CompareReport compare(const CompareOptions& options, const ProgressFn& progress)
   CompareReport report = run_compare(plan, progress);
   write_compare(report, plan, options.out_dir, options.figures, options.provenance,
                 options.overrides);
-  return report;
-}
-
-}  // namespace airsusp::experiments
-
-namespace airsusp::experiments {
-
-namespace {
-
-double test2_peak(const std::string& preset, const std::string& controller, double area_m2,
-                  const std::vector<std::string>& extra, std::string* status) {
-  std::vector<io::Override> overrides = {{"preset", preset}};
-  for (const auto& o : extra) overrides.push_back(io::parse_override(o));
-  if (controller == "passive") {
-    overrides.push_back({"systems", "passive"});
-  } else {
-    overrides.push_back({"systems", "active"});
-    overrides.push_back({"controller.type", controller});
-    overrides.push_back({"ecu.sampled", "true"});
-    // The controller is designed for the valve it drives: the plant's and the design's.
-    overrides.push_back({"valve.max_area_m2", fmt::format("{:.17g}", area_m2)});
-    overrides.push_back({"design.valve.max_area_m2", fmt::format("{:.17g}", area_m2)});
-  }
-  const io::Scenario s =
-      io::load_scenario_text(thesis_text("test2_bump_5cm.yaml"), "sizing:test2", ".", overrides);
-  const auto system = s.systems.front();
-  const sim::RunResult r = sim::simulate(s.setup_for(system));
-  if (status) *status = sim::to_string(r.status);
-  return metrics::compute_metrics(r).max_abs_body_accel_m_s2;
-}
-
-}  // namespace
-
-SizingReport size_valve(const SizingOptions& options, const ProgressFn& progress) {
-  constexpr double kThesisArea_m2 = 3.0e-5;
-  SizingReport report;
-  report.passive_peak_m_s2 =
-      test2_peak(options.preset, "passive", kThesisArea_m2, options.overrides, nullptr);
-  const double target = (1.0 - options.target_reduction) * report.passive_peak_m_s2;
-  const int n = std::max(options.points, 2);
-  const double total =
-      static_cast<double>(options.controllers.size() * static_cast<std::size_t>(n));
-  double done = 0.0;
-  for (const std::string& controller : options.controllers) {
-    SizingResult r;
-    r.controller = controller;
-    for (int i = 0; i < n; ++i) {
-      const double factor = options.min_factor * std::pow(options.max_factor / options.min_factor,
-                                                          static_cast<double>(i) / (n - 1));
-      std::string status;
-      r.area_m2.push_back(kThesisArea_m2 * factor);
-      r.peak_accel_m_s2.push_back(
-          test2_peak(options.preset, controller, r.area_m2.back(), options.overrides, &status));
-      r.status.push_back(status);
-      if (progress) progress(++done / total);
-    }
-    // The first grid point at or below the target, refined between it and its neighbour.
-    for (int i = 0; i < n; ++i) {
-      if (r.status[static_cast<std::size_t>(i)] != "ok" ||
-          r.peak_accel_m_s2[static_cast<std::size_t>(i)] > target) {
-        continue;
-      }
-      double hi = r.area_m2[static_cast<std::size_t>(i)];
-      double lo = i > 0 ? r.area_m2[static_cast<std::size_t>(i - 1)] : hi;
-      for (int k = 0; k < 6 && i > 0; ++k) {
-        const double mid = std::sqrt(lo * hi);
-        std::string status;
-        const double peak = test2_peak(options.preset, controller, mid, options.overrides, &status);
-        (status == "ok" && peak <= target ? hi : lo) = mid;
-      }
-      r.smallest_area_m2 = hi;
-      break;
-    }
-    if (r.smallest_area_m2 > 0.0 &&
-        (report.best_area_m2 == 0.0 || r.smallest_area_m2 < report.best_area_m2)) {
-      report.best_area_m2 = r.smallest_area_m2;
-      report.best_controller = controller;
-    }
-    report.results.push_back(std::move(r));
-  }
-
-  std::filesystem::create_directories(options.out_dir);
-  fmt::memory_buffer md;
-  fmt::memory_buffer csv;
-  auto add = [](fmt::memory_buffer& b, const std::string& s) {
-    fmt::format_to(std::back_inserter(b), "{}\n", s);
-  };
-  add(md, fmt::format("Test 2 (5 cm bump), `{}` preset: peak body acceleration against the "
-                      "valve's maximum area. Passive: {:.3f} m/s²; target ({:.0f} % less): "
-                      "{:.3f} m/s².",
-                      options.preset, report.passive_peak_m_s2, 100.0 * options.target_reduction,
-                      target));
-  add(md, "");
-  add(md, "| controller | smallest area reaching the target | × thesis Amax |");
-  add(md, "|---|---|---|");
-  add(csv, "controller,max_area_m2,peak_body_accel_m_s2,status");
-  for (const SizingResult& r : report.results) {
-    add(md, r.smallest_area_m2 > 0.0
-                ? fmt::format("| {} | {:.3g} m² | {:.2f} |", r.controller, r.smallest_area_m2,
-                              r.smallest_area_m2 / kThesisArea_m2)
-                : fmt::format("| {} | not reached up to {:.3g} m² | – |", r.controller,
-                              r.area_m2.back()));
-    for (std::size_t i = 0; i < r.area_m2.size(); ++i) {
-      add(csv, fmt::format("{},{:.10g},{:.10g},{}", r.controller, r.area_m2[i],
-                           r.peak_accel_m_s2[i], r.status[i]));
-    }
-  }
-  add(md, "");
-  add(md, report.best_area_m2 > 0.0
-              ? fmt::format("Smallest valve: {} with Amax = {:.3g} m² ({:.2f} × the thesis' "
-                            "3e-5 m²).",
-                            report.best_controller, report.best_area_m2,
-                            report.best_area_m2 / kThesisArea_m2)
-              : std::string("No controller reaches the target on this grid."));
-  report.table_markdown = fmt::to_string(md);
-  io::write_file_atomically(options.out_dir / "sizing.md", report.table_markdown);
-  io::write_file_atomically(options.out_dir / "sizing.csv", fmt::to_string(csv));
-  if (options.figures) {
-    io::Figure figure{"valve_sizing.svg",
-                      "Test 2: peak body acceleration against valve size",
-                      "maximum valve area Amax [m^2]",
-                      "peak |body acceleration| [m/s^2]",
-                      {}};
-    for (const SizingResult& r : report.results) {
-      fmt::memory_buffer data;
-      add(data, "max_area_m2,peak_body_accel_m_s2");
-      for (std::size_t i = 0; i < r.area_m2.size(); ++i) {
-        add(data, fmt::format("{:.10g},{:.10g}", r.area_m2[i], r.peak_accel_m_s2[i]));
-      }
-      const auto file = options.out_dir / ("sizing_" + r.controller + ".csv");
-      io::write_file_atomically(file, fmt::to_string(data));
-      io::Series s;
-      s.label = r.controller;
-      s.csv = file;
-      figure.series.push_back(s);
-    }
-    fmt::memory_buffer line;
-    add(line, "max_area_m2,target_m_s2");
-    add(line,
-        fmt::format("{:.10g},{:.10g}",
-                    report.results.empty() ? 3e-5 : report.results[0].area_m2.front(), target));
-    add(line,
-        fmt::format("{:.10g},{:.10g}",
-                    report.results.empty() ? 5e-4 : report.results[0].area_m2.back(), target));
-    const auto file = options.out_dir / "sizing_target.csv";
-    io::write_file_atomically(file, fmt::to_string(line));
-    io::Series t;
-    t.label = fmt::format("target: {:.0f} % below passive", 100.0 * options.target_reduction);
-    t.csv = file;
-    t.dashed = true;
-    figure.series.push_back(t);
-    figure.log_x = true;
-    io::render_figures({figure}, options.out_dir);
-  }
   return report;
 }
 

@@ -48,9 +48,7 @@ std::vector<std::string> default_robustness_controllers() {
 namespace {
 
 std::string join(const std::vector<std::string>& items, const std::string& sep) {
-  std::string out;
-  for (const auto& i : items) out += (out.empty() ? "" : sep) + i;
-  return out;
+  return fmt::format("{}", fmt::join(items, sep));
 }
 
 /// A table cell by column name.

@@ -12,16 +12,9 @@
 #include "airsusp/io/run_figures.hpp"
 #include "airsusp/io/scenario_file.hpp"
 #include "airsusp/metrics/run_metrics.hpp"
+#include "elapsed.hpp"
 
 namespace airsusp::experiments {
-
-namespace {
-
-double seconds_since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-
-}  // namespace
 
 std::string run_csv_name(const std::string& scenario, sim::SuspensionSystem system) {
   return scenario + "_" + sim::to_string(system) + ".csv";

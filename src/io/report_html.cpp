@@ -18,6 +18,37 @@
 
 namespace airsusp::io {
 
+std::string markdown_table(const ReportTable& table, CaptionStyle caption) {
+  fmt::memory_buffer out;
+  const auto line = [&](const std::vector<std::string>& cells) {
+    fmt::format_to(std::back_inserter(out), "|");
+    for (const std::string& text : cells) {
+      fmt::format_to(std::back_inserter(out), " ");
+      for (const char c : text) {
+        if (c == '|') out.push_back('\\');
+        out.push_back(c);
+      }
+      fmt::format_to(std::back_inserter(out), " |");
+    }
+    fmt::format_to(std::back_inserter(out), "\n");
+  };
+  if (!table.caption.empty()) {
+    if (caption == CaptionStyle::kBold) {
+      fmt::format_to(std::back_inserter(out), "**{}**\n\n", table.caption);
+    } else {
+      fmt::format_to(std::back_inserter(out), "{}\n\n", table.caption);
+    }
+  }
+  line(table.header);
+  fmt::format_to(std::back_inserter(out), "|");
+  for (std::size_t i = 0; i < table.header.size(); ++i) {
+    fmt::format_to(std::back_inserter(out), "---|");
+  }
+  fmt::format_to(std::back_inserter(out), "\n");
+  for (const auto& row : table.rows) line(row);
+  return fmt::to_string(out);
+}
+
 namespace {
 
 /// The bytes of a relative URL path: unreserved characters and '/' as they are, every

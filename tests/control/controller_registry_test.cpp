@@ -20,6 +20,7 @@
 #include "airsusp/control/lqr.hpp"
 #include "airsusp/control/skyhook.hpp"
 #include "airsusp/experiments/compare.hpp"
+#include "airsusp/experiments/valve_sizing.hpp"
 #include "airsusp/experiments/robustness.hpp"
 #include "airsusp/io/scenario_file.hpp"
 #include "airsusp/sim/simulation.hpp"

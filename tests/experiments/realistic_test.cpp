@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "airsusp/experiments/compare.hpp"
+#include "airsusp/experiments/valve_sizing.hpp"
 #include "airsusp/experiments/thesis_tests.hpp"
 #include "airsusp/io/scenario_file.hpp"
 #include "airsusp/metrics/run_metrics.hpp"

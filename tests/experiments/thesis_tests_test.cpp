@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <map>
+#include <stdexcept>
 #include <string>
 
 #include "airsusp/metrics/run_metrics.hpp"
@@ -145,6 +146,18 @@ TEST_F(ThesisTests, TracesLieOnTheFixedOutputGrid) {
   const auto& t = run("test2_bump_5cm/active").trace.column("t_s");
   ASSERT_EQ(t.size(), 3001u);
   for (std::size_t k = 0; k < t.size(); ++k) ASSERT_EQ(t[k], static_cast<double>(k) / 1000.0);
+}
+
+TEST(ThesisScenarioText, GivesTheBuiltInFileAndRefusesAnUnknownNameListingTheFiles) {
+  EXPECT_NE(experiments::thesis_scenario_text("test2_bump_5cm.yaml").find("bump"), std::string::npos);
+  try {
+    experiments::thesis_scenario_text("test9.yaml");
+    FAIL() << "an unknown name was accepted";
+  } catch (const std::invalid_argument& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find("'test9.yaml'"), std::string::npos) << message;
+    EXPECT_NE(message.find("test3b_rough_road.yaml"), std::string::npos) << message;
+  }
 }
 
 }  // namespace

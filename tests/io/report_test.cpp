@@ -285,6 +285,19 @@ io::SummaryEntry entry(const std::string& system, const std::string& status,
   return e;
 }
 
+TEST(MarkdownTable, EscapesBarsInCellsAndShowsTheCaptionPlainOrBold) {
+  io::ReportTable t;
+  t.caption = "Gain |H| per road";
+  t.header = {"road", "a|b"};
+  t.rows = {{"x|y", "1"}, {"z", ""}};
+  EXPECT_EQ(io::markdown_table(t),
+            "Gain |H| per road\n\n| road | a\\|b |\n|---|---|\n| x\\|y | 1 |\n| z |  |\n");
+  EXPECT_EQ(io::markdown_table(t, io::CaptionStyle::kBold).substr(0, 23),
+            "**Gain |H| per road**\n\n");
+  t.caption.clear();
+  EXPECT_EQ(io::markdown_table(t).substr(0, 13), "| road | a\\|b");
+}
+
 TEST(ReportHtml, HighlightsRunsThatDidNotEndOkAndEscapesNamesAndPaths) {
   const std::string page = io::index_html(
       "a & b", {entry("passive", "ok", "ok"), entry("active", "actuator_limit", "actuator_limit")},

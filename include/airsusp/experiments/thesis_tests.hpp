@@ -2,6 +2,7 @@
 /// The tests of the thesis' chapter 5 (SPEC §3), each run active and passive. They are the
 /// scenario files in scenarios/, built into the library so any binary runs them.
 
+#include <string>
 #include <vector>
 
 #include "airsusp/io/scenario.hpp"
@@ -16,6 +17,10 @@ struct ScenarioText {
 
 /// The thesis' scenario files as built in, in the order `reproduce` runs them.
 const std::vector<ScenarioText>& thesis_scenario_texts();
+
+/// The text of the built-in scenario file named file_name ("test2_bump_5cm.yaml"); throws
+/// std::invalid_argument naming the built-in files when there is none of that name.
+std::string thesis_scenario_text(const std::string& file_name);
 
 /// Tests 1, 2, 3a (A = 0.0075 m², A = 0.021 m², A = 0.021 m² with V0 scaled) and 3b, read
 /// from the built-in scenario files.

@@ -19,6 +19,13 @@ struct ReportTable {
   std::vector<std::vector<std::string>> rows;
 };
 
+/// How a Markdown table shows its caption: a paragraph of its own or a bold one.
+enum class CaptionStyle { kPlain, kBold };
+
+/// A table as Markdown: its caption (if any) as a paragraph, the header, the rule and the
+/// rows, one line each, with '|' in a cell escaped as "\|".
+std::string markdown_table(const ReportTable& table, CaptionStyle caption = CaptionStyle::kPlain);
+
 /// A figure of a lead section: its file (relative to the page's folder) and caption.
 struct ReportFigure {
   std::string file;
