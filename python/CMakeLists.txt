@@ -44,6 +44,8 @@ target_compile_definitions(airsusp_python PRIVATE AIRSUSP_VERSION="${PROJECT_VER
 # is importable as it is.
 set(AIRSUSP_PYTHON_SOURCES
   __init__.py
+  _common.py
+  _studies.py
   _core.pyi
   plotting.py
   py.typed

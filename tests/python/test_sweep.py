@@ -84,7 +84,7 @@ def test_shard_tables_pickle_and_merge_refuses_gaps():
     table = pickle.loads(pickle.dumps(spec_result.table))
     assert table.csv() == spec_result.csv()
     with pytest.raises(ValueError, match="run"):
-        shard = airsusp._sweep_shard(
+        shard = airsusp._studies._sweep_shard(
             {**dict(airsusp._core._sweep_source(airsusp.load_scenario(TEST2))),
              "overrides": ["systems=active", "duration_s=1.2"],
              "vary": ["air_spring.stiffness_N_m=15000,25000", "vehicle.damping_N_s_m=600:1400:3"],

@@ -1,0 +1,70 @@
+"""What the modules of the package share: the sources a scenario may be given as, the loader
+that accepts each of them, and the docstrings' lists of controllers."""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Mapping
+from typing import Any, Sequence, Union
+
+from ._core import Scenario, controller_types
+
+def _lists_controllers(function):
+    """Fills the {controllers} and {bounded_controllers} of a docstring from the engine's
+    controllers (controller_types()), so that no list of them is written here."""
+    if function.__doc__ is None:  # python -OO
+        return function
+    types = controller_types()
+    every = [t["name"] for t in types]
+    bounded = [t["name"] for t in types if t["bounded_command"]]
+    if len(bounded) > 1:
+        bounded = [", ".join(bounded[:-1]) + " and " + bounded[-1]]
+    text = function.__doc__.replace("{controllers}", ", ".join(every))
+    function.__doc__ = text.replace("{bounded_controllers}", "".join(bounded))
+    return function
+
+
+ScenarioSource = Union[Scenario, Mapping[str, Any], str, "os.PathLike[str]"]
+Overrides = Union[Mapping[str, Any], Sequence[str], None]
+
+
+def load_scenario(
+    source: ScenarioSource,
+    overrides: Overrides = None,
+    *,
+    base_dir: Union[str, "os.PathLike[str]", None] = None,
+) -> Scenario:
+    """Loads and validates a scenario, from whichever source it is given.
+
+    Args:
+        source: a path to a scenario file (str or os.PathLike); YAML text (a str with a
+            line break; ``Scenario.from_yaml`` for one-line text); a nested dict with the
+            keys of a scenario file; or a Scenario (then only the overrides are applied).
+        overrides: {"key.path": value} or ["key.path=value", ...], applied in order after
+            the source, as the command line's ``--set``.
+        base_dir: folder that relative paths in YAML text or a dict start from (a file's
+            paths start from its own folder); the working folder by default.
+
+    Returns:
+        The validated Scenario.
+
+    Raises:
+        ValueError: not a valid scenario, with the message ``airsusp check`` prints
+            (``origin:line:column: key.path: what is wrong, the accepted range and unit``).
+    """
+    if isinstance(source, Scenario):
+        return source.with_overrides(overrides) if overrides else source
+    if isinstance(source, Mapping):
+        return Scenario.from_dict(source, base_dir=_folder(base_dir), overrides=overrides)
+    if isinstance(source, str) and ("\n" in source or "\r" in source):
+        return Scenario.from_yaml(source, base_dir=_folder(base_dir), overrides=overrides)
+    if isinstance(source, (str, os.PathLike)):
+        return Scenario.from_file(os.fspath(source), overrides=overrides)
+    raise TypeError(
+        "load_scenario: expected a path, YAML text, a dict or a Scenario, not "
+        f"{type(source).__name__}"
+    )
+
+
+def _folder(base_dir: Union[str, "os.PathLike[str]", None]) -> str:
+    return "." if base_dir is None else os.fspath(base_dir)
