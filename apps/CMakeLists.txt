@@ -3,6 +3,7 @@
 add_executable(
   airsusp
   airsusp_main.cpp
+  option_values.cpp
   out_folder.cpp
   reports.cpp
   scenario_inputs.cpp

@@ -38,9 +38,11 @@ void print_report(const experiments::RunReport& report, const std::string& out_d
   std::fputs("\n", stdout);
   for (const auto& run : report.runs) {
     if (run.result.status != run.expected) {
-      fmt::print("UNEXPECTED: {}/{} ended {} (expected {}): {}\n", run.scenario,
+      // A run that ended ok where a limit was expected has no reason to give.
+      fmt::print("UNEXPECTED: {}/{} ended {} (expected {}){}{}\n", run.scenario,
                  sim::to_string(run.result.system), sim::to_string(run.result.status),
-                 sim::to_string(run.expected), run.result.reason);
+                 sim::to_string(run.expected), run.result.reason.empty() ? "" : ": ",
+                 run.result.reason);
     }
   }
   fmt::print("{} runs simulated in {:.3f} s; outputs{} written to {} in {:.3f} s\n",

@@ -3,7 +3,6 @@
 #include <fmt/format.h>
 
 #include <set>
-#include <sstream>
 
 namespace airsusp::cli {
 
@@ -13,10 +12,10 @@ std::vector<io::Override> parse_overrides(const std::vector<std::string>& sets) 
   return overrides;
 }
 
-std::vector<sim::Scenario> load_all(const std::vector<std::string>& files,
+std::vector<io::Scenario> load_all(const std::vector<std::string>& files,
                                     const std::vector<std::string>& sets) {
   const auto overrides = parse_overrides(sets);
-  std::vector<sim::Scenario> scenarios;
+  std::vector<io::Scenario> scenarios;
   std::set<std::string> names;
   for (const auto& file : files) {
     scenarios.push_back(io::load_scenario_file(file, overrides));
@@ -35,16 +34,6 @@ void write_resolved(const std::filesystem::path& folder, const std::string& file
   const auto scenario = io::load_scenario_file(file, parse_overrides(sets));
   io::write_resolved_scenario(folder / "scenario.resolved.yaml", scenario,
                               io::resolved_header(provenance));
-}
-
-std::vector<std::string> comma_list(const std::string& text) {
-  std::vector<std::string> items;
-  std::stringstream stream(text);
-  std::string item;
-  while (std::getline(stream, item, ',')) {
-    if (!item.empty()) items.push_back(item);
-  }
-  return items;
 }
 
 }  // namespace airsusp::cli

@@ -17,15 +17,12 @@ std::vector<io::Override> parse_overrides(const std::vector<std::string>& sets);
 
 /// Loads every file with the overrides; all must be valid, and their names distinct (the
 /// outputs are named after them), before anything runs.
-std::vector<sim::Scenario> load_all(const std::vector<std::string>& files,
+std::vector<io::Scenario> load_all(const std::vector<std::string>& files,
                                     const std::vector<std::string>& sets);
 
 /// `folder`/scenario.resolved.yaml: the scenario a command ran, every key as run, headed by
 /// what wrote it.
 void write_resolved(const std::filesystem::path& folder, const std::string& file,
                     const std::vector<std::string>& sets, const io::Provenance& provenance);
-
-/// The items of a comma-separated option value, empty ones dropped ("a,,b" is a and b).
-std::vector<std::string> comma_list(const std::string& text);
 
 }  // namespace airsusp::cli

@@ -15,7 +15,7 @@
 namespace {
 
 void lqr_design(benchmark::State& state, int delay_samples) {
-  const airsusp::sim::Scenario scenario = airsusp::bench::test2_scenario({{"preset", "realistic"}});
+  const airsusp::io::Scenario scenario = airsusp::bench::test2_scenario({{"preset", "realistic"}});
   airsusp::control::DesignModel design = airsusp::sim::design_model_of(scenario.setup);
   design.delay_samples = delay_samples;
   for (auto _ : state) {
@@ -26,7 +26,7 @@ void lqr_design(benchmark::State& state, int delay_samples) {
 }
 
 void margins(benchmark::State& state, std::string controller, int delay_samples) {
-  const airsusp::sim::Scenario scenario =
+  const airsusp::io::Scenario scenario =
       airsusp::bench::test2_scenario({{"preset", "realistic"},
                                       {"controller.type", controller},
                                       {"ecu.delay_samples", std::to_string(delay_samples)}});

@@ -16,7 +16,7 @@
 namespace {
 
 void controller_step(benchmark::State& state, const std::string& type, bool supply_measured) {
-  static const airsusp::sim::Scenario scenario =
+  static const airsusp::io::Scenario scenario =
       airsusp::bench::test2_scenario({{"preset", "realistic"}});
   static const airsusp::bench::TraceStates states = airsusp::bench::trace_states(
       airsusp::sim::simulate(scenario.setup_for(airsusp::sim::SuspensionSystem::kActive)));

@@ -42,7 +42,7 @@ const bool registered = [] {
   }
   // Test 2 on the realistic preset (1 kHz ECU, spool, LQR), with the default integrator of
   // each loop.
-  const airsusp::sim::Scenario realistic = airsusp::bench::test2_scenario({{"preset", "realistic"}});
+  const airsusp::io::Scenario realistic = airsusp::bench::test2_scenario({{"preset", "realistic"}});
   for (auto system : {SuspensionSystem::kPassive, SuspensionSystem::kActive}) {
     const std::string name = std::string("run/realistic_test2/") + airsusp::sim::to_string(system);
     benchmark::RegisterBenchmark(name.c_str(), run_one, realistic.setup_for(system))

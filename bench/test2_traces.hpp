@@ -14,7 +14,7 @@
 namespace airsusp::bench {
 
 /// Test 2's scenario with `overrides` (e.g. {"preset", "realistic"}).
-inline sim::Scenario test2_scenario(const std::vector<io::Override>& overrides = {}) {
+inline io::Scenario test2_scenario(const std::vector<io::Override>& overrides = {}) {
   for (const auto& t : experiments::thesis_scenario_texts()) {
     if (std::string(t.file_name) == "test2_bump_5cm.yaml") {
       return io::load_scenario_text(t.text, t.file_name, ".", overrides);

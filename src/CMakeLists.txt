@@ -57,6 +57,7 @@ airsusp_layer(control
   control/lqr.cpp
   control/road_adaptation.cpp
   control/backstepping_ecu.cpp
+  control/controller.cpp
   control/controller_choice.cpp
   control/controller_registry.cpp)
 # lqr.hpp holds Eigen matrices: Eigen is part of the control layer's interface.
@@ -108,6 +109,7 @@ airsusp_layer(io
   io/run_figures.cpp
   io/spectrum_figures.cpp
   io/compare_figures.cpp
+  io/controller_list.cpp
   io/report_html.cpp
   io/report_assets.cpp
   io/number_text.cpp

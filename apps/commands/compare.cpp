@@ -11,9 +11,11 @@
 #include <string>
 #include <vector>
 
+#include "airsusp/io/controller_list.hpp"
 #include "airsusp/io/scenario_file.hpp"
 #include "command.hpp"
 #include "errors.hpp"
+#include "option_values.hpp"
 #include "out_folder.hpp"
 #include "progress_bar.hpp"
 #include "scenario_inputs.hpp"
@@ -26,7 +28,7 @@ struct CompareOptions {
   std::string out_dir = "compare";
   std::string controllers;  // comma-separated; empty: every controller
   std::string preset = "realistic";
-  double iso_duration_s = 5.0;
+  std::string iso_duration_s = "5";  // read by positive_value
   std::vector<std::string> sets;
   bool no_figures = false;
   bool quiet = false;
@@ -77,7 +79,7 @@ class CompareCommand final : public Command {
     options.files.assign(o.files.begin(), o.files.end());
     options.out_dir = o.out_dir;
     options.provenance = provenance;
-    options.controllers = comma_list(o.controllers);
+    options.controllers = io::split_controller_list(o.controllers);
     if (command_->count("--controllers") > 0 && options.controllers.empty()) {
       throw io::ScenarioError(
           fmt::format("--controllers: an empty list; give at least one of {}",
@@ -92,7 +94,7 @@ class CompareCommand final : public Command {
       }
     }
     options.preset = o.preset;
-    options.iso_duration_s = o.iso_duration_s;
+    options.iso_duration_s = positive_value("--iso-duration", o.iso_duration_s, 1e6, "(0, 1e6] s");
     options.figures = !o.no_figures;
     options.overrides = o.sets;
     // Every run is valid before anything runs or is written.

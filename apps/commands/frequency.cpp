@@ -3,6 +3,7 @@
 
 #include "airsusp/control/controller_registry.hpp"
 #include "airsusp/experiments/frequency.hpp"
+#include "airsusp/io/controller_list.hpp"
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -90,8 +91,7 @@ int FrequencyCommand::run(const io::Provenance& provenance) {
   options.scenario_file = o.file;
   options.overrides = o.sets;
   // Split as written: an empty item between two commas stays, and is refused.
-  std::stringstream list(o.controllers);
-  for (std::string item; std::getline(list, item, ',');) options.controllers.push_back(item);
+  options.controllers = io::split_controller_list(o.controllers);
   options.out_dir = o.out_dir;
   options.figures = !o.no_figures;
   std::vector<experiments::FrequencySystem> systems;

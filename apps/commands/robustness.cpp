@@ -2,6 +2,7 @@
 
 #include "airsusp/control/controller_registry.hpp"
 #include "airsusp/experiments/robustness.hpp"
+#include "airsusp/io/controller_list.hpp"
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -94,8 +95,7 @@ int RobustnessCommand::run(const io::Provenance& provenance) {
   options.scenario_file = o.file;
   options.overrides = o.sets;
   // Split as written: an empty item between two commas stays, and is refused.
-  std::stringstream list(o.controllers);
-  for (std::string item; std::getline(list, item, ',');) options.controllers.push_back(item);
+  options.controllers = io::split_controller_list(o.controllers);
   if (command_->count("--controllers") > 0 && options.controllers.empty()) {
     std::vector<std::string> accepted = experiments::default_robustness_controllers();
     for (const std::string& name : control::controller_type_names()) {

@@ -32,7 +32,8 @@ class RunCommand final : public Command {
                     "Output folder (created when missing); default runs/<file stem>, the stems "
                     "of several files joined by '+'");
     run->add_option("--set", options_.sets, "Override a key: key.path=value (repeatable)");
-    run->add_flag("--no-figures", options_.no_figures, "Skip the gnuplot figures");
+    run->add_flag("--no-figures", options_.no_figures,
+                  "Skip the gnuplot figures and the spectra they draw (<scenario>_<system>_psd.csv)");
     run->add_flag("-q,--quiet", options_.quiet, "Print nothing but errors; no progress bar");
     run->footer(
         "A re-run into a folder removes the files the previous run wrote there (listed in its\n"

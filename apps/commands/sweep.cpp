@@ -6,11 +6,13 @@
 
 #include <cstdint>
 #include <cstdio>
+#include <limits>
 #include <string>
 #include <vector>
 
 #include "command.hpp"
 #include "errors.hpp"
+#include "option_values.hpp"
 #include "out_folder.hpp"
 #include "progress_bar.hpp"
 #include "reports.hpp"
@@ -25,9 +27,10 @@ struct SweepOptions {
   std::vector<std::string> vary;
   std::vector<std::string> distributions;
   std::vector<std::string> cases;
-  std::uint64_t samples = 1;
-  std::uint64_t seed = 1;
-  std::uint64_t max_runs = experiments::kDefaultMaxRuns;
+  // Read by whole_value: as unsigned options CLI11 took -1 as 18446744073709551615.
+  std::string samples = "1";
+  std::string seed = "1";
+  std::string max_runs = std::to_string(experiments::kDefaultMaxRuns);
   std::vector<std::string> sets;
   int threads = 0;
   std::string shard;  // "I/N"; empty: every run
@@ -116,9 +119,10 @@ int SweepCommand::run(const io::Provenance& provenance) {
   spec.vary = o.vary;
   spec.distributions = o.distributions;
   spec.cases = o.cases;
-  spec.samples = o.samples;
-  spec.seed = o.seed;
-  spec.max_runs = o.max_runs;
+  constexpr std::uint64_t kLargest = std::numeric_limits<std::uint64_t>::max();
+  spec.samples = whole_value("--samples", o.samples, 1, kLargest);
+  spec.seed = whole_value("--seed", o.seed, 0, kLargest);
+  spec.max_runs = whole_value("--max-runs", o.max_runs, 1, kLargest);
   const auto plan = experiments::make_sweep_plan(spec);
   experiments::RunRange range{0, plan.run_count};
   std::string shard_text;

@@ -10,8 +10,11 @@
 
 #include "airsusp/control/controller_registry.hpp"
 #include "airsusp/experiments/valve_sizing.hpp"
+#include "airsusp/io/controller_list.hpp"
+#include "airsusp/io/number_text.hpp"
 #include "airsusp/io/scenario_file.hpp"
 #include "command.hpp"
+#include "option_values.hpp"
 #include "out_folder.hpp"
 #include "progress_bar.hpp"
 #include "scenario_inputs.hpp"
@@ -23,8 +26,8 @@ struct ValveSizingOptions {
   std::string out_dir = "valve_sizing";
   std::string controllers =
       fmt::format("{}", fmt::join(experiments::SizingOptions{}.controllers, ","));
-  int points = 9;
-  double max_factor = 16.0;  // largest area, in thesis Amax
+  std::string points = "9";         // read by whole_value
+  std::string max_factor = "16";    // largest area, in thesis Amax
   std::vector<std::string> sets;
   bool no_figures = false;
   bool quiet = false;
@@ -56,18 +59,21 @@ class ValveSizingCommand final : public Command {
     const ValveSizingOptions& o = options_;
     check_out_folder(o.out_dir);
     experiments::SizingOptions options;
-    if (o.points < 2 || o.points > 200) {
+    const auto points = static_cast<int>(whole_value("--points", o.points, 2, 200, "valve sizes"));
+    const std::optional<double> max_factor = io::parse_number(o.max_factor, io::Infinity::kRejected);
+    if (!max_factor) {
       throw io::ScenarioError(fmt::format(
-          "--points: value {} is out of range; accepted [2, 200] valve sizes", o.points));
+          "--max-factor: value '{}' is not a finite number; accepted (1, 100] times Amax",
+          o.max_factor));
     }
-    if (!(o.max_factor > 1.0) || !(o.max_factor <= 100.0)) {
+    if (!(*max_factor > 1.0) || !(*max_factor <= 100.0)) {
       throw io::ScenarioError(fmt::format(
           "--max-factor: value {} is out of range; accepted (1, 100] times Amax", o.max_factor));
     }
     options.out_dir = o.out_dir;
-    options.controllers = comma_list(o.controllers);
-    options.points = o.points;
-    options.max_factor = o.max_factor;
+    options.controllers = io::split_controller_list(o.controllers);
+    options.points = points;
+    options.max_factor = *max_factor;
     options.figures = !o.no_figures;
     options.overrides = o.sets;
     app::ProgressBar bar(!o.quiet);

@@ -35,7 +35,7 @@ from ._core import (
     scenario_yaml,
     thesis_scenarios,
 )
-from ._common import ScenarioSource, load_scenario
+from ._common import ScenarioSource, _out_folder, _whole, load_scenario
 from ._studies import (
     CompareTable,
     SweepResult,
@@ -163,6 +163,8 @@ def frequency(
     Raises:
         ValueError: a bad scenario, option or controller name.
     """
+    if isinstance(controllers, str):
+        controllers = [controllers]
     return _core._frequency(
         load_scenario(scenario),
         list(controllers or []),
@@ -171,17 +173,8 @@ def frequency(
         _whole("--points", points, "[2, 2000]"),
         method,
         float(amplitude_m),
-        _whole("--threads", threads, "[0, inf), 0 = every core"),
+        _whole("--threads", threads, "[0, 4096], 0 = every core"),
     )
-
-
-def _whole(option: str, value: Any, accepted: str) -> int:
-    """A whole-number option as int, refused as the command line refuses it (2.5 is not 2)."""
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not (
-        isinstance(value, int) or float(value).is_integer()
-    ):
-        raise ValueError(f"{option}: value {value} is not a whole number in {accepted}")
-    return int(value)
 
 
 def psd(
@@ -220,7 +213,13 @@ def psd(
         if sample_rate_Hz is None:
             raise ValueError("psd: give sample_rate_Hz for plain samples")
         samples = [float(v) for v in signal]
-    return _core._psd(samples, float(sample_rate_Hz), int(segment_samples))
+    segment = _whole("segment_samples", segment_samples, "0 or a power of two, at least 8")
+    if segment < 0:
+        raise ValueError(
+            f"segment_samples: value {segment} is negative; accepted 0 (the default) or a power "
+            "of two, at least 8"
+        )
+    return _core._psd(samples, float(sample_rate_Hz), segment)
 
 
 def describe(scenario: ScenarioSource) -> dict[str, Any]:
@@ -316,8 +315,7 @@ def reproduce(
         A Report: ``reproduce()["test2_bump_5cm/active"]`` is that run's object of
         summary.json (status, t_end_s, max_abs_body_accel_m_s2, max_travel_m, ...).
     """
-    folder = None if out_dir is None else os.fspath(out_dir)
-    return Report(*_core._reproduce(folder, figures))
+    return Report(*_core._reproduce(_out_folder(out_dir), figures))
 
 
 def plot(

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import os
 from collections.abc import Mapping
-from typing import Any, Sequence, Union
+from typing import Any, Optional, Sequence, Union
 
 from ._core import Scenario, controller_types
 
@@ -68,3 +68,31 @@ def load_scenario(
 
 def _folder(base_dir: Union[str, "os.PathLike[str]", None]) -> str:
     return "." if base_dir is None else os.fspath(base_dir)
+
+
+def _out_folder(out_dir: Union[str, "os.PathLike[str]", None]) -> Optional[str]:
+    """An output folder as text, refused as the command line refuses --out (ValueError)
+    when it is empty or it or a folder above it is a file; None stays None."""
+    if out_dir is None:
+        return None
+    folder = os.fspath(out_dir)
+    if not folder:
+        raise ValueError("out_dir: an empty folder name; give the folder to write to")
+    path = os.path.abspath(folder)
+    while True:
+        if os.path.exists(path) and not os.path.isdir(path):
+            where = "" if path == os.path.abspath(folder) else f" {path}"
+            raise ValueError(f"out_dir {folder}:{where} is a file, not a folder")
+        parent = os.path.dirname(path)
+        if parent == path:
+            return folder
+        path = parent
+
+
+def _whole(option: str, value: Any, accepted: str) -> int:
+    """A whole-number option as int, refused as the command line refuses it (2.5 is not 2)."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not (
+        isinstance(value, int) or float(value).is_integer()
+    ):
+        raise ValueError(f"{option}: value {value} is not a whole number in {accepted}")
+    return int(value)

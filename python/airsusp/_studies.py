@@ -9,7 +9,7 @@ from collections.abc import Iterable, Mapping
 from typing import Any, Optional, Sequence, Union
 
 from . import _core
-from ._common import Overrides, ScenarioSource, _lists_controllers, load_scenario
+from ._common import Overrides, ScenarioSource, _lists_controllers, _out_folder, _whole, load_scenario
 from ._core import Scenario
 
 # ---------------------------------------------------------------------------------------
@@ -74,6 +74,15 @@ def _spec_list(items: Any, what: str) -> list[str]:
             return [_axis_text(str(k), v) for k, v in items.items()]
         return [f"{k}={v}" for k, v in items.items()]
     return [str(i) for i in items]
+
+
+def _at_least(option: str, value: Any, lo: int, hi: Optional[int] = None) -> int:
+    """A whole-number argument in [lo, hi] (hi None: no upper bound), else ValueError."""
+    accepted = f"[{lo}, {'inf' if hi is None else hi}]"
+    n = _whole(option, value, accepted)
+    if n < lo or (hi is not None and n > hi):
+        raise ValueError(f"{option}: value {value} is out of range; accepted {accepted}")
+    return n
 
 
 def _sweep_shard(spec: dict, index: int, count: int, threads: int) -> SweepTable:
@@ -179,9 +188,12 @@ def sweep(
     spec["vary"] = _spec_list(vary, "vary")
     spec["distributions"] = _spec_list(distributions, "distributions")
     spec["cases"] = _case_list(cases)
-    spec["samples"] = int(samples)
-    spec["seed"] = int(seed)
-    spec["max_runs"] = int(max_runs)
+    spec["samples"] = _at_least("samples", samples, 1)
+    spec["seed"] = _at_least("seed", seed, 0, 2**64 - 1)
+    spec["max_runs"] = _at_least("max_runs", max_runs, 1)
+    threads = _at_least("threads", threads, 0, 4096)
+    if shards is not None:
+        shards = _at_least("shards", shards, 1)
     plan = _core._sweep_plan(spec)
     runs = plan["run_count"]
     if executor is None:
@@ -319,5 +331,5 @@ def compare(
     chosen = [] if controllers is None else [str(c) for c in controllers]
     if controllers is not None and not chosen:
         raise ValueError("controllers: give at least one controller, or None for every one")
-    folder = None if out_dir is None else os.fspath(out_dir)
+    folder = _out_folder(out_dir)
     return CompareTable(*_core._compare(loaded, chosen, folder, bool(figures)))

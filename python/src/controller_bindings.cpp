@@ -42,6 +42,11 @@ struct Controller {
     if (!(dt > 0.0) || !std::isfinite(dt)) {
       throw py::value_error(fmt::format("dt_s: value {} is out of range; accepted (0, inf) s", dt));
     }
+    // A NaN would enter the law's filters and integrators and stay there: refused, and the
+    // controller's state is left as it was.
+    if (const std::string problem = control::measurement_problem(measured); !problem.empty()) {
+      throw py::value_error("measured: " + problem);
+    }
     return law->step(measured, dt);
   }
 };

@@ -14,6 +14,7 @@
 #include "airsusp/control/controller_choice.hpp"
 #include "airsusp/control/controller_registry.hpp"
 #include "airsusp/experiments/frequency.hpp"
+#include "airsusp/io/controller_list.hpp"
 #include "airsusp/metrics/spectrum.hpp"
 #include "bindings.hpp"
 #include "scenario_bindings.hpp"
@@ -85,17 +86,15 @@ void bind_frequency(py::module_& m) {
         try {
           spec.method = experiments::frequency_method_from(method);
           experiments::validate_frequency_spec(spec);
-          const auto& known = control::controller_type_names();
           if (controllers.empty()) actives.push_back(loaded.scenario);
-          for (const std::string& c : controllers) {
-            if (c == "passive") continue;
-            if (std::find(known.begin(), known.end(), c) == known.end()) {
-              throw experiments::FrequencyError(fmt::format(
-                  "controllers: value '{}' is not one of passive, {}", c, fmt::join(known, ", ")));
-            }
+          // The command line's checks of --controllers ("passive" is always drawn).
+          for (const std::string& c :
+               io::checked_controllers(controllers, io::PassiveInList::kDropped, "controllers")) {
             actives.push_back(with_overrides(loaded, {{"controller.type", c}}).scenario);
           }
         } catch (const experiments::FrequencyError& e) {
+          throw py::value_error(e.what());
+        } catch (const std::invalid_argument& e) {
           throw py::value_error(e.what());
         }
         const auto systems = experiments::frequency_systems(loaded.scenario, actives);

@@ -14,6 +14,7 @@
 #include "airsusp/experiments/thesis_tests.hpp"
 #include "airsusp/io/atomic_file.hpp"
 #include "airsusp/io/compare_figures.hpp"
+#include "airsusp/io/controller_list.hpp"
 #include "airsusp/io/figures.hpp"
 
 namespace airsusp::experiments {
@@ -414,20 +415,14 @@ std::vector<CompareRoad> comparison_roads(const CompareOptions& options) {
 ComparePlan compare_plan(const std::vector<CompareRoad>& roads,
                          const std::vector<std::string>& controllers, bool builtin) {
   const std::vector<std::string>& known = control::controller_type_names();
-  const std::vector<std::string> requested = controllers.empty() ? known : controllers;
-  std::set<std::string> chosen;
-  for (const std::string& c : requested) {
-    if (c != kPassive && std::find(known.begin(), known.end(), c) == known.end()) {
-      throw io::ScenarioError(
-          fmt::format("--controllers: value '{}' is not a controller; "
-                      "accepted: passive, {}",
-                      c, joined(known, ", ")));
-    }
-    if (!chosen.insert(c).second) {
-      throw io::ScenarioError(
-          fmt::format("--controllers: value '{}' is given twice; give each controller once", c));
-    }
+  std::vector<std::string> requested;
+  try {
+    requested = io::checked_controllers(controllers, io::PassiveInList::kDropped);
+  } catch (const std::invalid_argument& e) {
+    throw io::ScenarioError(e.what());
   }
+  if (controllers.empty()) requested = known;
+  const std::set<std::string> chosen(requested.begin(), requested.end());
   ComparePlan plan;
   plan.builtin = builtin;
   // The passive car once per road, then the controllers in the registry's order, so that the

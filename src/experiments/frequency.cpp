@@ -20,6 +20,7 @@
 #include "airsusp/control/controller_registry.hpp"
 #include "airsusp/experiments/worker_threads.hpp"
 #include "airsusp/io/atomic_file.hpp"
+#include "airsusp/io/controller_list.hpp"
 #include "airsusp/io/figures.hpp"
 #include "airsusp/io/output_folder.hpp"
 #include "airsusp/io/report_html.hpp"
@@ -37,6 +38,7 @@ constexpr double kPi = std::numbers::pi;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr int kMinPoints = 2;
 constexpr int kMaxPoints = 2000;
+constexpr int kMaxThreads = 4096;  ///< as sweep and robustness take
 constexpr int kMinSamplesPerPeriod = 64;
 constexpr double kLeastOutputRate_Hz = 1000.0;
 
@@ -169,20 +171,20 @@ FrequencyMethod frequency_method_from(const std::string& name) {
 void validate_frequency_spec(const FrequencySpec& spec) {
   if (!std::isfinite(spec.f_min_Hz)) {
     throw FrequencyError(fmt::format(
-        "--f-min: value {} Hz is not a finite number; accepted (0, inf) Hz", spec.f_min_Hz));
+        "--f-min: value {} Hz is not a finite number; accepted [0.01, 500) Hz", spec.f_min_Hz));
   }
   if (!(spec.f_min_Hz > 0.0)) {
     throw FrequencyError(
-        fmt::format("--f-min: value {} Hz is not positive; accepted (0, inf) Hz", spec.f_min_Hz));
+        fmt::format("--f-min: value {} Hz is not positive; accepted [0.01, 500) Hz", spec.f_min_Hz));
   }
   if (!std::isfinite(spec.f_max_Hz)) {
     throw FrequencyError(
-        fmt::format("--f-max: value {} Hz is not a finite number; accepted ({}, inf) Hz",
+        fmt::format("--f-max: value {} Hz is not a finite number; accepted ({}, 500] Hz",
                     spec.f_max_Hz, spec.f_min_Hz));
   }
   if (!(spec.f_max_Hz > spec.f_min_Hz)) {
     throw FrequencyError(
-        fmt::format("--f-max: value {} Hz is not above --f-min = {} Hz; accepted ({}, inf) Hz",
+        fmt::format("--f-max: value {} Hz is not above --f-min = {} Hz; accepted ({}, 500] Hz",
                     spec.f_max_Hz, spec.f_min_Hz, spec.f_min_Hz));
   }
   // A stepped sine lasts several of its periods on the output grid: 0.01 Hz is minutes a
@@ -201,11 +203,11 @@ void validate_frequency_spec(const FrequencySpec& spec) {
   }
   if (!std::isfinite(spec.amplitude_m)) {
     throw FrequencyError(fmt::format(
-        "--amplitude-m: value {} m is not a finite number; accepted (0, inf) m", spec.amplitude_m));
+        "--amplitude-m: value {} m is not a finite number; accepted (0, 0.5] m", spec.amplitude_m));
   }
   if (!(spec.amplitude_m > 0.0)) {
     throw FrequencyError(fmt::format(
-        "--amplitude-m: value {} m is not positive; accepted (0, inf) m", spec.amplitude_m));
+        "--amplitude-m: value {} m is not positive; accepted (0, 0.5] m", spec.amplitude_m));
   }
   if (spec.amplitude_m > 0.5) {
     throw FrequencyError(fmt::format(
@@ -213,9 +215,10 @@ void validate_frequency_spec(const FrequencySpec& spec) {
         "linear response is read off small ones)",
         spec.amplitude_m));
   }
-  if (spec.threads < 0) {
+  if (spec.threads < 0 || spec.threads > kMaxThreads) {
     throw FrequencyError(fmt::format(
-        "--threads: value {} is negative; accepted [0, inf), 0 = every core", spec.threads));
+        "--threads: value {} is out of range; accepted [0, {}], 0 = every core", spec.threads,
+        kMaxThreads));
   }
 }
 
@@ -262,15 +265,15 @@ int whole_option(const std::string& option, const std::string& text, int lo, int
 FrequencySpec parse_frequency_spec(const FrequencySpecText& text, FrequencyMethod method) {
   FrequencySpec spec;
   spec.method = method;
-  spec.f_min_Hz = number_option("--f-min", text.f_min_Hz, "Hz", "(0, inf)");
+  spec.f_min_Hz = number_option("--f-min", text.f_min_Hz, "Hz", "[0.01, 500)");
   spec.f_max_Hz = number_option("--f-max", text.f_max_Hz, "Hz",
                                 std::isfinite(spec.f_min_Hz) && spec.f_min_Hz > 0.0
-                                    ? fmt::format("({}, inf)", spec.f_min_Hz)
+                                    ? fmt::format("({}, 500]", spec.f_min_Hz)
                                     : std::string("(--f-min, inf)"));
   spec.points = whole_option("--points", text.points, kMinPoints, kMaxPoints,
                              fmt::format("[{}, {}]", kMinPoints, kMaxPoints));
-  spec.amplitude_m = number_option("--amplitude-m", text.amplitude_m, "m", "(0, inf)");
-  spec.threads = whole_option("--threads", text.threads, 0, -1, "[0, inf), 0 = every core");
+  spec.amplitude_m = number_option("--amplitude-m", text.amplitude_m, "m", "(0, 0.5]");
+  spec.threads = whole_option("--threads", text.threads, 0, kMaxThreads, "[0, 4096], 0 = every core");
   validate_frequency_spec(spec);
   return spec;
 }
@@ -442,21 +445,11 @@ std::vector<FrequencySystem> frequency_plan(const FrequencyOptions& options) {
   std::vector<io::Override> sets;
   for (const auto& o : options.overrides) sets.push_back(io::parse_override(o));
   const io::Scenario scenario = io::load_scenario_file(options.scenario_file, sets);
-  const std::vector<std::string>& known = control::controller_type_names();
-  std::vector<std::string> names;
-  for (const std::string& c : options.controllers) {
-    if (c == "passive") continue;  // always drawn
-    if (std::find(known.begin(), known.end(), c) == known.end()) {
-      std::string list = "passive";
-      for (const auto& k : known) list += ", " + k;
-      throw FrequencyError(
-          fmt::format("--controllers: value '{}' is not one of {}", c.empty() ? "" : c, list));
-    }
-    if (std::find(names.begin(), names.end(), c) != names.end()) {
-      throw FrequencyError(
-          fmt::format("--controllers: {} is given twice; give each controller once", c));
-    }
-    names.push_back(c);
+  std::vector<std::string> names;  // "passive" is always drawn: dropped from the list
+  try {
+    names = io::checked_controllers(options.controllers, io::PassiveInList::kDropped);
+  } catch (const std::invalid_argument& e) {
+    throw FrequencyError(e.what());
   }
   std::vector<io::Scenario> controllers;
   if (options.controllers.empty()) {

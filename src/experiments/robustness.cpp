@@ -9,6 +9,7 @@
 
 #include "airsusp/control/controller_registry.hpp"
 #include "airsusp/io/atomic_file.hpp"
+#include "airsusp/io/controller_list.hpp"
 #include "airsusp/io/figures.hpp"
 #include "airsusp/io/scenario_file.hpp"
 
@@ -100,14 +101,10 @@ SweepPlan robustness_plan(const RobustnessOptions& options) {
   spec.overrides.push_back("systems=active");
   const std::vector<std::string> controllers =
       options.controllers.empty() ? default_robustness_controllers() : options.controllers;
-  for (std::size_t i = 0; i < controllers.size(); ++i) {
-    if (controllers[i].empty()) throw SweepError("--controllers: an empty name in the list");
-    for (std::size_t j = 0; j < i; ++j) {
-      if (controllers[i] == controllers[j]) {
-        throw SweepError(fmt::format("--controllers: {} is given twice; give each controller once",
-                                     controllers[i]));
-      }
-    }
+  try {
+    io::checked_controllers(controllers, io::PassiveInList::kRefused);
+  } catch (const std::invalid_argument& e) {
+    throw SweepError(e.what());
   }
   spec.cases = options.cases;
   if (spec.cases.empty() && options.vary.empty()) {

@@ -5,8 +5,10 @@
 #include <algorithm>
 #include <cmath>
 
+#include "airsusp/control/controller_registry.hpp"
 #include "airsusp/experiments/thesis_tests.hpp"
 #include "airsusp/io/atomic_file.hpp"
+#include "airsusp/io/controller_list.hpp"
 #include "airsusp/io/figures.hpp"
 #include "airsusp/io/scenario_file.hpp"
 #include "airsusp/metrics/run_metrics.hpp"
@@ -42,6 +44,15 @@ double test2_peak(const std::string& preset, const std::string& controller, doub
 
 SizingReport size_valve(const SizingOptions& options, const ProgressFn& progress) {
   constexpr double kThesisArea_m2 = 3.0e-5;
+  if (options.controllers.empty()) {
+    throw io::ScenarioError(fmt::format("--controllers: an empty list; give at least one of {}",
+                                        fmt::join(control::bounded_controller_names(), ", ")));
+  }
+  try {
+    io::checked_controllers(options.controllers, io::PassiveInList::kRefused);
+  } catch (const std::invalid_argument& e) {
+    throw io::ScenarioError(e.what());
+  }
   SizingReport report;
   report.passive_peak_m_s2 =
       test2_peak(options.preset, "passive", kThesisArea_m2, options.overrides, nullptr);

@@ -99,8 +99,19 @@ std::string duration_text(double s) {
 
 /// The warnings of RunMetrics::warnings, from the figures and the run's contact events.
 std::vector<std::string> warnings_of(const RunMetrics& m, const sim::RunResult& result,
-                                     double max_command_V) {
+                                     const MetricsContext& context) {
+  const double max_command_V = context.max_command_V;
   std::vector<std::string> w;
+  // Travel past the stroke: a real suspension would be on its stops (or, without them in the
+  // model, the figures are of a car that does not exist).
+  if (m.stroke_used_extension > 1.0) {
+    w.push_back(fmt::format("travel past the stroke in extension: {:.4g} m against {:g} m",
+                            m.max_travel_m, context.stroke_extension_m));
+  }
+  if (m.stroke_used_compression > 1.0) {
+    w.push_back(fmt::format("travel past the stroke in compression: {:.4g} m against {:g} m",
+                            m.min_travel_m, context.stroke_compression_m));
+  }
   if (m.limit_cycle) {
     const LimitCycle& c = *m.limit_cycle;
     w.push_back(fmt::format("limit cycle of the command at {:.0f} Hz from {:.2f} s ({}, ±{:.1f} V)",
@@ -333,7 +344,7 @@ RunMetrics compute_metrics(const sim::RunResult& result, const MetricsContext& c
       m.compressor_on_s = on_s;
     }
   }
-  m.warnings = warnings_of(m, result, context.max_command_V);
+  m.warnings = warnings_of(m, result, context);
   return m;
 }
 

@@ -29,7 +29,7 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 const std::string kScenarios = std::string(AIRSUSP_SOURCE_DIR) + "/scenarios/";
 
-sim::Scenario thesis_car(const std::vector<io::Override>& overrides = {}) {
+io::Scenario thesis_car(const std::vector<io::Override>& overrides = {}) {
   return io::load_scenario_file(kScenarios + "test2_bump_5cm.yaml", overrides);
 }
 
@@ -129,7 +129,7 @@ TEST(CarDescription, ClosedSpringStiffnessIsTheSlopeOfItsForce) {
   // P(ζ) = P0 (V(0)/V(ζ))^k (isentropic, ṁ = 0): K = −dF/dζ at 0 by central differences,
   // for the thesis' constant area and for the realistic preset's tabulated bellows.
   for (const char* preset : {"thesis", "realistic"}) {
-    const sim::Scenario s = thesis_car({{"preset", preset}});
+    const io::Scenario s = thesis_car({{"preset", preset}});
     const CarDescription d = describe_car(s);
     const physics::ActivePlant plant(s.setup.active);
     const double p0 = plant.static_pressure();
@@ -164,7 +164,7 @@ TEST(CarDescription, HeavyCornerWarnsNearTheSpringsUpperLimit) {
 }
 
 TEST(CarDescription, RealisticLqrActiveModesAreMarginsPoles) {
-  const sim::Scenario s = thesis_car({{"preset", "realistic"}});
+  const io::Scenario s = thesis_car({{"preset", "realistic"}});
   const CarDescription d = describe_car(s);
   ASSERT_TRUE(d.active.has_value());
   ASSERT_TRUE(d.active->linearised) << d.active->reason;
@@ -260,7 +260,7 @@ TEST(CarDescription, SupplyNearTheStaticPressureIsWarned) {
 }
 
 TEST(CarDescription, IsoRoadHasItsSpeed) {
-  const sim::Scenario s = io::load_scenario_text(
+  const io::Scenario s = io::load_scenario_text(
       "name: iso\nroad:\n  type: iso8608\n  road_class: B\n  speed_m_s: 25\n", "<text>");
   const CarDescription d = describe_car(s);
   ASSERT_TRUE(d.travel.road_speed_m_s.has_value());
@@ -278,7 +278,7 @@ namespace {
 /// The poles s = ln z / T of one side's linearised loop, z the eigenvalues of its closed-loop
 /// matrix (Eigen, unbalanced: its z agree with the balanced ones to about 1e-6, which
 /// s = ln z / T magnifies by 1/T, so poles are matched to 1e-3 of |s|).
-std::vector<std::complex<double>> side_poles(const sim::Scenario& s, ValveSide side) {
+std::vector<std::complex<double>> side_poles(const io::Scenario& s, ValveSide side) {
   const LinearLoop loop = linearise_loop(s.setup_for(sim::SuspensionSystem::kActive), side);
   const Eigen::EigenSolver<Eigen::MatrixXd> solver(loop.closed_a, false);
   std::vector<std::complex<double>> out;
@@ -299,7 +299,7 @@ bool among(const std::vector<std::complex<double>>& poles, std::complex<double> 
 TEST(CarDescription, UndampedRealisticLqrLoopIsUnstableNotRinging) {
   // Without its damper the realistic LQR's wheel-like pole lies in the right half-plane:
   // |z| > 1, it grows by e^(Re s · t) and doubles in ln 2 / Re s.
-  const sim::Scenario s = thesis_car({{"preset", "realistic"}, {"vehicle.damping_N_s_m", "0"}});
+  const io::Scenario s = thesis_car({{"preset", "realistic"}, {"vehicle.damping_N_s_m", "0"}});
   const CarDescription d = describe_car(s);
   ASSERT_TRUE(d.active && d.active->linearised) << (d.active ? d.active->reason : "");
   ASSERT_TRUE(d.active->wheel.has_value());
@@ -336,7 +336,7 @@ TEST(CarDescription, SupplyBelowStaticPressureDescribesTheVentingSide) {
   // A 4 bar supply under the realistic car's 4.79 bar abs: the valve can only vent, so the
   // modes are the venting side's poles.
   // (The loader refuses such a scenario; a program that builds one gets it described.)
-  sim::Scenario s = thesis_car({{"preset", "realistic"}});
+  io::Scenario s = thesis_car({{"preset", "realistic"}});
   s.setup.active.valve.supply_pressure_Pa = 4e5;
   const CarDescription d = describe_car(s);
   ASSERT_TRUE(d.active && d.active->linearised) << (d.active ? d.active->reason : "");

@@ -40,7 +40,7 @@ analysis::Transmissibility closed_form(double mb, double mus, double spring, dou
 double relative(Complex a, Complex b) { return std::abs(a - b) / std::abs(b); }
 
 TEST(FrequencyResponse, PassiveThesisCarMatchesThe2DofTransferFunctionsLinearAndSimulated) {
-  const sim::Scenario scenario = io::load_scenario_file(kTest2);
+  const io::Scenario scenario = io::load_scenario_file(kTest2);
   // The thesis' passive car (Table A.1): 290 kg, 59 kg, 16812 N/m, 1000 N s/m, 190000 N/m.
   const auto& p = scenario.setup.passive;
   ASSERT_DOUBLE_EQ(p.car.sprung_mass_kg, 290.0);
@@ -80,7 +80,7 @@ TEST(FrequencyResponse, SampledLoopMatchesSteppedSinesForRealisticLqrAndLimitedB
   // slopes cancel against the law's inversion on both sides and one linear loop holds. The
   // upper end stays far below the ECU's 500 Hz Nyquist frequency, where the held command's
   // images would alias into the measured bin.
-  std::vector<sim::Scenario> controllers;
+  std::vector<io::Scenario> controllers;
   for (const char* c : {"lqr", "limited_backstepping"}) {
     controllers.push_back(io::load_scenario_file(
         kTest2, {{"preset", "realistic"}, {"controller.type", c}}));
@@ -114,7 +114,7 @@ TEST(FrequencyResponse, SampledLoopMatchesSteppedSinesForRealisticLqrAndLimitedB
 }
 
 TEST(FrequencyResponse, ContinuousThesisLawGetsANoteInsteadOfALinearCurve) {
-  const sim::Scenario scenario = io::load_scenario_file(kTest2);
+  const io::Scenario scenario = io::load_scenario_file(kTest2);
   FrequencySpec spec;
   spec.method = FrequencyMethod::kLinear;
   const FrequencyStudy study =
@@ -129,7 +129,7 @@ TEST(FrequencyResponse, ContinuousThesisLawGetsANoteInsteadOfALinearCurve) {
 }
 
 TEST(FrequencyResponse, ThreadCountDoesNotChangeTheSimulatedValues) {
-  const sim::Scenario scenario =
+  const io::Scenario scenario =
       io::load_scenario_file(kTest2, {{"preset", "realistic"}});
   FrequencySpec spec;
   spec.points = 3;
@@ -180,10 +180,10 @@ TEST(FrequencySpecValidation, RefusesEachBadOptionNamingItsRange) {
   };
   FrequencySpec s;
   s.f_min_Hz = 0.0;
-  refused(s, "--f-min: value 0 Hz is not positive; accepted (0, inf) Hz");
+  refused(s, "--f-min: value 0 Hz is not positive; accepted [0.01, 500) Hz");
   s = {};
   s.f_max_Hz = 0.5;
-  refused(s, "--f-max: value 0.5 Hz is not above --f-min = 0.5 Hz; accepted (0.5, inf) Hz");
+  refused(s, "--f-max: value 0.5 Hz is not above --f-min = 0.5 Hz; accepted (0.5, 500] Hz");
   s = {};
   s.points = 1;
   refused(s, "--points: value 1 is out of range; accepted [2, 2000]");
@@ -191,7 +191,7 @@ TEST(FrequencySpecValidation, RefusesEachBadOptionNamingItsRange) {
   refused(s, "--points: value 2001 is out of range; accepted [2, 2000]");
   s = {};
   s.amplitude_m = -1e-3;
-  refused(s, "--amplitude-m: value -0.001 m is not positive; accepted (0, inf) m");
+  refused(s, "--amplitude-m: value -0.001 m is not positive; accepted (0, 0.5] m");
   EXPECT_THROW(frequency_method_from("bode"), FrequencyError);
   EXPECT_EQ(frequency_method_from("linear"), FrequencyMethod::kLinear);
 }
@@ -214,20 +214,20 @@ TEST(FrequencySpecParsing, RefusesNonWholeAndNonFiniteNumbersNamingOptionAndRang
   refused(t, "--points: value  is not a whole number in [2, 2000]");
   t = {};
   t.f_max_Hz = "inf";
-  refused(t, "--f-max: value inf Hz is not a finite number; accepted (0.5, inf) Hz");
+  refused(t, "--f-max: value inf Hz is not a finite number; accepted (0.5, 500] Hz");
   t.f_max_Hz = "nan";
-  refused(t, "--f-max: value nan Hz is not a finite number; accepted (0.5, inf) Hz");
+  refused(t, "--f-max: value nan Hz is not a finite number; accepted (0.5, 500] Hz");
   t = {};
   t.f_min_Hz = "-inf";
-  refused(t, "--f-min: value -inf Hz is not a finite number; accepted (0, inf) Hz");
+  refused(t, "--f-min: value -inf Hz is not a finite number; accepted [0.01, 500) Hz");
   t.f_min_Hz = "1Hz";
-  refused(t, "--f-min: value '1Hz' is not a number; accepted (0, inf) Hz");
+  refused(t, "--f-min: value '1Hz' is not a number; accepted [0.01, 500) Hz");
   t = {};
   t.amplitude_m = "nan";
-  refused(t, "--amplitude-m: value nan m is not a finite number; accepted (0, inf) m");
+  refused(t, "--amplitude-m: value nan m is not a finite number; accepted (0, 0.5] m");
   t = {};
   t.threads = "-2";
-  refused(t, "--threads: value -2 is out of range; accepted [0, inf), 0 = every core");
+  refused(t, "--threads: value -2 is out of range; accepted [0, 4096], 0 = every core");
   // Good text reads exactly, the method passed through.
   t = {"0.25", "30", "+7", "2e-3", "3"};
   const FrequencySpec s = parse_frequency_spec(t, FrequencyMethod::kLinear);
@@ -240,7 +240,7 @@ TEST(FrequencySpecParsing, RefusesNonWholeAndNonFiniteNumbersNamingOptionAndRang
 }
 
 TEST(FrequencyResonances, LargestValueAtTheGridsEndIsNotAResonanceFound) {
-  const sim::Scenario scenario = io::load_scenario_file(kTest2);
+  const io::Scenario scenario = io::load_scenario_file(kTest2);
   const auto systems = frequency_systems(scenario, {});
   // The independent answer: on the same grid, the largest |X1| = |H_a|/ω² of the closed form
   // below the split, and the largest |H_F| from it on.

@@ -83,7 +83,7 @@ TEST(Margins, AnUnstableLoopIsReportedUnstableWithNoMargin) {
   EXPECT_NEAR(m.phase_crossovers_Hz[0], 500.0, 1e-6);
 }
 
-sim::Scenario realistic(const std::vector<io::Override>& extra = {}) {
+io::Scenario realistic(const std::vector<io::Override>& extra = {}) {
   std::vector<io::Override> sets = {{"preset", "realistic"}, {"systems", "active"}};
   sets.insert(sets.end(), extra.begin(), extra.end());
   return io::load_scenario_file(std::string(AIRSUSP_SOURCE_DIR) + "/scenarios/test2_bump_5cm.yaml",
@@ -91,7 +91,7 @@ sim::Scenario realistic(const std::vector<io::Override>& extra = {}) {
 }
 
 TEST(LinearLoop, PlantBlocksAreThePlantsJacobianAndTheSpool) {
-  const sim::Scenario s = realistic();
+  const io::Scenario s = realistic();
   const sim::RunSetup setup = s.setup_for(sim::SuspensionSystem::kActive);
   for (const ValveSide side : {ValveSide::kCharging, ValveSide::kVenting}) {
     const LinearLoop loop = linearise_loop(setup, side);
@@ -125,7 +125,7 @@ TEST(LinearLoop, PlantBlocksAreThePlantsJacobianAndTheSpool) {
 TEST(LinearLoop, TheLqrLinearisesToItsOwnGain) {
   // An LQR designed without spool or delay: ṁ = −K (x1, x2, x3, x4, P − P̂0), with the
   // levelling P̂0 ← P̂0 − g T ζ its one state.
-  const sim::Scenario s =
+  const io::Scenario s =
       realistic({{"valve.spool_dynamics", "false"}, {"design.valve.spool_dynamics", "false"}});
   const sim::RunSetup setup = s.setup_for(sim::SuspensionSystem::kActive);
   const LinearLoop loop = linearise_loop(setup, ValveSide::kCharging);
@@ -147,8 +147,8 @@ TEST(LinearLoop, TheLqrLinearisesToItsOwnGain) {
 }
 
 TEST(LinearLoop, ADelayIsTheFactorZToTheMinusDAndItsChainInTheClosedLoop) {
-  const sim::Scenario nominal = realistic();
-  const sim::Scenario late = realistic({{"ecu.delay_samples", "3"}});
+  const io::Scenario nominal = realistic();
+  const io::Scenario late = realistic({{"ecu.delay_samples", "3"}});
   const LinearLoop l0 =
       linearise_loop(nominal.setup_for(sim::SuspensionSystem::kActive), ValveSide::kCharging);
   const LinearLoop l3 =
@@ -200,13 +200,13 @@ TEST(LinearLoop, ADelayIsTheFactorZToTheMinusDAndItsChainInTheClosedLoop) {
   for (std::size_t i = 0; i < a.size(); ++i) EXPECT_LT(std::abs(a[i] - b[i]), 1e-9) << i;
   EXPECT_EQ(b_origin - a_origin, 15 - 3);
   // A long delay stays a small problem: the frequency response is the undelayed loop's.
-  const sim::Scenario very_late = realistic({{"ecu.delay_samples", "300"}});
+  const io::Scenario very_late = realistic({{"ecu.delay_samples", "300"}});
   const MarginsReport r = margins_report(very_late.setup_for(sim::SuspensionSystem::kActive));
   EXPECT_FALSE(r.worst.stable);
 }
 
 TEST(LinearLoop, AContinuousLoopIsRefusedSayingWhy) {
-  const sim::Scenario thesis = io::load_scenario_file(
+  const io::Scenario thesis = io::load_scenario_file(
       std::string(AIRSUSP_SOURCE_DIR) + "/scenarios/test2_bump_5cm.yaml", {});
   try {
     linearise_loop(thesis.setup_for(sim::SuspensionSystem::kActive), ValveSide::kCharging);
@@ -240,7 +240,7 @@ TEST(MarginsAgainstTheSimulator, ALoopGainEitherSideOfTheGainMargin) {
   // The LQR designed for a valve k times smaller than the plant's commands k times the volts
   // the plant needs: the loop gain is k. Just inside the gain margin the bump's response dies
   // out; just beyond it the command grows into a limit cycle at the valve's limit.
-  const sim::Scenario s = realistic();
+  const io::Scenario s = realistic();
   const MarginsReport report = margins_report(s.setup_for(sim::SuspensionSystem::kActive));
   ASSERT_TRUE(report.worst.gain_margin_up_dB);
   const double k_up = std::pow(10.0, *report.worst.gain_margin_up_dB / 20.0);
@@ -258,7 +258,7 @@ TEST(MarginsAgainstTheSimulator, ALoopGainEitherSideOfTheGainMargin) {
 }
 
 TEST(MarginsAgainstTheSimulator, AMeasurementDelayEitherSideOfTheDelayMargin) {
-  const sim::Scenario s = realistic();
+  const io::Scenario s = realistic();
   const MarginsReport report = margins_report(s.setup_for(sim::SuspensionSystem::kActive));
   ASSERT_TRUE(report.worst.delay_margin_s);
   const double T = 1.0 / s.setup.ecu.sample_rate_Hz;

@@ -75,6 +75,31 @@ TEST_F(Cli, DefaultsRunAsTheyArePrintedReproduceTest2) {
   EXPECT_TRUE(fs::exists(dir_ / "mine" / "figures" / "test2_bump_5cm_body_accel.svg"));
 }
 
+TEST_F(Cli, UnexpectedOkEndHasNoDanglingReason) {
+  // A run expected to reach a limit that ends ok has no reason: no ": " and nothing after it.
+  const fs::path test3a = fs::path(AIRSUSP_SOURCE_DIR) / "scenarios" / "test3a_bump_10cm.yaml";
+  const Outcome o = cli("run '" + test3a.string() +
+                            "' --set preset=realistic --set systems=active --out r --no-figures",
+                        dir_);
+  const std::string line = "UNEXPECTED: test3a_bump_10cm/active ended ok (expected actuator_limit)\n";
+  EXPECT_NE(o.output.find(line), std::string::npos) << o.output;
+}
+
+TEST_F(Cli, TravelPastTheStrokeIsWarned) {
+  // In the roll test the passive car sinks 17 cm on a 10 cm stroke: it used to end ok in
+  // silence.
+  const fs::path test1 = fs::path(AIRSUSP_SOURCE_DIR) / "scenarios" / "test1_roll.yaml";
+  ASSERT_EQ(cli("run '" + test1.string() + "' --set systems=passive --out p --quiet --no-figures",
+                dir_)
+                .status,
+            0);
+  const auto j = nlohmann::json::parse(slurp(dir_ / "p" / "summary.json"));
+  const auto& passive = j.at("test1_roll/passive");
+  EXPECT_EQ(passive.at("status"), "ok");
+  EXPECT_EQ(passive.at("warnings"),
+            nlohmann::json::array({"travel past the stroke in compression: -0.1743 m against 0.1 m"}));
+}
+
 TEST_F(Cli, SetOverridesAKeyOfTheFile) {
   ASSERT_EQ(cli("defaults > my.yaml", dir_).status, 0);
   ASSERT_EQ(cli("run my.yaml --out heavy --quiet --no-figures --set vehicle.sprung_mass_kg=400 "
@@ -125,7 +150,26 @@ TEST_F(Cli, PolytropicExponentNotAboveOne) {
 
 TEST_F(Cli, NegativeTolerance) {
   expect_refused("solver:\n  abs_tol_pressure_Pa: -1e-3\n",
-                 {"bad.yaml:2:24:", "solver.abs_tol_pressure_Pa", "-1e-3", "(0, inf) Pa"});
+                 {"bad.yaml:2:24:", "solver.abs_tol_pressure_Pa", "-1e-3", "(0, 1000] Pa"});
+}
+
+TEST_F(Cli, TolerancesThatWouldDisableTheErrorControlAreRefused) {
+  // With 1e300 the passive car's travel reached 8.9e10 m and the run still ended "ok".
+  expect_refused("solver:\n  abs_tol_position_m: 1e300\n",
+                 {"bad.yaml:2:23:", "solver.abs_tol_position_m", "1e300", "(0, 0.001] m"});
+  expect_refused("solver:\n  abs_tol_velocity_m_s: 1\n",
+                 {"bad.yaml:2:25:", "solver.abs_tol_velocity_m_s", "(0, 0.01] m/s"});
+  expect_refused("solver:\n  rel_tol: 0.9\n", {"bad.yaml:2:12:", "solver.rel_tol", "(0, 0.01]"});
+}
+
+TEST_F(Cli, BdfOrderLimitIsRefusedWhereARunIntegratesWithAnotherMethod) {
+  // It used to be ignored silently: the traces of max_order 1 and 5 were byte-identical.
+  expect_refused("ecu:\n  sampled: true\ncontroller:\n  type: lqr\nsolver:\n  max_order: 3\n",
+                 {"bad.yaml:6:14:", "solver.max_order", "value 3 applies to cvode_bdf only",
+                  "solver.method: auto", "the active run integrates with arkode_erk"});
+  expect_refused("solver:\n  method: cvode_adams\n  max_order: 2\n",
+                 {"bad.yaml:3:14:", "solver.max_order", "solver.method: cvode_adams",
+                  "integrates with cvode_adams", "set solver.method: cvode_bdf, or leave max_order at 5"});
 }
 
 TEST_F(Cli, RoadFileMissing) {

@@ -247,10 +247,15 @@ TEST(CompareCli, BadInputExits2AndWritesNothing) {
   write(dir / "twin.yaml", kHeavyCar);
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"compare my.yaml --controllers lqr,fuzzy",
-       "airsusp: error: --controllers: value 'fuzzy' is not a controller; accepted: passive, "
+       "airsusp: error: --controllers: value 'fuzzy' is not a controller; accepted passive, "
        "backstepping, limited_backstepping, skyhook, lqr\n"},
       {"compare my.yaml --controllers lqr,lqr",
-       "airsusp: error: --controllers: value 'lqr' is given twice; give each controller once\n"},
+       "airsusp: error: --controllers: lqr is given twice; give each controller once\n"},
+      // An empty name used to be dropped silently; a wrong case is pointed at its name.
+      {"compare my.yaml --controllers lqr,,skyhook",
+       "airsusp: error: --controllers: an empty name (item 2 of 3); give each controller once"},
+      {"compare my.yaml --controllers LQR",
+       "airsusp: error: --controllers: value 'LQR' is not a controller (did you mean 'lqr'?)"},
       {"compare missing.yaml", "airsusp: error: missing.yaml: cannot read the scenario file"},
       {"compare my.yaml --preset thesis", "airsusp: error: --preset: only for the built-in roads"},
       {"compare my.yaml --iso-duration 3",
@@ -265,7 +270,14 @@ TEST(CompareCli, BadInputExits2AndWritesNothing) {
       {"compare --preset foo",
        "airsusp: error: --preset: value 'foo' is not one of thesis, realistic\n"},
       {"compare --iso-duration nan",
-       "airsusp: error: --iso-duration: value nan is out of range; accepted (0, 1e6] s\n"},
+       "airsusp: error: --iso-duration: value 'nan' is not a finite number; accepted (0, 1e6] s\n"},
+      // CLI11 read these as inf, 0 and "Could not convert".
+      {"compare --iso-duration 1e400",
+       "airsusp: error: --iso-duration: value '1e400' is not a finite number; accepted (0, 1e6] s\n"},
+      {"compare --iso-duration ''",
+       "airsusp: error: --iso-duration: value '' is not a finite number; accepted (0, 1e6] s\n"},
+      {"compare --iso-duration abc",
+       "airsusp: error: --iso-duration: value 'abc' is not a finite number; accepted (0, 1e6] s\n"},
       {"compare --iso-duration 0",
        "airsusp: error: --iso-duration: value 0 is out of range; accepted (0, 1e6] s\n"},
       {"compare --controllers ''",

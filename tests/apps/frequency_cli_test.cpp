@@ -43,16 +43,20 @@ class FrequencyCli : public ::testing::Test {
 };
 
 TEST_F(FrequencyCli, BadOptionsAreRefusedWithNothingWritten) {
-  expect_refused("--f-min 0", "--f-min: value 0 Hz is not positive; accepted (0, inf) Hz");
+  expect_refused("--f-min 0", "--f-min: value 0 Hz is not positive; accepted [0.01, 500) Hz");
   expect_refused("--f-min -1", "--f-min: value -1 Hz is not positive");
   expect_refused("--f-min 5 --f-max 5", "--f-max: value 5 Hz is not above --f-min = 5 Hz");
   expect_refused("--points 1", "--points: value 1 is out of range; accepted [2, 2000]");
   expect_refused("--points 2001", "--points: value 2001 is out of range; accepted [2, 2000]");
-  expect_refused("--amplitude-m 0", "--amplitude-m: value 0 m is not positive; accepted (0, inf) m");
+  expect_refused("--amplitude-m 0", "--amplitude-m: value 0 m is not positive; accepted (0, 0.5] m");
   expect_refused("--method bode", "--method: value 'bode' is not one of linear, simulation, both");
   expect_refused("--controllers lqr,foo",
-                 "--controllers: value 'foo' is not one of passive, backstepping, "
+                 "--controllers: value 'foo' is not a controller; accepted passive, backstepping, "
                  "limited_backstepping, skyhook, lqr");
+  // The same checks as every command's --controllers (io::checked_controllers).
+  expect_refused("--controllers lqr,,skyhook", "--controllers: an empty name (item 2 of 3)");
+  expect_refused("--controllers LQR",
+                 "--controllers: value 'LQR' is not a controller (did you mean 'lqr'?)");
   expect_refused("--controllers lqr,lqr", "--controllers: lqr is given twice");
   // A controller the scenario cannot run: the loader's own message, named by the option.
   expect_refused("--controllers lqr",
@@ -67,15 +71,15 @@ TEST_F(FrequencyCli, NonWholeAndNonFiniteNumbersGetTheirOptionAndRangeNotCli11s)
   expect_refused("--points 99999999999",
                  "--points: value 99999999999 is out of range; accepted [2, 2000]");
   expect_refused("--threads 1.5",
-                 "--threads: value 1.5 is not a whole number in [0, inf), 0 = every core");
+                 "--threads: value 1.5 is not a whole number in [0, 4096], 0 = every core");
   expect_refused("--f-max inf",
-                 "--f-max: value inf Hz is not a finite number; accepted (0.5, inf) Hz");
+                 "--f-max: value inf Hz is not a finite number; accepted (0.5, 500] Hz");
   expect_refused("--f-max nan",
-                 "--f-max: value nan Hz is not a finite number; accepted (0.5, inf) Hz");
-  expect_refused("--f-min nan", "--f-min: value nan Hz is not a finite number; accepted (0, inf) Hz");
-  expect_refused("--f-min abc", "--f-min: value 'abc' is not a number; accepted (0, inf) Hz");
+                 "--f-max: value nan Hz is not a finite number; accepted (0.5, 500] Hz");
+  expect_refused("--f-min nan", "--f-min: value nan Hz is not a finite number; accepted [0.01, 500) Hz");
+  expect_refused("--f-min abc", "--f-min: value 'abc' is not a number; accepted [0.01, 500) Hz");
   expect_refused("--amplitude-m inf",
-                 "--amplitude-m: value inf m is not a finite number; accepted (0, inf) m");
+                 "--amplitude-m: value inf m is not a finite number; accepted (0, 0.5] m");
 }
 
 TEST_F(FrequencyCli, BodyPeakAtTheGridsLowerEndIsNotPrintedAsAResonance) {

@@ -302,4 +302,25 @@ TEST_F(Workflow, ValveSizingTakesItsOptionsAsGiven) {
   EXPECT_FALSE(fs::exists(dir_ / "runs"));
 }
 
+// `--controllers passive`, `""` and `lqr,lqr` were taken (passive "sized" as a controller, an
+// empty table, every row twice), with exit status 0.
+TEST_F(Workflow, ValveSizingRefusesAControllerListThatIsNotOne) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"passive", "--controllers: value 'passive' is the reference every controller is measured "
+                  "against, not a controller"},
+      {"''", "--controllers: an empty list; give at least one of"},
+      {"lqr,lqr", "--controllers: lqr is given twice; give each controller once"},
+      {"lqr,,skyhook", "--controllers: an empty name (item 2 of 3)"},
+      {"LQR", "--controllers: value 'LQR' is not a controller (did you mean 'lqr'?)"},
+  };
+  for (const auto& [list, message] : cases) {
+    const Outcome o = cli("valve-sizing --points 2 --max-factor 2 --no-figures -q --out v "
+                          "--controllers " + list, dir_);
+    EXPECT_EQ(o.status, 2) << list << ": " << o.output;
+    EXPECT_NE(o.output.find("airsusp: error: " + message), std::string::npos)
+        << list << ": " << o.output;
+    EXPECT_FALSE(fs::exists(dir_ / "v")) << list;
+  }
+}
+
 }  // namespace

@@ -86,7 +86,7 @@ const char* kSampled =
     "name: own_law\nduration_s: 1.5\necu: {sampled: true}\ncontroller:\n  type: "
     "test_proportional\n";
 
-sim::Scenario load(const std::string& yaml, const std::vector<io::Override>& overrides = {}) {
+io::Scenario load(const std::string& yaml, const std::vector<io::Override>& overrides = {}) {
   return io::load_scenario_text(yaml, "s.yaml", ".", overrides);
 }
 
@@ -105,7 +105,7 @@ bool contains(const std::vector<std::string>& list, const std::string& item) {
 
 TEST(ControllerRegistry, AScenarioRunsARegisteredControllerWithItsOwnParameters) {
   ASSERT_TRUE(kRegistered);
-  const sim::Scenario shut = load(kSampled);
+  const io::Scenario shut = load(kSampled);
   EXPECT_EQ(shut.setup.controller.type, "test_proportional");
   const sim::RunResult closed = sim::simulate(shut.setup_for(sim::SuspensionSystem::kActive));
   ASSERT_EQ(closed.status, sim::RunStatus::kOk) << closed.reason;
@@ -113,7 +113,7 @@ TEST(ControllerRegistry, AScenarioRunsARegisteredControllerWithItsOwnParameters)
   EXPECT_TRUE(std::all_of(shut_u.begin(), shut_u.end(), [](double u) { return u == 0.0; }));
 
   // Its key reaches its law: k = 20 V s/m acts on the bump, within its own limit of 2 V.
-  const sim::Scenario damped =
+  const io::Scenario damped =
       load(std::string(kSampled) + "  test_proportional: {gain_V_s_m: 20, max_command_V: 2}\n");
   EXPECT_EQ(damped.setup.controller.params<ProportionalParams>("test_proportional").gain_V_s_m,
             20.0);
@@ -179,7 +179,7 @@ TEST(ControllerRegistry, EveryControllerIsInEveryList) {
 }
 
 TEST(ControllerRegistry, EachBuiltInControllerIsNamedAsItsEntry) {
-  const sim::Scenario s = load("name: t\npreset: realistic\n");
+  const io::Scenario s = load("name: t\npreset: realistic\n");
   const control::DesignModel design = sim::design_model_of(s.setup);
   for (const ControllerEntry& entry : control::controller_entries()) {
     control::ControllerChoice choice = s.setup.controller;
@@ -203,7 +203,7 @@ TEST(ControllerRegistry, AChoiceHoldsEachControllersParametersByValue) {
   EXPECT_THROW((void)a.params<control::LqrParams>("skyhook"), std::bad_any_cast);
   EXPECT_THROW((void)a.params_of("nope"), std::invalid_argument);
   // A key in bar holds Pa in the struct.
-  const sim::Scenario s =
+  const io::Scenario s =
       load("name: t\npreset: realistic\ncontroller: {skyhook: {pressure_margin_bar: 0.3}}\n");
   EXPECT_DOUBLE_EQ(s.setup.controller.params<control::SkyhookParams>("skyhook").pressure_margin_Pa,
                    0.3e5);

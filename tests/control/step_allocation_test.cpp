@@ -44,7 +44,7 @@ std::vector<physics::ActiveState> trace_states(const sim::RunResult& run) {
 TEST(ControllerStep, NoControllerAllocatesInStep) {
   for (const char* preset : {"thesis", "realistic"}) {
     // The thesis preset runs its law in continuous time, the realistic one the LQR at 1 kHz.
-    const sim::Scenario s =
+    const io::Scenario s =
         io::load_scenario_text(test2_text(), "test2", ".", {{"preset", preset}});
     const sim::RunResult run = sim::simulate(s.setup_for(sim::SuspensionSystem::kActive));
     const std::vector<physics::ActiveState> states = trace_states(run);

@@ -146,8 +146,8 @@ TEST(Robustness, RefusesWhatAStudyOfOneDesignCannotMean) {
   EXPECT_EQ(message(twice), "--controllers: lqr is given twice; give each controller once");
   RobustnessOptions typo = options;
   typo.controllers = {"lqr", "skyhok"};
-  EXPECT_EQ(message(typo).rfind("--controllers lqr,skyhok (value skyhok): controller.type: value "
-                                "'skyhok' is not one of",
+  EXPECT_EQ(message(typo).rfind("--controllers: value 'skyhok' is not a controller (did you mean "
+                                "'skyhook'?); accepted backstepping,",
                                 0),
             0u)
       << message(typo);

@@ -635,7 +635,7 @@ TEST(SweepCases, AreOneAxisOfNamedSetsVaryingSlowest) {
   EXPECT_EQ(o[2].path, "vehicle.damping_N_s_m");
   EXPECT_EQ(o[2].value, "1200");
   EXPECT_EQ(run_overrides(plan, 0).size(), 1u);  // the nominal case sets nothing
-  const airsusp::sim::Scenario s = run_scenario(plan, 3);
+  const airsusp::io::Scenario s = run_scenario(plan, 3);
   EXPECT_EQ(s.setup.active.car.sprung_mass_kg, 400.0);
   EXPECT_EQ(s.setup.active.spring.stiffness_N_m, 25000.0);
   // The column holds the case's name.

@@ -13,7 +13,7 @@
 namespace airsusp {
 namespace {
 
-sim::Scenario load(const std::string& yaml, const std::vector<io::Override>& overrides = {}) {
+io::Scenario load(const std::string& yaml, const std::vector<io::Override>& overrides = {}) {
   return io::load_scenario_text(yaml, "s.yaml", ".", overrides);
 }
 
@@ -29,7 +29,7 @@ std::string error_of(const std::string& yaml, const std::vector<io::Override>& o
 const char* kRealistic = "name: t\npreset: realistic\n";
 
 TEST(DesignSection, WithoutOneTheDesignIsThePlant) {
-  const sim::Scenario s = load(kRealistic);
+  const io::Scenario s = load(kRealistic);
   ASSERT_TRUE(s.setup.design.has_value());
   const control::DesignModel& d = *s.setup.design;
   EXPECT_EQ(d.plant.car.sprung_mass_kg, s.setup.active.car.sprung_mass_kg);
@@ -45,8 +45,8 @@ TEST(DesignSection, WithoutOneTheDesignIsThePlant) {
 }
 
 TEST(DesignSection, PlantOverridesLeaveTheDesignAsItWas) {
-  const sim::Scenario nominal = load(kRealistic);
-  const sim::Scenario loaded = load(kRealistic, {{"vehicle.sprung_mass_kg", "450"},
+  const io::Scenario nominal = load(kRealistic);
+  const io::Scenario loaded = load(kRealistic, {{"vehicle.sprung_mass_kg", "450"},
                                                  {"ecu.delay_samples", "2"},
                                                  {"valve.spool_natural_frequency_Hz", "45"},
                                                  {"valve.max_area_m2", "2e-5"}});
@@ -62,8 +62,8 @@ TEST(DesignSection, PlantOverridesLeaveTheDesignAsItWas) {
 }
 
 TEST(DesignSection, DesignOverridesChangeTheDesignAlone) {
-  const sim::Scenario nominal = load(kRealistic);
-  const sim::Scenario s = load(
+  const io::Scenario nominal = load(kRealistic);
+  const io::Scenario s = load(
       kRealistic, {{"design.vehicle.sprung_mass_kg", "450"}, {"design.ecu.delay_samples", "1"}});
   EXPECT_EQ(s.setup.active.car.sprung_mass_kg, 290.0);
   EXPECT_EQ(s.setup.ecu.delay_samples, 0);
@@ -73,7 +73,7 @@ TEST(DesignSection, DesignOverridesChangeTheDesignAlone) {
 }
 
 TEST(DesignSection, TheSectionOfTheFileSitsOnThePlantsKeys) {
-  const sim::Scenario s = load(std::string(kRealistic) +
+  const io::Scenario s = load(std::string(kRealistic) +
                                "vehicle: {sprung_mass_kg: 320, unsprung_mass_kg: 50}\n"
                                "design:\n  vehicle:\n    sprung_mass_kg: 300\n"
                                "  valve:\n    spool_dynamics: false\n");
@@ -86,13 +86,13 @@ TEST(DesignSection, TheSectionOfTheFileSitsOnThePlantsKeys) {
 
 TEST(DesignSection, SharedKeysReachBoth) {
   // The preset, the controller and the plant's keys outside the design model.
-  const sim::Scenario s =
+  const io::Scenario s =
       load("name: t\n",
            {{"preset", "realistic"}, {"controller.type", "skyhook"}, {"valve.dead_band_V", "0.2"}});
   EXPECT_TRUE(s.setup.design->spool.has_value());
   EXPECT_EQ(s.setup.controller.type, "skyhook");
   EXPECT_EQ(s.setup.valve_drive.dead_band_V, 0.2);
-  const sim::Scenario sampled = load("name: t\n", {{"ecu.sampled", "true"}});
+  const io::Scenario sampled = load("name: t\n", {{"ecu.sampled", "true"}});
   EXPECT_TRUE(sampled.setup.ecu.sampled);
 }
 
@@ -182,7 +182,7 @@ TEST(DesignSection, AnUnknownSectionAnOverrideMadeIsBlamedOnThatOverride) {
 
 TEST(DesignSection, LevellingCanBeSwitchedOffWithAnInfiniteTime) {
   for (const char* value : {"inf", ".inf"}) {
-    const sim::Scenario s = load(kRealistic, {{"controller.levelling_time_s", value}});
+    const io::Scenario s = load(kRealistic, {{"controller.levelling_time_s", value}});
     EXPECT_TRUE(std::isinf(s.setup.controller.levelling_time_s)) << value;
   }
   EXPECT_NE(

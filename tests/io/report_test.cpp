@@ -380,7 +380,7 @@ class ReportOfTest2 : public ::testing::Test {
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     gnuplot_ = gnuplot_available();
-    const sim::Scenario* test2 = nullptr;
+    const io::Scenario* test2 = nullptr;
     const auto tests = experiments::thesis_tests();
     for (const auto& t : tests) {
       if (t.name == "test2_bump_5cm") test2 = &t;

@@ -57,8 +57,8 @@ TEST(ScenarioFile, DefaultsNameEveryKeyAndReadBackAsTheDefaults) {
     const std::string key = path.substr(path.rfind('.') + 1);
     EXPECT_NE(yaml.find(key + ":"), std::string::npos) << path;
   }
-  const sim::Scenario s = io::load_scenario_text(yaml, "defaults");
-  const sim::Scenario t2 = experiments::thesis_tests()[1];
+  const io::Scenario s = io::load_scenario_text(yaml, "defaults");
+  const io::Scenario t2 = experiments::thesis_tests()[1];
   EXPECT_EQ(s.name, "test2_bump_5cm");
   EXPECT_EQ(s.setup.active.spring.effective_area_m2, t2.setup.active.spring.effective_area_m2);
   EXPECT_EQ(s.setup.active.valve.supply_pressure_Pa, 10e5);
@@ -183,7 +183,7 @@ TEST(ScenarioFile, ResolvedScenarioOfEveryRoadAndForceTypeWithItsDefaultsLoadsBa
                                "}\nbody_force:\n  - {type: " + force + "}\n";
       const auto s = io::load_scenario_text(yaml, "defaults.yaml");
       const std::string resolved = io::resolved_scenario_yaml(s);
-      sim::Scenario again;
+      io::Scenario again;
       ASSERT_NO_THROW(again = io::load_scenario_text(resolved, "scenario.resolved.yaml"))
           << road << ", " << force << ":\n" << resolved;
       EXPECT_EQ(io::resolved_scenario_yaml(again), resolved) << road << ", " << force;

@@ -3,6 +3,8 @@
 # nothing of SUNDIALS, yaml-cpp or fmt on its link line.
 cmake_minimum_required(VERSION 3.25)
 project(airsusp_consumer LANGUAGES CXX)
-find_package(airsusp 0.1 REQUIRED)
+# Only Eigen is looked for: run.sh configures this with SUNDIALS, fmt, yaml-cpp and
+# nlohmann_json disabled.
+find_package(airsusp 0.1 REQUIRED COMPONENTS control)
 add_executable(control_alone control_alone.cpp)
 target_link_libraries(control_alone PRIVATE airsusp::control)

@@ -7,7 +7,11 @@ build=$1 work=$2 cxx_flags=$3 linker_flags=$4
 here=$(cd "$(dirname "$0")" && pwd)
 rm -rf "$work"
 cmake --install "$build" --component development --prefix "$work/prefix" >/dev/null
-cmake -S "$here" -B "$work/build" -DCMAKE_PREFIX_PATH="$work/prefix" \
+# The control layer alone needs none of the other layers' packages: they are hidden here.
+without="-DCMAKE_DISABLE_FIND_PACKAGE_SUNDIALS=ON -DCMAKE_DISABLE_FIND_PACKAGE_fmt=ON"
+without+=" -DCMAKE_DISABLE_FIND_PACKAGE_yaml-cpp=ON -DCMAKE_DISABLE_FIND_PACKAGE_nlohmann_json=ON"
+# shellcheck disable=SC2086
+cmake -S "$here" -B "$work/build" -DCMAKE_PREFIX_PATH="$work/prefix" $without \
   -DCMAKE_CXX_FLAGS="$cxx_flags" -DCMAKE_EXE_LINKER_FLAGS="$linker_flags" >/dev/null
 cmake --build "$work/build" >/dev/null
 # Its link line names the control and physics layers and nothing of SUNDIALS, yaml or fmt.
@@ -19,3 +23,24 @@ for unwanted in sundials yaml fmt airsusp_sim airsusp_io; do
   [[ $link != *"$unwanted"* ]] || { echo "linked: $unwanted in: $link"; exit 1; }
 done
 "$work/build/control_alone"
+
+# Without COMPONENTS every layer is found (and with them their packages); an unknown
+# component is refused by name.
+probe="$work/probe"
+mkdir -p "$probe"
+cat >"$probe/CMakeLists.txt" <<'CMAKE'
+cmake_minimum_required(VERSION 3.25)
+project(airsusp_probe LANGUAGES CXX)
+find_package(airsusp 0.1 REQUIRED ${PROBE_COMPONENTS})
+foreach(t physics control sim metrics analysis io experiments core)
+  if(NOT TARGET airsusp::${t})
+    message(FATAL_ERROR "no target airsusp::${t}")
+  endif()
+endforeach()
+CMAKE
+cmake -S "$probe" -B "$probe/all" -DCMAKE_PREFIX_PATH="$work/prefix" >/dev/null
+if out=$(cmake -S "$probe" -B "$probe/unknown" -DCMAKE_PREFIX_PATH="$work/prefix" \
+  -DPROBE_COMPONENTS="COMPONENTS;controll" 2>&1); then
+  echo "an unknown component was accepted"; exit 1
+fi
+[[ $out == *"airsusp has no component 'controll'"* ]] || { echo "unclear refusal: $out"; exit 1; }

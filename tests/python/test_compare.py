@@ -82,7 +82,8 @@ def test_nothing_is_written_without_out_dir(tmp_path: pathlib.Path, monkeypatch)
     "controllers, message",
     [
         (["lqr", "fuzzy"], "--controllers: value 'fuzzy' is not a controller"),
-        (["lqr", "lqr"], "--controllers: value 'lqr' is given twice"),
+        (["lqr", "lqr"], "--controllers: lqr is given twice"),
+        (["lqr", ""], "--controllers: an empty name"),
         ([], "controllers: give at least one controller"),
     ],
 )

@@ -79,6 +79,34 @@ def test_bad_steps_raise():
     assert "skyhook" in repr(c) and "1000 Hz" in repr(c)
 
 
+@pytest.mark.parametrize("controller", ["lqr", "skyhook", "limited_backstepping", "backstepping"])
+def test_an_unusable_measurement_is_refused_and_leaves_the_controller_as_it_was(controller: str):
+    s = realistic(controller)
+    p0 = s.static_pressure_Pa
+    used, fresh = airsusp.Controller(s), airsusp.Controller(s)
+    good = [0.02, 0.0, 0.0, 0.0, p0]
+    assert used.step(good, t_s=0.001).command_V == fresh.step(good, t_s=0.001).command_V
+    nan = float("nan")
+    bad = [
+        ([nan] * 5, 0.002, r"x\[0\] x1 \(body position\): value nan m is not finite"),
+        ([0.02, 0.0, 0.0, float("inf"), p0], 0.002, r"x\[3\] .* is not finite"),
+        ([0.02, 0.0, 0.0, 0.0, 0.0], 0.002, r"x\[4\] P \(spring pressure\): value 0 Pa is not positive"),
+        ([0.02, 0.0, 0.0, 0.0, -1.0], 0.002, r"value -1 Pa is not positive; accepted \(0, inf\)"),
+        (good, nan, r"t_s: value nan s is not finite"),
+    ]
+    for x, t, message in bad:
+        with pytest.raises(ValueError, match="^measured: .*" + message):
+            used.step(x, t_s=t)
+    with pytest.raises(ValueError, match=r"supply_pressure_Pa: value -5 Pa is out of range"):
+        used.step(good, t_s=0.002, supply_pressure_Pa=-5.0)
+    # Nothing of the refused samples stayed in the law's filters and integrators.
+    for k in range(2, 6):
+        a = used.step(good, t_s=k * 1e-3)
+        b = fresh.step(good, t_s=k * 1e-3)
+        assert np.isfinite(a.command_V)
+        assert (a.command_V, a.desired_mass_flow_kg_s) == (b.command_V, b.desired_mass_flow_kg_s)
+
+
 def test_with_a_reservoir_the_controller_inverts_at_the_measured_supply():
     # docs/scenarios.md's small tank under test 2's bump: the valve draws the tank down.
     s = airsusp.load_scenario(

@@ -49,7 +49,7 @@ def test_the_command_line_lists_every_controller():
     assert cli_error("frequency", str(TEST2), "--controllers", "") == (
         f"--controllers: an empty list; give at least one of {every}"
     )
-    assert f"accepted: passive, {every}" in cli_error("compare", "--controllers", "nope")
+    assert f"accepted passive, {every}" in cli_error("compare", "--controllers", "nope")
     assert f"(default {','.join(bounded())})" in run_cli("robustness", "--help").stdout
     assert ",".join(bounded()) in run_cli("valve-sizing", "--help").stdout
 

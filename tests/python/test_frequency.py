@@ -45,8 +45,22 @@ def test_bad_options_and_controllers_are_value_errors():
         airsusp.frequency(SCENARIO, f_min=0.0)
     with pytest.raises(ValueError, match="--points: value 1 is out of range"):
         airsusp.frequency(SCENARIO, points=1)
-    with pytest.raises(ValueError, match="value 'foo' is not one of passive"):
+    with pytest.raises(ValueError, match="value 'foo' is not a controller; accepted passive"):
         airsusp.frequency(SCENARIO, controllers=["foo"])
+
+
+def test_one_controller_as_a_string_is_that_controller_not_its_letters():
+    realistic = airsusp.load_scenario(SCENARIO, {"preset": "realistic"})
+    out = airsusp.frequency(realistic, controllers="lqr", points=4, method="linear")
+    assert set(out["curves"]) == {"passive/linear", "lqr/linear"}
+
+
+def test_a_negative_segment_length_is_a_short_value_error():
+    # It used to be a TypeError whose message listed every sample of the record.
+    with pytest.raises(ValueError) as error:
+        airsusp.psd([0.0, 1.0] * 1500, sample_rate_Hz=1000.0, segment_samples=-1)
+    assert str(error.value).startswith("segment_samples: value -1 is negative")
+    assert len(str(error.value)) < 200
 
 
 def test_psd_of_a_run_and_of_samples_keeps_the_variance():

@@ -63,3 +63,15 @@ def test_reproduce_into_a_folder_writes_the_cli_s_files(cli_results: pathlib.Pat
     assert load_summary(tmp_path) == load_summary(cli_results) == dict(report)
     provenance = json.loads((tmp_path / "summary.json").read_text())["provenance"]
     assert provenance == {"airsusp_version": airsusp.__version__, "command_line": None}
+
+
+def test_an_out_dir_that_is_a_file_is_refused_as_the_command_line_refuses_it(tmp_path):
+    # It used to raise "RuntimeError: filesystem error: cannot create directories".
+    (tmp_path / "my.yaml").write_text("name: x\n")
+    with pytest.raises(ValueError, match=r"out_dir .*my.yaml: is a file, not a folder"):
+        airsusp.reproduce(tmp_path / "my.yaml")
+    with pytest.raises(ValueError, match=r"out_dir .*under: .*my.yaml is a file, not a folder"):
+        airsusp.reproduce(tmp_path / "my.yaml" / "under")
+    with pytest.raises(ValueError, match="out_dir: an empty folder name"):
+        airsusp.reproduce("")
+

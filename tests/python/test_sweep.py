@@ -105,6 +105,24 @@ def test_bad_sweep_raises_the_command_lines_message():
                       samples=2, overrides=SETS)
 
 
+@pytest.mark.parametrize(
+    "argument, value, message",
+    [
+        ("seed", -1, r"seed: value -1 is out of range; accepted \[0, 18446744073709551615\]"),
+        ("seed", 2**64, r"seed: value 18446744073709551616 is out of range"),
+        ("seed", 1.5, r"seed: value 1.5 is not a whole number"),
+        ("samples", 0, r"samples: value 0 is out of range; accepted \[1, inf\]"),
+        ("threads", -1, r"threads: value -1 is out of range; accepted \[0, 4096\]"),
+        ("shards", 0, r"shards: value 0 is out of range; accepted \[1, inf\]"),
+    ],
+)
+def test_whole_number_arguments_out_of_range_are_value_errors(argument, value, message):
+    # seed=-1 used to raise "RuntimeError: Unable to cast Python instance to C++ type";
+    # threads=-1 and shards=0 were taken as they came.
+    with pytest.raises(ValueError, match=message):
+        airsusp.sweep(TEST2, ["vehicle.sprung_mass_kg=280,300"], overrides=SETS, **{argument: value})
+
+
 def test_a_huge_plan_is_refused_before_it_is_expanded():
     with pytest.raises(ValueError, match=r"the plan has 1e\+12 runs .* more than --max-runs 1000000"):
         airsusp.sweep(TEST2, {"vehicle.sprung_mass_kg": "200:300:1000000",

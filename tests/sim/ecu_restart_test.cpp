@@ -13,7 +13,7 @@ namespace airsusp {
 namespace {
 
 sim::RunResult realistic_run(const std::string& extra) {
-  const sim::Scenario s = io::load_scenario_text(
+  const io::Scenario s = io::load_scenario_text(
       "name: restarts\npreset: realistic\nsystems: active\n" + extra, "<test>");
   return sim::simulate(s.setup_for(sim::SuspensionSystem::kActive));
 }

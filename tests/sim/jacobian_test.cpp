@@ -306,7 +306,7 @@ std::string test2_text() {
 sim::RunResult run_test2(std::vector<io::Override> overrides, SuspensionSystem system,
                          bool analytic) {
   overrides.push_back({"solver.analytic_jacobian", analytic ? "true" : "false"});
-  const sim::Scenario s = io::load_scenario_text(test2_text(), "test2", ".", overrides);
+  const io::Scenario s = io::load_scenario_text(test2_text(), "test2", ".", overrides);
   EXPECT_EQ(s.setup.solver.analytic_jacobian, analytic);
   return sim::simulate(s.setup_for(system));
 }

@@ -14,7 +14,7 @@ namespace airsusp {
 namespace {
 
 sim::RunResult active_run(const std::vector<io::Override>& overrides) {
-  const sim::Scenario s = io::load_scenario_file(
+  const io::Scenario s = io::load_scenario_file(
       std::string(AIRSUSP_SOURCE_DIR) + "/scenarios/test2_bump_5cm.yaml", overrides);
   return sim::simulate(s.setup_for(sim::SuspensionSystem::kActive));
 }

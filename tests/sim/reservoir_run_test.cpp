@@ -17,11 +17,11 @@ namespace airsusp {
 namespace {
 
 /// Test 2 (the 5 cm bump), active only, with the given extra YAML lines.
-sim::Scenario test2(const std::string& extra) {
+io::Scenario test2(const std::string& extra) {
   return io::load_scenario_text("name: reservoir\nsystems: active\n" + extra, "<test>");
 }
 
-sim::RunResult run(const sim::Scenario& s) {
+sim::RunResult run(const io::Scenario& s) {
   return sim::simulate(s.setup_for(sim::SuspensionSystem::kActive));
 }
 
@@ -57,7 +57,7 @@ TEST(Reservoir, AVastReservoirIsTheThesisInfiniteSupply) {
 
 TEST(Reservoir, PressureFallsByTheAirDrawnThroughTheSupplyPort) {
   // Realistic preset (sampled LQR, spool, saturation) and a 1 L tank with no compressor.
-  const sim::Scenario s = test2(
+  const io::Scenario s = test2(
       "preset: realistic\n"
       "supply: {reservoir: true, volume_m3: 0.001, initial_pressure_bar: 10, cut_in_bar: 0.5,"
       " cut_out_bar: 11, compressor_flow_g_s: 0}\n");
@@ -91,7 +91,7 @@ TEST(Reservoir, PressureFallsByTheAirDrawnThroughTheSupplyPort) {
 
 TEST(Reservoir, CompressorSwitchesAtCutInAndCutOut) {
   // A 2 L tank that the bump drains below cut-in; the compressor refills it to cut-out.
-  const sim::Scenario s = test2(
+  const io::Scenario s = test2(
       "preset: realistic\n"
       "supply: {reservoir: true, volume_m3: 0.002, initial_pressure_bar: 10,"
       " cut_in_bar: 9.9, cut_out_bar: 10, compressor_flow_g_s: 4}\n");
@@ -123,11 +123,11 @@ TEST(Reservoir, CompressorSwitchesAtCutInAndCutOut) {
 TEST(Reservoir, AnEmptyingReservoirLimitsTheActiveCar) {
   // Started below the spring's peak demand, a tank without a compressor cannot lift the
   // body back: the run reports where the charge became impossible, or the law copes.
-  const sim::Scenario low = test2(
+  const io::Scenario low = test2(
       "preset: realistic\n"
       "supply: {reservoir: true, volume_m3: 0.0005, initial_pressure_bar: 5.5, cut_in_bar: 0.5,"
       " cut_out_bar: 11, compressor_flow_g_s: 0}\n");
-  const sim::Scenario full = test2("preset: realistic\n");
+  const io::Scenario full = test2("preset: realistic\n");
   const metrics::RunMetrics weak = metrics::compute_metrics(run(low));
   const metrics::RunMetrics strong = metrics::compute_metrics(run(full));
   // Less supply pressure moves less air in: the body's peak acceleration is no better.
@@ -149,7 +149,7 @@ TEST(ReservoirScenario, CutOutMustExceedCutIn) {
 
 TEST(ReservoirScenario, OffByDefaultAndReadInSIWhenOn) {
   EXPECT_FALSE(test2("").setup.reservoir.has_value());
-  const sim::Scenario s = test2(
+  const io::Scenario s = test2(
       "supply: {reservoir: true, volume_m3: 0.004, initial_pressure_bar: 12, cut_in_bar: 11,"
       " cut_out_bar: 12.5, compressor_flow_g_s: 0.8}\n");
   ASSERT_TRUE(s.setup.reservoir.has_value());

@@ -26,6 +26,13 @@ struct Measurement {
   double supply_pressure_Pa = std::numeric_limits<double>::quiet_NaN();
 };
 
+/// What makes a measurement unusable, in words ("x[4] (P): value -1 Pa is not positive"),
+/// or "" when it is usable: every entry finite, the pressures positive, the time finite.
+/// `Controller::step` assumes a usable one: a law that integrates its measurements would
+/// carry a NaN in its state from then on, so a caller whose sensors can fail checks here
+/// first (the simulator's states are checked finite before they are measured).
+std::string measurement_problem(const Measurement& measured);
+
 /// Makes `valve` (a controller's copy of the model's) invert at the measured supply
 /// pressure, where there is one; leaves it unchanged otherwise.
 inline void follow_supply_pressure(physics::ValveParams& valve, const Measurement& measured) {

@@ -73,8 +73,3 @@ struct Scenario {
 metrics::MetricsContext metrics_context(const Scenario& scenario, sim::SuspensionSystem system);
 
 }  // namespace airsusp::io
-
-namespace airsusp::sim {
-/// The scenario under its former name, for the command line's and the tests' code.
-using Scenario = io::Scenario;
-}  // namespace airsusp::sim

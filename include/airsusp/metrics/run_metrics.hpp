@@ -121,9 +121,9 @@ struct RunMetrics {
   /// Drawn in from the atmosphere, P < Patm on the venting path (ṁ > 0) [kg].
   std::optional<double> air_mass_from_atmosphere_kg;
 
-  /// Short sentences for a user, beside the status: a limit cycle of the command, the tyre
-  /// off the road, the command at its limit for kSaturationWarning_s or longer. Empty when
-  /// nothing calls for one.
+  /// Short sentences for a user, beside the status: travel past the stroke (either way), a
+  /// limit cycle of the command, the tyre off the road, the command at its limit for
+  /// kSaturationWarning_s or longer. Empty when nothing calls for one.
   std::vector<std::string> warnings;
 
   /// 16 hex digits identifying the controller's design (sim::RunSetup::design_fingerprint);

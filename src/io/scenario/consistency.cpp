@@ -102,6 +102,22 @@ void check_key_combinations(const Reader& reader, const Scenario& scenario,
                                "(the memory of the predictor a designed delay needs)",
                                scenario.setup.ecu.delay_samples, control::kMaxDesignDelaySamples));
   }
+  // The BDF order limit is CVODE's BDF's alone: refused where a run would ignore it.
+  const sim::SolverOptions& solver = scenario.setup.solver;
+  if (prefix.empty() && solver.max_order != sim::SolverOptions{}.max_order) {
+    for (const sim::SuspensionSystem system : scenario.systems) {
+      const sim::IntegrationMethod method =
+          solver.method.value_or(sim::default_integration_method(scenario.setup_for(system)));
+      if (method == sim::IntegrationMethod::kCvodeBdf) continue;
+      reader.fail_at(
+          "solver.max_order",
+          fmt::format("value {} applies to cvode_bdf only, and with {}solver.method: {} the {} "
+                      "run integrates with {}; set solver.method: cvode_bdf, or leave max_order "
+                      "at {}",
+                      solver.max_order, prefix, solver.method ? sim::to_string(*solver.method) : "auto",
+                      sim::to_string(system), sim::to_string(method), sim::SolverOptions{}.max_order));
+    }
+  }
   if (scenario.setup.spool_dynamics && !scenario.setup.ecu.sampled) {
     reader.fail_at("valve.spool_dynamics",
                    "value true needs ecu.sampled: true (the spool lag is integrated between "

@@ -342,13 +342,18 @@ Section<Scenario> scenario_schema() {
           [](S& s, const std::string& v) {
             s.setup.solver.method = v == "auto" ? std::nullopt : sim::parse_integration_method(v);
           }),
-      number<S>("rel_tol", "", "relative tolerance", open(0, 1),
+      // Upper bounds where the error control still controls: beyond them a step may carry the
+      // car kilometres and the run still end "ok".
+      number<S>("rel_tol", "", "relative tolerance", open_closed(0, 1e-2),
                 [](S& s) -> double& { return s.setup.solver.rel_tol; }),
-      number<S>("abs_tol_position_m", "m", "absolute tolerance on positions", positive(),
+      number<S>("abs_tol_position_m", "m", "absolute tolerance on positions",
+                open_closed(0, 1e-3),
                 [](S& s) -> double& { return s.setup.solver.abs_tol_position_m; }),
-      number<S>("abs_tol_velocity_m_s", "m/s", "absolute tolerance on velocities", positive(),
+      number<S>("abs_tol_velocity_m_s", "m/s", "absolute tolerance on velocities",
+                open_closed(0, 1e-2),
                 [](S& s) -> double& { return s.setup.solver.abs_tol_velocity_m_s; }),
-      number<S>("abs_tol_pressure_Pa", "Pa", "absolute tolerance on the pressure", positive(),
+      number<S>("abs_tol_pressure_Pa", "Pa", "absolute tolerance on the pressure",
+                open_closed(0, 1e3),
                 [](S& s) -> double& { return s.setup.solver.abs_tol_pressure_Pa; }),
       integer<S>("max_order", "", "BDF order limit of cvode_bdf", closed(1, 5),
                  [](S& s) -> int& { return s.setup.solver.max_order; }),
