@@ -143,6 +143,7 @@ airsusp_layer(experiments
   experiments/run_scenarios.cpp
   experiments/reproduce.cpp
   experiments/compare.cpp
+  experiments/compare_roads.cpp
   experiments/valve_sizing.cpp
   experiments/sweep/arguments.cpp
   experiments/sweep/csv.cpp
