@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "command.hpp"
+#include "option_values.hpp"
 #include "out_folder.hpp"
 #include "progress_bar.hpp"
 #include "scenario_inputs.hpp"
@@ -29,7 +30,7 @@ struct RobustnessOptions {
   std::vector<std::string> cases;
   std::vector<std::string> vary;
   std::vector<std::string> sets;
-  int threads = 0;
+  std::string threads = "0";  // read by whole_value
   bool no_figures = false;
   bool quiet = false;
 };
@@ -68,8 +69,7 @@ CLI::App* RobustnessCommand::add_to(CLI::App& app) {
                    "A grid axis of perturbations, key.path=a,b,c or START:STOP:N[:log] "
                    "(repeatable; without --case it replaces the default cases)")
       ->allow_extra_args(false);
-  robustness->add_option("--threads", o.threads, "Worker threads; 0 = every core")
-      ->check(CLI::Range(0, 4096));
+  robustness->add_option("--threads", o.threads, "Worker threads; 0 = every core; [0, 4096]");
   robustness->add_option("--out", o.out_dir, "Output folder")->capture_default_str();
   robustness->add_flag("--no-figures", o.no_figures, "Skip the gnuplot figures");
   robustness->add_flag("-q,--quiet", o.quiet, "Print nothing but errors; no progress bar");
@@ -108,7 +108,7 @@ int RobustnessCommand::run(const io::Provenance& provenance) {
   }
   options.cases = o.cases;
   options.vary = o.vary;
-  options.threads = o.threads;
+  options.threads = static_cast<int>(whole_value("--threads", o.threads, 0, 4096));
   options.out_dir = o.out_dir;
   options.figures = !o.no_figures;
   // Every run's scenario is valid before anything runs or is written.

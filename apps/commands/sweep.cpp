@@ -32,8 +32,8 @@ struct SweepOptions {
   std::string seed = "1";
   std::string max_runs = std::to_string(experiments::kDefaultMaxRuns);
   std::vector<std::string> sets;
-  int threads = 0;
-  std::string shard;  // "I/N"; empty: every run
+  std::string threads = "0";  // read by whole_value
+  std::string shard;  // "I/N"; not given: every run
   bool check_only = false;
   bool no_figures = false;
   bool quiet = false;
@@ -46,6 +46,7 @@ class SweepCommand final : public Command {
 
  private:
   SweepOptions options_;
+  CLI::App* command_ = nullptr;
 };
 
 CLI::App* SweepCommand::add_to(CLI::App& app) {
@@ -79,8 +80,7 @@ CLI::App* SweepCommand::add_to(CLI::App& app) {
       ->capture_default_str();
   sweep->add_option("--set", o.sets, "Override a key of every run: key.path=value (repeatable)")
       ->allow_extra_args(false);
-  sweep->add_option("--threads", o.threads, "Worker threads; 0 = every core")
-      ->check(CLI::Range(0, 4096))
+  sweep->add_option("--threads", o.threads, "Worker threads; 0 = every core; [0, 4096]")
       ->capture_default_str();
   sweep->add_option("--shard", o.shard,
                     "Run only slice I of N (0 <= I < N), e.g. $SLURM_ARRAY_TASK_ID/8; join the "
@@ -107,6 +107,7 @@ CLI::App* SweepCommand::add_to(CLI::App& app) {
       "      --shard $SLURM_ARRAY_TASK_ID/8 --out shard_$SLURM_ARRAY_TASK_ID  # a Slurm array "
       "task\n"
       "  airsusp sweep-merge shard_*/sweep.csv --out sweep                   # then join them");
+  command_ = sweep;
   return sweep;
 }
 
@@ -126,13 +127,16 @@ int SweepCommand::run(const io::Provenance& provenance) {
   const auto plan = experiments::make_sweep_plan(spec);
   experiments::RunRange range{0, plan.run_count};
   std::string shard_text;
-  if (!o.shard.empty()) {
+  const int threads = static_cast<int>(whole_value("--threads", o.threads, 0, 4096));
+  // Given, it is parsed even when empty: `--shard ""` (an unset $SLURM_ARRAY_TASK_ID/8 is
+  // "/8") must not run every run.
+  if (command_->count("--shard") > 0) {
     const auto [index, count] = experiments::parse_shard(o.shard);
     range = experiments::shard_range(plan.run_count, index, count);
     shard_text = fmt::format(", shard {}/{}", index, count);
   }
   // Every run's scenario is valid before anything runs or is written.
-  experiments::validate_sweep_runs(plan, range, o.threads);
+  experiments::validate_sweep_runs(plan, range, threads);
   const std::string runs_text = range.size() == 0
                                     ? std::string("no runs")
                                     : fmt::format("runs {} to {}", range.begin, range.end - 1);
@@ -148,7 +152,7 @@ int SweepCommand::run(const io::Provenance& provenance) {
                                       range, experiments::sweep_columns(plan));
     app::ProgressBar bar(!o.quiet);
     experiments::SweepOptions options;
-    options.threads = o.threads;
+    options.threads = threads;
     const auto stats = experiments::run_sweep(
         plan, range, options, [&](const auto& row) { table.write(row); },
         [&](std::uint64_t done, std::uint64_t total) { bar.update_count(done, total); });

@@ -35,7 +35,7 @@ from ._core import (
     scenario_yaml,
     thesis_scenarios,
 )
-from ._common import ScenarioSource, _out_folder, _whole, load_scenario
+from ._common import ScenarioSource, _out_folder, _real, _whole, load_scenario
 from ._studies import (
     CompareTable,
     SweepResult,
@@ -168,11 +168,11 @@ def frequency(
     return _core._frequency(
         load_scenario(scenario),
         list(controllers or []),
-        float(f_min),
-        float(f_max),
+        _real("--f-min", f_min, "Hz"),
+        _real("--f-max", f_max, "Hz"),
         _whole("--points", points, "[2, 2000]"),
         method,
-        float(amplitude_m),
+        _real("--amplitude-m", amplitude_m, "m"),
         _whole("--threads", threads, "[0, 4096], 0 = every core"),
     )
 
@@ -219,7 +219,7 @@ def psd(
             f"segment_samples: value {segment} is negative; accepted 0 (the default) or a power "
             "of two, at least 8"
         )
-    return _core._psd(samples, float(sample_rate_Hz), segment)
+    return _core._psd(samples, _real("sample_rate_Hz", sample_rate_Hz, "Hz"), segment)
 
 
 def describe(scenario: ScenarioSource) -> dict[str, Any]:

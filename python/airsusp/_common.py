@@ -3,6 +3,9 @@ that accepts each of them, and the docstrings' lists of controllers."""
 
 from __future__ import annotations
 
+import math
+import numbers
+import operator
 import os
 from collections.abc import Mapping
 from typing import Any, Optional, Sequence, Union
@@ -79,20 +82,49 @@ def _out_folder(out_dir: Union[str, "os.PathLike[str]", None]) -> Optional[str]:
     if not folder:
         raise ValueError("out_dir: an empty folder name; give the folder to write to")
     path = os.path.abspath(folder)
+    missing = None  # the topmost folder that does not exist yet
     while True:
         if os.path.exists(path) and not os.path.isdir(path):
             where = "" if path == os.path.abspath(folder) else f" {path}"
             raise ValueError(f"out_dir {folder}:{where} is a file, not a folder")
+        if not os.path.exists(path):
+            missing = path
         parent = os.path.dirname(path)
         if parent == path:
-            return folder
+            break
         path = parent
+    if missing is not None:
+        # Made now to know that it can be (a read-only place, /proc), and taken back again.
+        try:
+            os.makedirs(folder)
+        except OSError as error:
+            raise ValueError(f"out_dir {folder}: cannot create the folder: {error.strerror}") from None
+        path = os.path.abspath(folder)
+        while True:
+            os.rmdir(path)
+            if path == missing:
+                break
+            path = os.path.dirname(path)
+    elif not os.access(folder, os.W_OK | os.X_OK):
+        raise ValueError(f"out_dir {folder}: cannot write into the folder")
+    return folder
 
 
 def _whole(option: str, value: Any, accepted: str) -> int:
-    """A whole-number option as int, refused as the command line refuses it (2.5 is not 2)."""
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not (
-        isinstance(value, int) or float(value).is_integer()
-    ):
-        raise ValueError(f"{option}: value {value} is not a whole number in {accepted}")
-    return int(value)
+    """A whole-number option as int, refused as the command line refuses it (2.5 is not 2):
+    any integer type (numpy's too) or a real number without a fraction."""
+    if not isinstance(value, bool):
+        try:
+            return operator.index(value)
+        except TypeError:
+            pass
+        if isinstance(value, numbers.Real) and math.isfinite(value) and float(value).is_integer():
+            return int(value)
+    raise ValueError(f"{option}: value {value!r} is not a whole number in {accepted}")
+
+
+def _real(option: str, value: Any, unit: str) -> float:
+    """A number option as float, or ValueError naming the option (not float()'s message)."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise ValueError(f"{option}: value {value!r} is not a number [{unit}]")
+    return float(value)

@@ -263,6 +263,7 @@ def _frequency(
 def _psd(
     x: list[float], sample_rate_Hz: float, segment_samples: int = 0
 ) -> dict[str, Any]: ...
+def _checked_controllers(names: list[str], refuse_passive: bool, option: str) -> list[str]: ...
 def _compare(
     scenarios: Optional[Sequence[Scenario]],
     controllers: Sequence[str],

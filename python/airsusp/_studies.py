@@ -188,9 +188,9 @@ def sweep(
     spec["vary"] = _spec_list(vary, "vary")
     spec["distributions"] = _spec_list(distributions, "distributions")
     spec["cases"] = _case_list(cases)
-    spec["samples"] = _at_least("samples", samples, 1)
+    spec["samples"] = _at_least("samples", samples, 1, 2**64 - 1)
     spec["seed"] = _at_least("seed", seed, 0, 2**64 - 1)
-    spec["max_runs"] = _at_least("max_runs", max_runs, 1)
+    spec["max_runs"] = _at_least("max_runs", max_runs, 1, 2**64 - 1)
     threads = _at_least("threads", threads, 0, 4096)
     if shards is not None:
         shards = _at_least("shards", shards, 1)
@@ -248,9 +248,8 @@ def robustness(
     chosen = list(controllers) if controllers is not None else default_controllers
     if not chosen:
         raise ValueError("controllers: give at least one controller")
-    for i, c in enumerate(chosen):
-        if c in chosen[:i]:
-            raise ValueError(f"controllers: {c} is given twice; give each controller once")
+    # The command line's checks (io::checked_controllers): the passive car is the reference.
+    chosen = _core._checked_controllers([str(c) for c in chosen], True, "controllers")
     if cases is not None and len(cases) == 0:
         raise ValueError("cases: give at least one case, or None for the default cases")
     if cases is None and vary is None:

@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "airsusp/experiments/compare.hpp"
+#include "airsusp/io/controller_list.hpp"
 #include "bindings.hpp"
 #include "scenario_bindings.hpp"
 
@@ -61,6 +62,19 @@ py::tuple compare(const std::optional<std::vector<LoadedScenario>>& scenarios,
 }  // namespace
 
 void bind_compare(py::module_& m) {
+  m.def(
+      "_checked_controllers",
+      [](const std::vector<std::string>& names, bool refuse_passive, const std::string& option) {
+        try {
+          return io::checked_controllers(
+              names, refuse_passive ? io::PassiveInList::kRefused : io::PassiveInList::kDropped,
+              option);
+        } catch (const std::invalid_argument& e) {
+          throw py::value_error(e.what());
+        }
+      },
+      py::arg("names"), py::arg("refuse_passive"), py::arg("option"),
+      "The command line's check of a controller list (io::checked_controllers).");
   m.def("_compare", &compare, py::arg("scenarios"), py::arg("controllers"),
         py::arg("out_dir") = py::none(), py::arg("figures") = true,
         "Runs airsusp compare (airsusp.compare wraps the rows in a CompareTable).");

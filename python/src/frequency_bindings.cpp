@@ -83,21 +83,23 @@ void bind_frequency(py::module_& m) {
         spec.amplitude_m = amplitude_m;
         spec.threads = threads;
         std::vector<io::Scenario> actives;
+        // Both systems run whatever the scenario's `systems` (as experiments::frequency_plan).
+        const LoadedScenario both = with_overrides(loaded, {{"systems", "both"}});
         try {
           spec.method = experiments::frequency_method_from(method);
           experiments::validate_frequency_spec(spec);
-          if (controllers.empty()) actives.push_back(loaded.scenario);
+          if (controllers.empty()) actives.push_back(both.scenario);
           // The command line's checks of --controllers ("passive" is always drawn).
           for (const std::string& c :
                io::checked_controllers(controllers, io::PassiveInList::kDropped, "controllers")) {
-            actives.push_back(with_overrides(loaded, {{"controller.type", c}}).scenario);
+            actives.push_back(with_overrides(both, {{"controller.type", c}}).scenario);
           }
         } catch (const experiments::FrequencyError& e) {
           throw py::value_error(e.what());
         } catch (const std::invalid_argument& e) {
           throw py::value_error(e.what());
         }
-        const auto systems = experiments::frequency_systems(loaded.scenario, actives);
+        const auto systems = experiments::frequency_systems(both.scenario, actives);
         experiments::FrequencyStudy study;
         {
           py::gil_scoped_release release;

@@ -19,6 +19,13 @@ std::string measurement_problem(const Measurement& measured) {
                                            "x3 (wheel position)", "x4 (wheel velocity)",
                                            "P (spring pressure)"};
   static constexpr const char* kUnits[] = {"m", "m/s", "m", "m/s", "Pa"};
+  // What a sensor of a road vehicle's suspension can read: beyond these a reading is a fault,
+  // and a law that integrates it (the levelling estimate) would carry it for good.
+  static constexpr double kLargest[] = {kMaxMeasuredPosition_m, kMaxMeasuredVelocity_m_s,
+                                        kMaxMeasuredPosition_m, kMaxMeasuredVelocity_m_s,
+                                        kMaxMeasuredPressure_Pa};
+  static constexpr const char* kRanges[] = {"[-10, 10] m", "[-100, 100] m/s", "[-10, 10] m",
+                                            "[-100, 100] m/s", "(0, 1e8] Pa, absolute"};
   if (!std::isfinite(measured.t_s)) {
     return "t_s: value " + number(measured.t_s) + " s is not finite";
   }
@@ -28,13 +35,14 @@ std::string measurement_problem(const Measurement& measured) {
                              number(v) + " " + kUnits[i];
     if (!std::isfinite(v)) return what + " is not finite";
     if (i == physics::kPressure && !(v > 0.0)) {
-      return what + " is not positive; accepted (0, inf) Pa, absolute";
+      return what + " is not positive; accepted " + kRanges[i];
     }
+    if (std::fabs(v) > kLargest[i]) return what + " is out of range; accepted " + kRanges[i];
   }
   const double supply = measured.supply_pressure_Pa;
-  if (!std::isnan(supply) && !(std::isfinite(supply) && supply > 0.0)) {
+  if (!std::isnan(supply) && !(supply > 0.0 && supply <= kMaxMeasuredPressure_Pa)) {
     return "supply_pressure_Pa: value " + number(supply) +
-           " Pa is out of range; accepted (0, inf) Pa, absolute, or not measured (NaN)";
+           " Pa is out of range; accepted (0, 1e8] Pa, absolute, or not measured (NaN)";
   }
   return "";
 }

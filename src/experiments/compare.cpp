@@ -362,6 +362,13 @@ ComparePlan compare_plan(const std::vector<CompareRoad>& roads,
     throw io::ScenarioError(e.what());
   }
   if (controllers.empty()) requested = known;
+  if (requested.empty()) {
+    // Only "passive": a comparison of the passive car with itself.
+    throw io::ScenarioError(fmt::format(
+        "--controllers: value 'passive' alone compares nothing (the passive car always runs); "
+        "give at least one of {}",
+        joined(known, ", ")));
+  }
   const std::set<std::string> chosen(requested.begin(), requested.end());
   ComparePlan plan;
   plan.builtin = builtin;

@@ -13,6 +13,7 @@
 #include <limits>
 #include <mutex>
 #include <numbers>
+#include <optional>
 #include <thread>
 
 #include "airsusp/analysis/linear_loop.hpp"
@@ -22,6 +23,7 @@
 #include "airsusp/io/atomic_file.hpp"
 #include "airsusp/io/controller_list.hpp"
 #include "airsusp/io/figures.hpp"
+#include "airsusp/io/number_text.hpp"
 #include "airsusp/io/output_folder.hpp"
 #include "airsusp/io/report_html.hpp"
 #include "airsusp/io/scenario_file.hpp"
@@ -39,6 +41,11 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr int kMinPoints = 2;
 constexpr int kMaxPoints = 2000;
 constexpr int kMaxThreads = 4096;  ///< as sweep and robustness take
+// A stepped sine lasts several of its periods on the output grid: 0.01 Hz is minutes a
+// point, 500 Hz a handful of samples a period at the highest output rates.
+constexpr double kLowestFrequency_Hz = 0.01;
+constexpr double kHighestFrequency_Hz = 500.0;
+constexpr double kLargestAmplitude_m = 0.5;  ///< a road amplitude; the linear response is read off small ones
 constexpr int kMinSamplesPerPeriod = 64;
 constexpr double kLeastOutputRate_Hz = 1000.0;
 
@@ -177,6 +184,12 @@ void validate_frequency_spec(const FrequencySpec& spec) {
     throw FrequencyError(
         fmt::format("--f-min: value {} Hz is not positive; accepted [0.01, 500) Hz", spec.f_min_Hz));
   }
+  if (spec.f_min_Hz < kLowestFrequency_Hz || spec.f_min_Hz >= kHighestFrequency_Hz) {
+    throw FrequencyError(fmt::format(
+        "--f-min: value {} Hz is out of range; accepted [0.01, 500) Hz (a stepped sine runs for "
+        "several of its periods)",
+        spec.f_min_Hz));
+  }
   if (!std::isfinite(spec.f_max_Hz)) {
     throw FrequencyError(
         fmt::format("--f-max: value {} Hz is not a finite number; accepted ({}, 500] Hz",
@@ -187,15 +200,11 @@ void validate_frequency_spec(const FrequencySpec& spec) {
         fmt::format("--f-max: value {} Hz is not above --f-min = {} Hz; accepted ({}, 500] Hz",
                     spec.f_max_Hz, spec.f_min_Hz, spec.f_min_Hz));
   }
-  // A stepped sine lasts several of its periods on the output grid: 0.01 Hz is minutes a
-  // point, 500 Hz a handful of samples a period at the highest output rates.
-  if (spec.f_min_Hz < 0.01 || spec.f_max_Hz > 500.0) {
-    const bool low = spec.f_min_Hz < 0.01;
+  if (spec.f_max_Hz > kHighestFrequency_Hz) {
     throw FrequencyError(fmt::format(
-        "{}: value {} Hz is {} Hz; accepted [0.01, 500] Hz (a stepped sine runs for several of "
-        "its periods)",
-        low ? "--f-min" : "--f-max", low ? spec.f_min_Hz : spec.f_max_Hz,
-        low ? "below 0.01" : "above 500"));
+        "--f-max: value {} Hz is out of range; accepted ({}, 500] Hz (a stepped sine runs for "
+        "several of its periods)",
+        spec.f_max_Hz, spec.f_min_Hz));
   }
   if (spec.points < kMinPoints || spec.points > kMaxPoints) {
     throw FrequencyError(fmt::format("--points: value {} is out of range; accepted [{}, {}]",
@@ -224,20 +233,42 @@ void validate_frequency_spec(const FrequencySpec& spec) {
 
 namespace {
 
-/// A number option's text read whole (strtod: "inf" and "nan" are read, and refused later
-/// as not finite); throws FrequencyError naming the option, value, unit and range.
+/// The bounds of a number option: lo < v (or lo <= v when `lo_closed`), v <= hi.
+struct Bounds {
+  double lo;
+  bool lo_closed;
+  double hi;
+};
+
+/// A number option's text read whole and checked against its bounds, the text quoted as
+/// typed in every refusal ("--f-min: value 1e400 Hz is not a finite number; accepted
+/// [0.01, 500) Hz"): io::parse_number's plain decimals only (no hexadecimal), a value that
+/// overflows or "inf"/"nan" called not finite. Throws FrequencyError.
 double number_option(const std::string& option, const std::string& text, const char* unit,
-                     const std::string& range) {
-  const char* begin = text.c_str();
-  char* end = nullptr;
-  const double v = text.empty() || std::isspace(static_cast<unsigned char>(text[0]))
-                       ? 0.0
-                       : std::strtod(begin, &end);
-  if (end == nullptr || end == begin || *end != '\0') {
+                     const std::string& range, Bounds bounds) {
+  const std::optional<double> v = io::parse_number(text, io::Infinity::kRejected);
+  if (!v) {
+    // Not a finite decimal: an infinity, a NaN or a decimal too large for a double is a
+    // number that is not finite; anything else (hexadecimal, words, "") is not a number.
+    std::string lower;
+    for (const char c : text) lower += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    const bool hex = lower.find('x') != std::string::npos;
+    char* end = nullptr;
+    const double read = text.empty() || hex ? 0.0 : std::strtod(text.c_str(), &end);
+    const bool whole = end != nullptr && end != text.c_str() && *end == '\0';
+    if (whole && !std::isfinite(read)) {
+      throw FrequencyError(fmt::format("{}: value {} {} is not a finite number; accepted {} {}",
+                                       option, text, unit, range, unit));
+    }
     throw FrequencyError(
         fmt::format("{}: value '{}' is not a number; accepted {} {}", option, text, range, unit));
   }
-  return v;
+  const bool above_lo = bounds.lo_closed ? *v >= bounds.lo : *v > bounds.lo;
+  if (!above_lo || *v > bounds.hi) {
+    throw FrequencyError(fmt::format("{}: value {} {} is out of range; accepted {} {}", option,
+                                     text, unit, range, unit));
+  }
+  return *v;
 }
 
 /// A whole-number option's text: digits with an optional sign, in [lo, hi] (hi < 0: no
@@ -265,14 +296,15 @@ int whole_option(const std::string& option, const std::string& text, int lo, int
 FrequencySpec parse_frequency_spec(const FrequencySpecText& text, FrequencyMethod method) {
   FrequencySpec spec;
   spec.method = method;
-  spec.f_min_Hz = number_option("--f-min", text.f_min_Hz, "Hz", "[0.01, 500)");
+  spec.f_min_Hz = number_option("--f-min", text.f_min_Hz, "Hz", "[0.01, 500)",
+                                {kLowestFrequency_Hz, true, std::nextafter(kHighestFrequency_Hz, 0.0)});
   spec.f_max_Hz = number_option("--f-max", text.f_max_Hz, "Hz",
-                                std::isfinite(spec.f_min_Hz) && spec.f_min_Hz > 0.0
-                                    ? fmt::format("({}, 500]", spec.f_min_Hz)
-                                    : std::string("(--f-min, inf)"));
+                                fmt::format("({}, 500]", io::number_text(spec.f_min_Hz)),
+                                {spec.f_min_Hz, false, kHighestFrequency_Hz});
   spec.points = whole_option("--points", text.points, kMinPoints, kMaxPoints,
                              fmt::format("[{}, {}]", kMinPoints, kMaxPoints));
-  spec.amplitude_m = number_option("--amplitude-m", text.amplitude_m, "m", "(0, 0.5]");
+  spec.amplitude_m = number_option("--amplitude-m", text.amplitude_m, "m", "(0, 0.5]",
+                                   {0.0, false, kLargestAmplitude_m});
   spec.threads = whole_option("--threads", text.threads, 0, kMaxThreads, "[0, 4096], 0 = every core");
   validate_frequency_spec(spec);
   return spec;
@@ -444,6 +476,10 @@ std::vector<FrequencySystem> frequency_plan(const FrequencyOptions& options) {
   validate_frequency_spec(options.spec);
   std::vector<io::Override> sets;
   for (const auto& o : options.overrides) sets.push_back(io::parse_override(o));
+  // The study runs the passive car and the controllers' active loops whatever the file's
+  // `systems`: loaded as both, so that what holds for either (solver.max_order applying to
+  // the method each one integrates with) is checked for both.
+  sets.push_back({"systems", "both"});
   const io::Scenario scenario = io::load_scenario_file(options.scenario_file, sets);
   std::vector<std::string> names;  // "passive" is always drawn: dropped from the list
   try {

@@ -105,12 +105,14 @@ std::vector<std::string> warnings_of(const RunMetrics& m, const sim::RunResult& 
   // Travel past the stroke: a real suspension would be on its stops (or, without them in the
   // model, the figures are of a car that does not exist).
   if (m.stroke_used_extension > 1.0) {
-    w.push_back(fmt::format("travel past the stroke in extension: {:.4g} m against {:g} m",
-                            m.max_travel_m, context.stroke_extension_m));
+    w.push_back(fmt::format("travel past the stroke in extension: {:.5g} m, {:.1f} % of the {:g} m stroke",
+                            m.max_travel_m, 100.0 * m.stroke_used_extension,
+                            context.stroke_extension_m));
   }
   if (m.stroke_used_compression > 1.0) {
-    w.push_back(fmt::format("travel past the stroke in compression: {:.4g} m against {:g} m",
-                            m.min_travel_m, context.stroke_compression_m));
+    w.push_back(fmt::format("travel past the stroke in compression: {:.5g} m, {:.1f} % of the {:g} m stroke",
+                            -m.min_travel_m, 100.0 * m.stroke_used_compression,
+                            context.stroke_compression_m));
   }
   if (m.limit_cycle) {
     const LimitCycle& c = *m.limit_cycle;

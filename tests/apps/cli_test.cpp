@@ -97,7 +97,8 @@ TEST_F(Cli, TravelPastTheStrokeIsWarned) {
   const auto& passive = j.at("test1_roll/passive");
   EXPECT_EQ(passive.at("status"), "ok");
   EXPECT_EQ(passive.at("warnings"),
-            nlohmann::json::array({"travel past the stroke in compression: -0.1743 m against 0.1 m"}));
+            nlohmann::json::array(
+                {"travel past the stroke in compression: 0.17425 m, 174.3 % of the 0.1 m stroke"}));
 }
 
 TEST_F(Cli, SetOverridesAKeyOfTheFile) {

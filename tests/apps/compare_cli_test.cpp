@@ -254,6 +254,8 @@ TEST(CompareCli, BadInputExits2AndWritesNothing) {
       // An empty name used to be dropped silently; a wrong case is pointed at its name.
       {"compare my.yaml --controllers lqr,,skyhook",
        "airsusp: error: --controllers: an empty name (item 2 of 3); give each controller once"},
+      {"compare my.yaml --controllers passive",
+       "airsusp: error: --controllers: value 'passive' alone compares nothing"},
       {"compare my.yaml --controllers LQR",
        "airsusp: error: --controllers: value 'LQR' is not a controller (did you mean 'lqr'?)"},
       {"compare missing.yaml", "airsusp: error: missing.yaml: cannot read the scenario file"},

@@ -43,12 +43,12 @@ class FrequencyCli : public ::testing::Test {
 };
 
 TEST_F(FrequencyCli, BadOptionsAreRefusedWithNothingWritten) {
-  expect_refused("--f-min 0", "--f-min: value 0 Hz is not positive; accepted [0.01, 500) Hz");
-  expect_refused("--f-min -1", "--f-min: value -1 Hz is not positive");
-  expect_refused("--f-min 5 --f-max 5", "--f-max: value 5 Hz is not above --f-min = 5 Hz");
+  expect_refused("--f-min 0", "--f-min: value 0 Hz is out of range; accepted [0.01, 500) Hz");
+  expect_refused("--f-min -1", "--f-min: value -1 Hz is out of range; accepted [0.01, 500) Hz");
+  expect_refused("--f-min 5 --f-max 5", "--f-max: value 5 Hz is out of range; accepted (5, 500] Hz");
   expect_refused("--points 1", "--points: value 1 is out of range; accepted [2, 2000]");
   expect_refused("--points 2001", "--points: value 2001 is out of range; accepted [2, 2000]");
-  expect_refused("--amplitude-m 0", "--amplitude-m: value 0 m is not positive; accepted (0, 0.5] m");
+  expect_refused("--amplitude-m 0", "--amplitude-m: value 0 m is out of range; accepted (0, 0.5] m");
   expect_refused("--method bode", "--method: value 'bode' is not one of linear, simulation, both");
   expect_refused("--controllers lqr,foo",
                  "--controllers: value 'foo' is not a controller; accepted passive, backstepping, "
@@ -80,6 +80,24 @@ TEST_F(FrequencyCli, NonWholeAndNonFiniteNumbersGetTheirOptionAndRangeNotCli11s)
   expect_refused("--f-min abc", "--f-min: value 'abc' is not a number; accepted [0.01, 500) Hz");
   expect_refused("--amplitude-m inf",
                  "--amplitude-m: value inf m is not a finite number; accepted (0, 0.5] m");
+}
+
+TEST_F(FrequencyCli, BdfOrderLimitIsCheckedForTheActiveLoopsWhateverTheFilesSystems) {
+  // The study runs the controllers' sampled loops (arkode_erk) even where the file runs the
+  // passive car only: max_order used to be ignored there without a word.
+  expect_refused("--set preset=realistic --set systems=passive --set solver.max_order=3 "
+                 "--controllers lqr --points 2",
+                 "solver.max_order: value 3 applies to cvode_bdf only");
+}
+
+TEST_F(FrequencyCli, FrequencyOptionsAreReadAsTypedAndBlamedOnTheirOwnOption) {
+  expect_refused("--f-min 99999999999999999999999",
+                 "--f-min: value 99999999999999999999999 Hz is out of range; accepted [0.01, 500) Hz");
+  expect_refused("--f-min 1e-320", "--f-min: value 1e-320 Hz is out of range; accepted [0.01, 500) Hz");
+  expect_refused("--f-max 600", "--f-max: value 600 Hz is out of range; accepted (0.5, 500] Hz");
+  expect_refused("--f-min 1e400", "--f-min: value 1e400 Hz is not a finite number");
+  expect_refused("--f-min 0x10", "--f-min: value '0x10' is not a number; accepted [0.01, 500) Hz");
+  expect_refused("--amplitude-m 0x10", "--amplitude-m: value '0x10' is not a number");
 }
 
 TEST_F(FrequencyCli, BodyPeakAtTheGridsLowerEndIsNotPrintedAsAResonance) {

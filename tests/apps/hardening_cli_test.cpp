@@ -291,7 +291,7 @@ TEST_F(Hardening, CommandLineErrorsAreOneAirsuspLineNamingTheCommand) {
   EXPECT_EQ(threads.status, 2);
   EXPECT_EQ(
       threads.output,
-      "airsusp: error: --threads: Value -1 not in range 0 to 4096; see airsusp sweep --help\n");
+      "airsusp: error: --threads: value -1 is out of range; accepted [0, 4096]\n");
   const auto factor = cli("valve-sizing --max-factor 1e308 --out v", dir_);
   EXPECT_EQ(factor.status, 2);
   EXPECT_NE(factor.output.find("accepted (1, 100] times Amax"), std::string::npos) << factor.output;
@@ -300,7 +300,7 @@ TEST_F(Hardening, CommandLineErrorsAreOneAirsuspLineNamingTheCommand) {
   EXPECT_NE(amplitude.output.find("accepted (0, 0.5] m"), std::string::npos) << amplitude.output;
   const auto low = cli("frequency my.yaml --f-min 1e-300 --out f", dir_);
   EXPECT_EQ(low.status, 2);
-  EXPECT_NE(low.output.find("accepted [0.01, 500] Hz"), std::string::npos) << low.output;
+  EXPECT_NE(low.output.find("accepted [0.01, 500) Hz"), std::string::npos) << low.output;
   EXPECT_FALSE(fs::exists(dir_ / "v"));
   EXPECT_FALSE(fs::exists(dir_ / "f"));
 }

@@ -123,6 +123,24 @@ TEST_F(SweepCli, CheckValidatesEveryRunAndWritesNothing) {
   EXPECT_FALSE(fs::exists(dir_ / "out"));
 }
 
+// CLI11 took -1 as 18446744073709551615, "" as 0, 0x10 as 16 threads, and --shard "" ran
+// every run.
+TEST_F(SweepCli, NumberOptionsAreReadAsTyped) {
+  const std::string scenario =
+      "sweep '" + std::string(AIRSUSP_SOURCE_DIR) + "/scenarios/test2_bump_5cm.yaml' --check";
+  expect_refused(scenario + " --seed -1",
+                 {"airsusp: error: --seed: value -1 is out of range; accepted [0, 18446744073709551615]"});
+  expect_refused(scenario + " --seed ''", {"airsusp: error: --seed: value '' is not a whole number"});
+  expect_refused(scenario + " --samples 99999999999999999999",
+                 {"airsusp: error: --samples: value 99999999999999999999 is out of range"});
+  expect_refused(scenario + " --max-runs 1.5", {"airsusp: error: --max-runs: value '1.5' is not a whole number"});
+  expect_refused(scenario + " --threads 0x10",
+                 {"airsusp: error: --threads: value '0x10' is not a whole number in [0, 4096]"});
+  expect_refused(scenario + " --threads 4097",
+                 {"airsusp: error: --threads: value 4097 is out of range; accepted [0, 4096]"});
+  expect_refused(scenario + " --shard ''", {"airsusp: error: --shard : expected I/N with 0 <= I < N"});
+}
+
 TEST_F(SweepCli, BadArgumentsAreRefusedWithOneMessage) {
   const std::string scenario =
       "sweep '" + std::string(AIRSUSP_SOURCE_DIR) + "/scenarios/test2_bump_5cm.yaml'";

@@ -44,3 +44,28 @@ if out=$(cmake -S "$probe" -B "$probe/unknown" -DCMAKE_PREFIX_PATH="$work/prefix
   echo "an unknown component was accepted"; exit 1
 fi
 [[ $out == *"airsusp has no component 'controll'"* ]] || { echo "unclear refusal: $out"; exit 1; }
+
+# Optional components: one airsusp does not have, and one whose packages are hidden, are
+# reported not found, and the required control layer is found all the same.
+mkdir -p "$probe/optional"
+cat >"$probe/optional/CMakeLists.txt" <<'CMAKE'
+cmake_minimum_required(VERSION 3.25)
+project(airsusp_optional LANGUAGES CXX)
+find_package(airsusp 0.1 REQUIRED COMPONENTS control OPTIONAL_COMPONENTS sim foo)
+if(NOT airsusp_control_FOUND OR airsusp_sim_FOUND OR airsusp_foo_FOUND)
+  message(FATAL_ERROR "control ${airsusp_control_FOUND} sim ${airsusp_sim_FOUND} foo ${airsusp_foo_FOUND}")
+endif()
+CMAKE
+# shellcheck disable=SC2086
+cmake -S "$probe/optional" -B "$probe/optional/build" -DCMAKE_PREFIX_PATH="$work/prefix" $without \
+  >/dev/null || { echo "optional components failed the search"; exit 1; }
+# A physics-only consumer needs no package at all (Eigen hidden too).
+mkdir -p "$probe/physics"
+cat >"$probe/physics/CMakeLists.txt" <<'CMAKE'
+cmake_minimum_required(VERSION 3.25)
+project(airsusp_physics LANGUAGES CXX)
+find_package(airsusp 0.1 REQUIRED COMPONENTS physics)
+CMAKE
+# shellcheck disable=SC2086
+cmake -S "$probe/physics" -B "$probe/physics/build" -DCMAKE_PREFIX_PATH="$work/prefix" $without \
+  -DCMAKE_DISABLE_FIND_PACKAGE_Eigen3=ON >/dev/null || { echo "physics needed a package"; exit 1; }

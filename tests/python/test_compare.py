@@ -84,6 +84,7 @@ def test_nothing_is_written_without_out_dir(tmp_path: pathlib.Path, monkeypatch)
         (["lqr", "fuzzy"], "--controllers: value 'fuzzy' is not a controller"),
         (["lqr", "lqr"], "--controllers: lqr is given twice"),
         (["lqr", ""], "--controllers: an empty name"),
+        (["passive"], "--controllers: value 'passive' alone compares nothing"),
         ([], "controllers: give at least one controller"),
     ],
 )

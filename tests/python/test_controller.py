@@ -91,7 +91,11 @@ def test_an_unusable_measurement_is_refused_and_leaves_the_controller_as_it_was(
         ([nan] * 5, 0.002, r"x\[0\] x1 \(body position\): value nan m is not finite"),
         ([0.02, 0.0, 0.0, float("inf"), p0], 0.002, r"x\[3\] .* is not finite"),
         ([0.02, 0.0, 0.0, 0.0, 0.0], 0.002, r"x\[4\] P \(spring pressure\): value 0 Pa is not positive"),
-        ([0.02, 0.0, 0.0, 0.0, -1.0], 0.002, r"value -1 Pa is not positive; accepted \(0, inf\)"),
+        ([0.02, 0.0, 0.0, 0.0, -1.0], 0.002, r"value -1 Pa is not positive; accepted \(0, 1e8\]"),
+        # Finite but beyond any sensor: a 1e6 m reading used to hold lqr at -5 V for good.
+        ([1e6, 0.0, 0.0, 0.0, p0], 0.002, r"x\[0\] x1 \(body position\): value 1000000 m is out of range; accepted \[-10, 10\] m"),
+        ([0.0, 0.0, 0.0, 1e154, p0], 0.002, r"x\[3\] .* is out of range; accepted \[-100, 100\] m/s"),
+        ([0.0, 0.0, 0.0, 0.0, 1e9], 0.002, r"x\[4\] .* is out of range; accepted \(0, 1e8\] Pa"),
         (good, nan, r"t_s: value nan s is not finite"),
     ]
     for x, t, message in bad:

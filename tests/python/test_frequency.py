@@ -55,6 +55,17 @@ def test_one_controller_as_a_string_is_that_controller_not_its_letters():
     assert set(out["curves"]) == {"passive/linear", "lqr/linear"}
 
 
+def test_numbers_that_are_not_numbers_name_their_option():
+    with pytest.raises(ValueError, match=r"--f-min: value 'abc' is not a number \[Hz\]"):
+        airsusp.frequency(SCENARIO, f_min="abc")
+    with pytest.raises(ValueError, match=r"--amplitude-m: value None is not a number \[m\]"):
+        airsusp.frequency(SCENARIO, amplitude_m=None)
+    import numpy as np
+
+    out = airsusp.frequency(SCENARIO, points=np.int64(3), f_max=np.float32(10.0), method="linear")
+    assert out["frequency_Hz"][0] == 0.5 and out["frequency_Hz"][-1] == 10.0
+
+
 def test_a_negative_segment_length_is_a_short_value_error():
     # It used to be a TypeError whose message listed every sample of the record.
     with pytest.raises(ValueError) as error:

@@ -74,4 +74,6 @@ def test_an_out_dir_that_is_a_file_is_refused_as_the_command_line_refuses_it(tmp
         airsusp.reproduce(tmp_path / "my.yaml" / "under")
     with pytest.raises(ValueError, match="out_dir: an empty folder name"):
         airsusp.reproduce("")
-
+    # A folder that cannot be made (it used to be RuntimeError: filesystem error).
+    with pytest.raises(ValueError, match=r"out_dir /proc/airsusp-x: cannot create the folder"):
+        airsusp.reproduce("/proc/airsusp-x", figures=False)

@@ -111,9 +111,12 @@ def test_bad_sweep_raises_the_command_lines_message():
         ("seed", -1, r"seed: value -1 is out of range; accepted \[0, 18446744073709551615\]"),
         ("seed", 2**64, r"seed: value 18446744073709551616 is out of range"),
         ("seed", 1.5, r"seed: value 1.5 is not a whole number"),
-        ("samples", 0, r"samples: value 0 is out of range; accepted \[1, inf\]"),
+        ("samples", 0, r"samples: value 0 is out of range; accepted \[1, 18446744073709551615\]"),
         ("threads", -1, r"threads: value -1 is out of range; accepted \[0, 4096\]"),
         ("shards", 0, r"shards: value 0 is out of range; accepted \[1, inf\]"),
+        # Beyond 64 bits: it used to be "RuntimeError: Unable to cast Python instance".
+        ("max_runs", 2**70, r"max_runs: value 1180591620717411303424 is out of range"),
+        ("samples", 2**70, r"samples: value 1180591620717411303424 is out of range"),
     ],
 )
 def test_whole_number_arguments_out_of_range_are_value_errors(argument, value, message):
@@ -121,6 +124,27 @@ def test_whole_number_arguments_out_of_range_are_value_errors(argument, value, m
     # threads=-1 and shards=0 were taken as they came.
     with pytest.raises(ValueError, match=message):
         airsusp.sweep(TEST2, ["vehicle.sprung_mass_kg=280,300"], overrides=SETS, **{argument: value})
+
+
+def test_numpy_integers_are_whole_numbers():
+    # np.int64(2) used to be "not a whole number".
+    import numpy as np
+
+    a = airsusp.sweep(TEST2, ["vehicle.sprung_mass_kg=280"], overrides=SETS, samples=np.int64(1),
+                      seed=np.uint32(3), threads=np.int8(1))
+    b = airsusp.sweep(TEST2, ["vehicle.sprung_mass_kg=280"], overrides=SETS, samples=1, seed=3,
+                      threads=1)
+    assert a.csv() == b.csv()
+
+
+def test_robustness_checks_its_controllers_as_the_command_line_does():
+    with pytest.raises(ValueError, match="controllers: value 'passive' is the reference"):
+        airsusp.robustness(TEST2, ["passive"], overrides=SETS)
+    with pytest.raises(ValueError, match=r"controllers: an empty name \(item 1 of 1\)"):
+        airsusp.robustness(TEST2, [""], overrides=SETS)
+    # One string is one name, as compare and frequency take it.
+    with pytest.raises(ValueError, match="value 'lqr,skyhook' is not a controller"):
+        airsusp.robustness(TEST2, "lqr,skyhook", overrides=SETS)
 
 
 def test_a_huge_plan_is_refused_before_it_is_expanded():

@@ -26,8 +26,15 @@ struct Measurement {
   double supply_pressure_Pa = std::numeric_limits<double>::quiet_NaN();
 };
 
-/// What makes a measurement unusable, in words ("x[4] (P): value -1 Pa is not positive"),
-/// or "" when it is usable: every entry finite, the pressures positive, the time finite.
+/// The largest readings a measurement may hold (a sensor fault beyond): positions from
+/// static equilibrium, velocities, and the absolute pressures.
+inline constexpr double kMaxMeasuredPosition_m = 10.0;
+inline constexpr double kMaxMeasuredVelocity_m_s = 100.0;
+inline constexpr double kMaxMeasuredPressure_Pa = 1.0e8;
+
+/// What makes a measurement unusable, in words ("x[4] P (spring pressure): value -1 Pa is
+/// not positive; …"), or "" when it is usable: every entry finite and within the
+/// kMaxMeasured… bounds, the pressures positive, the time finite.
 /// `Controller::step` assumes a usable one: a law that integrates its measurements would
 /// carry a NaN in its state from then on, so a caller whose sensors can fail checks here
 /// first (the simulator's states are checked finite before they are measured).
