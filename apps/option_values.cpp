@@ -37,17 +37,16 @@ std::uint64_t whole_value(const std::string& option, const std::string& text, st
   return v;
 }
 
-double positive_value(const std::string& option, const std::string& text, double hi,
-                      const std::string& accepted) {
-  const std::string& range = accepted;
+double number_value(const std::string& option, const std::string& text, double lo, double hi,
+                    const std::string& accepted) {
   const std::optional<double> v = io::parse_number(text, io::Infinity::kRejected);
   if (!v) {
     throw io::ScenarioError(
-        fmt::format("{}: value '{}' is not a finite number; accepted {}", option, text, range));
+        fmt::format("{}: value '{}' is not a finite number; accepted {}", option, text, accepted));
   }
-  if (!(*v > 0.0 && *v <= hi)) {
+  if (!(*v > lo && *v <= hi)) {
     throw io::ScenarioError(
-        fmt::format("{}: value {} is out of range; accepted {}", option, text, range));
+        fmt::format("{}: value {} is out of range; accepted {}", option, text, accepted));
   }
   return *v;
 }

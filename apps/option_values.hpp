@@ -15,9 +15,9 @@ namespace airsusp::cli {
 std::uint64_t whole_value(const std::string& option, const std::string& text, std::uint64_t lo,
                           std::uint64_t hi, const std::string& unit = "");
 
-/// The finite number `text` is (io::parse_number), in (0, hi]; throws io::ScenarioError
+/// The finite number `text` is (io::parse_number), in (lo, hi]; throws io::ScenarioError
 /// naming the option, the text and `accepted` ("(0, 1e6] s").
-double positive_value(const std::string& option, const std::string& text, double hi,
-                      const std::string& accepted);
+double number_value(const std::string& option, const std::string& text, double lo, double hi,
+                    const std::string& accepted);
 
 }  // namespace airsusp::cli

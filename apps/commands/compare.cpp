@@ -28,7 +28,7 @@ struct CompareOptions {
   std::string out_dir = "compare";
   std::string controllers;  // comma-separated; empty: every controller
   std::string preset = "realistic";
-  std::string iso_duration_s = "5";  // read by positive_value
+  std::string iso_duration_s = "5";  // read by number_value
   std::vector<std::string> sets;
   bool no_figures = false;
   bool quiet = false;
@@ -94,7 +94,7 @@ class CompareCommand final : public Command {
       }
     }
     options.preset = o.preset;
-    options.iso_duration_s = positive_value("--iso-duration", o.iso_duration_s, 1e6, "(0, 1e6] s");
+    options.iso_duration_s = number_value("--iso-duration", o.iso_duration_s, 0.0, 1e6, "(0, 1e6] s");
     options.figures = !o.no_figures;
     options.overrides = o.sets;
     // Every run is valid before anything runs or is written.

@@ -11,7 +11,6 @@
 #include "airsusp/control/controller_registry.hpp"
 #include "airsusp/experiments/valve_sizing.hpp"
 #include "airsusp/io/controller_list.hpp"
-#include "airsusp/io/number_text.hpp"
 #include "airsusp/io/scenario_file.hpp"
 #include "command.hpp"
 #include "option_values.hpp"
@@ -60,20 +59,12 @@ class ValveSizingCommand final : public Command {
     check_out_folder(o.out_dir);
     experiments::SizingOptions options;
     const auto points = static_cast<int>(whole_value("--points", o.points, 2, 200, "valve sizes"));
-    const std::optional<double> max_factor = io::parse_number(o.max_factor, io::Infinity::kRejected);
-    if (!max_factor) {
-      throw io::ScenarioError(fmt::format(
-          "--max-factor: value '{}' is not a finite number; accepted (1, 100] times Amax",
-          o.max_factor));
-    }
-    if (!(*max_factor > 1.0) || !(*max_factor <= 100.0)) {
-      throw io::ScenarioError(fmt::format(
-          "--max-factor: value {} is out of range; accepted (1, 100] times Amax", o.max_factor));
-    }
+    const double max_factor =
+        number_value("--max-factor", o.max_factor, 1.0, 100.0, "(1, 100] times Amax");
     options.out_dir = o.out_dir;
     options.controllers = io::split_controller_list(o.controllers);
     options.points = points;
-    options.max_factor = *max_factor;
+    options.max_factor = max_factor;
     options.figures = !o.no_figures;
     options.overrides = o.sets;
     app::ProgressBar bar(!o.quiet);

@@ -31,13 +31,16 @@ std::string measurement_problem(const Measurement& measured) {
   }
   for (std::size_t i = 0; i < measured.x.size(); ++i) {
     const double v = measured.x[i];
-    const std::string what = "x[" + std::to_string(i) + "] " + kNames[i] + ": value " +
-                             number(v) + " " + kUnits[i];
-    if (!std::isfinite(v)) return what + " is not finite";
+    // The text is made only for a refusal: a usable measurement costs no allocation.
+    const auto what = [&] {
+      return "x[" + std::to_string(i) + "] " + kNames[i] + ": value " + number(v) + " " +
+             kUnits[i];
+    };
+    if (!std::isfinite(v)) return what() + " is not finite";
     if (i == physics::kPressure && !(v > 0.0)) {
-      return what + " is not positive; accepted " + kRanges[i];
+      return what() + " is not positive; accepted " + kRanges[i];
     }
-    if (std::fabs(v) > kLargest[i]) return what + " is out of range; accepted " + kRanges[i];
+    if (std::fabs(v) > kLargest[i]) return what() + " is out of range; accepted " + kRanges[i];
   }
   const double supply = measured.supply_pressure_Pa;
   if (!std::isnan(supply) && !(supply > 0.0 && supply <= kMaxMeasuredPressure_Pa)) {
